@@ -7,15 +7,32 @@
  * The bounds are computed in float (four lanes) and then lowered by a margin far above float
  * rounding, so they stay strictly below the true distance: no subtree that could win (or tie)
  * is ever dropped, and the answers are the exact double-precision ones. */
+#include <stdint.h>
+#include <string.h>
+
 #include "core/error.h"
 #include "geom/bvh.h"
 #include "geom/simd4.h"
 #include "geom/tri_dist.h"
 
-typedef struct entry {
-    int slot;
-    double lb2;
-} entry;
+/* A stack entry: the lower bound's float bits above the slot, so that entries order by bound
+ * as plain integers (bounds are never negative). */
+typedef uint64_t entry;
+
+static inline entry make_entry(float lb2, int slot)
+{
+    uint32_t bits;
+    memcpy(&bits, &lb2, sizeof bits);
+    return (uint64_t)bits << 32 | (uint32_t)slot;
+}
+static inline double entry_lb2(entry e)
+{
+    uint32_t bits = (uint32_t)(e >> 32);
+    float f;
+    memcpy(&f, &bits, sizeof f);
+    return f;
+}
+static inline int entry_slot(entry e) { return (int)(uint32_t)e; }
 
 /* A point (d = 0) or segment query, in float for the bounds. */
 /* Lanes of query4.f: each value repeated four times, ready to load. */
@@ -61,7 +78,7 @@ static query4 make_query(const hands_bvh *bvh, v3 p0, v3 p1)
  * is the end the segment leaves from); the lane reaches within
  * min(sum_k h_k |u_k|, sum_k e_k |a_k . u|) of c (axis-aligned box, oriented box). With w the
  * offset from that point to c: gap = (|w|^2 - reach(w)) / |w|. */
-static inline void block_lb2(const hands__bvh_block *b, const query4 *q, double out[HANDS__BVH_WIDTH])
+static inline void block_lb2(const hands__bvh_block *b, const query4 *q, float out[HANDS__BVH_WIDTH])
 {
     const f4 zero = f4_set(0.0f), half = f4_set(0.5f);
     f4 lo[3], hi[3], w[3];
@@ -88,10 +105,7 @@ static inline void block_lb2(const hands__bvh_block *b, const query4 *q, double 
     f4 reach = f4_min(reach_a, reach_o);
     f4 gap = f4_div(f4_sub(w2, reach), f4_sqrt(f4_max(w2, f4_set(1e-30f))));
     f4 lb = f4_max(f4_sub(f4_max(f4_sqrt(g2), gap), f4_load(q->f[Q_MARGIN])), zero);
-    float l[HANDS__BVH_WIDTH];
-    f4_store(l, f4_mul(lb, lb));
-    for (int j = 0; j < HANDS__BVH_WIDTH; j++)
-        out[j] = l[j];
+    f4_store(out, f4_mul(lb, lb));
 }
 
 /* Starts loading what a visit of the slot will read: its block, or its first triangle. */
@@ -110,25 +124,37 @@ static inline void prefetch_slot(const hands_bvh *bvh, int slot)
     }
 }
 
+#define ORDER(a, b)                                                                                                \
+    do {                                                                                                           \
+        entry lo_ = (a) < (b) ? (a) : (b), hi_ = (a) < (b) ? (b) : (a);                                            \
+        (a) = lo_, (b) = hi_;                                                                                      \
+    } while (0)
+
 /* Bounds block blk's lanes and pushes those below best2, farthest first (so the nearest is on
- * top), starting to load what each will need. */
+ * top), starting to load what each will need. Branch-free up to the pushes: which lanes pass,
+ * and their order, differ from visit to visit and would defeat branch prediction. */
 static inline void push_block(const hands_bvh *bvh, const query4 *q, int blk, double best2, entry *stack, int *sp)
 {
-    double lb[HANDS__BVH_WIDTH];
-    block_lb2(&bvh->blocks[blk], q, lb);
+    const hands__bvh_block *b = &bvh->blocks[blk];
+    float lb[HANDS__BVH_WIDTH];
+    block_lb2(b, q, lb);
+    /* at or above best2 (float rounding is below 6e-8 of it); the pop compares exactly */
+    float limit = (float)(best2 * (1 + 2e-7));
     entry c[HANDS__BVH_WIDTH];
     int n = 0;
-    for (int j = 0; j < HANDS__BVH_WIDTH; j++)
-        if (lb[j] < best2 && bvh->blocks[blk].count[j] >= 0)
-            c[n].slot = HANDS__BVH_WIDTH * blk + j, c[n++].lb2 = lb[j];
-    for (int i = 1; i < n; i++)
-        for (int j = i; j > 0 && c[j].lb2 > c[j - 1].lb2; j--) {
-            entry t = c[j];
-            c[j] = c[j - 1], c[j - 1] = t;
-        }
-    for (int i = 0; i < n; i++) {
+    for (int j = 0; j < HANDS__BVH_WIDTH; j++) {
+        int keep = (lb[j] < limit) & (b->count[j] >= 0);
+        c[j] = keep ? make_entry(lb[j], HANDS__BVH_WIDTH * blk + j) : UINT64_MAX;
+        n += keep;
+    }
+    ORDER(c[0], c[1]);
+    ORDER(c[2], c[3]);
+    ORDER(c[0], c[2]);
+    ORDER(c[1], c[3]);
+    ORDER(c[1], c[2]);
+    for (int i = n - 1; i >= 0; i--) {
         stack[(*sp)++] = c[i];
-        prefetch_slot(bvh, c[i].slot);
+        prefetch_slot(bvh, entry_slot(c[i]));
     }
 }
 
@@ -164,10 +190,10 @@ void hands__bvh_closest_point(const hands_bvh *bvh, v3 p, double bound2, hands__
     push_block(bvh, &q, 0, out->d2, stack, &sp);
     while (sp > 0) {
         entry e = stack[--sp];
-        if (e.lb2 >= out->d2)
+        if (entry_lb2(e) >= out->d2)
             continue;
-        const hands__bvh_block *b = &bvh->blocks[hands__slot_block(e.slot)];
-        int j = hands__slot_lane(e.slot);
+        const hands__bvh_block *b = &bvh->blocks[hands__slot_block(entry_slot(e))];
+        int j = hands__slot_lane(entry_slot(e));
         if (b->count[j] > 0)
             leaf_point(bvh, p, b->first[j], b->count[j], out);
         else
@@ -220,10 +246,10 @@ void hands__bvh_closest_segment(const hands_bvh *bvh, v3 p0, v3 p1, hands__close
     push_block(bvh, &q, 0, out->d2, stack, &sp);
     while (sp > 0) {
         entry e = stack[--sp];
-        if (e.lb2 >= out->d2)
+        if (entry_lb2(e) >= out->d2)
             continue;
-        const hands__bvh_block *b = &bvh->blocks[hands__slot_block(e.slot)];
-        int j = hands__slot_lane(e.slot);
+        const hands__bvh_block *b = &bvh->blocks[hands__slot_block(entry_slot(e))];
+        int j = hands__slot_lane(entry_slot(e));
         if (b->count[j] > 0) {
             leaf_segment(bvh, &q, b->first[j], b->count[j], out);
             if (out->d2 == 0)
