@@ -12,10 +12,12 @@ static inline double min2(double a, double b) { return a < b ? a : b; }
 static inline double max2(double a, double b) { return a > b ? a : b; }
 
 #define MAX_BINS 64
-/* SAH costs relative to one node box test: a segment-triangle distance costs about as much as
- * four box lower bounds (measured on the capsule benchmark). */
+/* SAH costs relative to one node box test. Tuned on the capsule benchmark once the walks pushed
+ * lanes without branches: 1.5 beat 4 by a few percent on the mug and by about a fifth on the
+ * 1.57 M-triangle mesh, with bigger leaves and a smaller index (166 against 185 bytes per
+ * triangle). */
 #define COST_TRAVERSE 1.0
-#define COST_TRIANGLE 4.0
+#define COST_TRIANGLE 1.5
 
 typedef struct box {
     double lo[3], hi[3];
