@@ -14,6 +14,10 @@ typedef struct pt2 {
     double x, y;
 } pt2;
 
+/* min / max of three without the NaN rules of fmin / fmax (library calls); no NaN reaches here */
+static inline double min3(double a, double b, double c) { return a < b ? (a < c ? a : c) : (b < c ? b : c); }
+static inline double max3(double a, double b, double c) { return a > b ? (a > c ? a : c) : (b > c ? b : c); }
+
 static const double *vtx(const hands_mesh *m, int t, int c) { return m->vertices + 3 * m->triangles[3 * t + c]; }
 
 /* A fixed pseudo-random offset in [-JITTER, JITTER] cells per column and axis. */
@@ -137,8 +141,8 @@ static hands_status bucket(const hands_mesh *m, int first, int count, const hand
         for (int t = first; t < first + count; t++) {
             const double *a = vtx(m, t, 0), *b = vtx(m, t, 1), *c = vtx(m, t, 2);
             int i0, i1, j0, j1;
-            cover(fmin(a[0], fmin(b[0], c[0])), fmax(a[0], fmax(b[0], c[0])), v->origin.x, v->cell, v->n[0], &i0, &i1);
-            cover(fmin(a[1], fmin(b[1], c[1])), fmax(a[1], fmax(b[1], c[1])), v->origin.y, v->cell, v->n[1], &j0, &j1);
+            cover(min3(a[0], b[0], c[0]), max3(a[0], b[0], c[0]), v->origin.x, v->cell, v->n[0], &i0, &i1);
+            cover(min3(a[1], b[1], c[1]), max3(a[1], b[1], c[1]), v->origin.y, v->cell, v->n[1], &j0, &j1);
             for (int j = j0; j <= j1; j++)
                 for (int i = i0; i <= i1; i++) {
                     int col = j * v->n[0] + i;

@@ -8,10 +8,32 @@
 
 /* ---- 2-D convex hull (Andrew's monotone chain) ---- */
 
-static int cmp_xy(const void *a, const void *b)
+static inline bool before_xy(const double *p, const double *q)
 {
-    const double *p = a, *q = b;
-    return p[0] < q[0] ? -1 : p[0] > q[0] ? 1 : (p[1] < q[1] ? -1 : p[1] > q[1]);
+    return p[0] < q[0] || (p[0] == q[0] && p[1] < q[1]);
+}
+
+/* Sorts the points xy[n] by x, then y: bottom-up merge sort through tmp[2 n]. qsort's
+ * comparison calls were a fifth of the classifier's time. */
+static void sort_xy(double *xy, int n, double *tmp)
+{
+    double *src = xy, *dst = tmp;
+    for (int w = 1; w < n; w *= 2) {
+        for (int lo = 0; lo < n; lo += 2 * w) {
+            int mid = lo + w < n ? lo + w : n, hi = lo + 2 * w < n ? lo + 2 * w : n, i = lo, j = mid, k = lo;
+            while (i < mid && j < hi) {
+                const double *p = before_xy(src + 2 * j, src + 2 * i) ? src + 2 * j++ : src + 2 * i++;
+                dst[2 * k] = p[0], dst[2 * k + 1] = p[1], k++;
+            }
+            memcpy(dst + 2 * k, src + 2 * i, sizeof(double) * 2 * (size_t)(mid - i));
+            k += mid - i;
+            memcpy(dst + 2 * k, src + 2 * j, sizeof(double) * 2 * (size_t)(hi - j));
+        }
+        double *t = src;
+        src = dst, dst = t;
+    }
+    if (src != xy)
+        memcpy(xy, src, sizeof(double) * 2 * (size_t)n);
 }
 
 static double turn(const double *o, const double *a, const double *b)
@@ -67,7 +89,7 @@ int fit__hull2d(double *xy, int n, double *out)
         return n > 0 ? n : 0;
     }
     n = drop_inner(xy, n);
-    qsort(xy, (size_t)n, 2 * sizeof(double), cmp_xy);
+    sort_xy(xy, n, out); /* out is free until the chains are built */
     int k = 0;
     for (int i = 0; i < n; i++) { /* lower chain */
         while (k >= 2 && turn(out + 2 * (k - 2), out + 2 * (k - 1), xy + 2 * i) <= 0)

@@ -21,6 +21,9 @@
 #define MIN(a, b) ((a) < (b) ? (a) : (b))
 #define MAX(a, b) ((a) > (b) ? (a) : (b))
 
+/* hypot without its overflow care (a library call): coordinates here are object-sized */
+static inline double radius(double x, double y) { return sqrt(x * x + y * y); }
+
 /* ---- 1-D minimization: a coarse scan, then golden sections around the best sample ---- */
 
 typedef double (*fn1d)(void *ctx, double x);
@@ -187,7 +190,7 @@ static double eval_cone(const fit_cloud *c, const m3 *r, hands_primitive *out)
     fit__min_circle(s, c->n, &cx, &cy);
     for (int i = 0; i < c->n; i++) { /* rho, t over the xy scratch, reading z from behind */
         double t = s[2 * c->n + i] - zlo;
-        s[2 * i] = hypot(s[2 * i] - cx, s[2 * i + 1] - cy);
+        s[2 * i] = radius(s[2 * i] - cx, s[2 * i + 1] - cy);
         s[2 * i + 1] = t;
     }
     double H = zhi - zlo, sbest;
@@ -217,7 +220,7 @@ static double eval_torus(const fit_cloud *c, const m3 *r, hands_primitive *out)
     v3 centre = v3_madd(v3_madd(v3_scale(x, cx), y, cy), z, 0.5 * (zlo + zhi));
     to_local(c->surface, c->ns, r, centre, s);
     for (int i = 0; i < c->ns; i++) {
-        double rho = hypot(s[3 * i], s[3 * i + 1]), zz = s[3 * i + 2];
+        double rho = radius(s[3 * i], s[3 * i + 1]), zz = s[3 * i + 2];
         s[2 * i] = rho, s[2 * i + 1] = zz; /* in place: row i is read before rows < i are rewritten */
     }
     torus_fit(s, c->ns, &out->dims[0], &out->dims[1]);
@@ -385,8 +388,8 @@ double fit__circumscribe_in_pose(const fit_cloud *c, hands_primitive_type type, 
     to_local(pts, n, &r, pose.pos, s);
     for (int i = 0; i < n; i++) {
         for (int a = 0; a < 3; a++)
-            m[a] = fmax(m[a], fabs(s[3 * i + a]));
-        m[3] = fmax(m[3], sqrt(s[3 * i] * s[3 * i] + s[3 * i + 1] * s[3 * i + 1] + s[3 * i + 2] * s[3 * i + 2]));
+            m[a] = MAX(m[a], fabs(s[3 * i + a]));
+        m[3] = MAX(m[3], sqrt(s[3 * i] * s[3 * i] + s[3 * i + 1] * s[3 * i + 1] + s[3 * i + 2] * s[3 * i + 2]));
     }
     *out = (hands_primitive){type, {0, 0, 0}, pose};
     if (type == HANDS_PRIMITIVE_BLOCK || type == HANDS_PRIMITIVE_SPHERE) {
@@ -395,9 +398,9 @@ double fit__circumscribe_in_pose(const fit_cloud *c, hands_primitive_type type, 
     } else {
         double rho_max = 0;
         for (int i = 0; i < n; i++) {
-            double rho = hypot(s[3 * i], s[3 * i + 1]), z = s[3 * i + 2];
+            double rho = radius(s[3 * i], s[3 * i + 1]), z = s[3 * i + 2];
             s[2 * i] = rho, s[2 * i + 1] = z;
-            rho_max = fmax(rho_max, rho);
+            rho_max = MAX(rho_max, rho);
         }
         if (type == HANDS_PRIMITIVE_CYLINDER) {
             out->dims[0] = rho_max, out->dims[1] = 2 * m[2];
