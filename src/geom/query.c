@@ -237,6 +237,9 @@ static void leaf_segment(const hands_bvh *bvh, const query4 *s, int first, int c
     }
 }
 
+/* The walk of hands__bvh_closest_point written out again, stopping at a crossing: one walk
+ * shared through an inlined function with a leaf callback measured 8% slower on the capsule
+ * benchmark. */
 void hands__bvh_closest_segment(const hands_bvh *bvh, v3 p0, v3 p1, hands__closest *out)
 {
     query4 q = make_query(bvh, p0, p1);
