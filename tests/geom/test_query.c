@@ -19,13 +19,6 @@ static hands_bvh *build(hands_mesh *m)
     return bvh;
 }
 
-static v3 random_point(test_rng *r, const hands_bvh_info *info, double margin)
-{
-    return v3_make(test_rng_uniform(r, info->lo.x - margin, info->hi.x + margin),
-                   test_rng_uniform(r, info->lo.y - margin, info->hi.y + margin),
-                   test_rng_uniform(r, info->lo.z - margin, info->hi.z + margin));
-}
-
 /* Closest point and inside flag against the brute-force loop, on a lumpy blob and a torus. */
 static void compare_points(hands_mesh *m, int count, uint64_t seed)
 {
@@ -39,7 +32,7 @@ static void compare_points(hands_mesh *m, int count, uint64_t seed)
     v3 dir = v3_normalize_or(v3_make(-0.42, 0.61, 0.27), v3_make(0, 0, 1));
     int inside = 0;
     for (int i = 0; i < count; i++) {
-        v3 p = random_point(&r, &info, 0.03), q;
+        v3 p = test_rng_point(&r, info.lo, info.hi, 0.03), q;
         int tri;
         double d = bf_point(&b, p, &q, &tri);
         hands_point_result res;

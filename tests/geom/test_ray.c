@@ -12,13 +12,6 @@ static hands_bvh *build(hands_mesh *m)
     return bvh;
 }
 
-static v3 random_point(test_rng *r, const hands_bvh_info *info, double margin)
-{
-    return v3_make(test_rng_uniform(r, info->lo.x - margin, info->hi.x + margin),
-                   test_rng_uniform(r, info->lo.y - margin, info->hi.y + margin),
-                   test_rng_uniform(r, info->lo.z - margin, info->hi.z + margin));
-}
-
 static void test_ray_cast(void **state)
 {
     (void)state;
@@ -62,7 +55,7 @@ static void test_ray_cast_random(void **state)
     test_rng_seed(&r, 57);
     int hits = 0;
     for (int i = 0; i < 2000; i++) {
-        v3 o = random_point(&r, &info, 0.05), d = v3_sub(random_point(&r, &info, 0), o);
+        v3 o = test_rng_point(&r, info.lo, info.hi, 0.05), d = v3_sub(test_rng_point(&r, info.lo, info.hi, 0), o);
         double best = INFINITY, t;
         for (int k = 0; k < b.n; k++)
             if (bf_ray_hits(o, d, b.tri[k][0], b.tri[k][1], b.tri[k][2], &t) && t < best)
@@ -99,7 +92,7 @@ static void test_contains(void **state)
     test_rng r;
     test_rng_seed(&r, 61);
     for (int i = 0; i < 2000; i++) {
-        v3 p = random_point(&r, &info, 0.05);
+        v3 p = test_rng_point(&r, info.lo, info.hi, 0.05);
         bool in, want = fabs(p.x - 0.5) < 0.1 && fabs(p.y) < 0.2 && fabs(p.z) < 0.3;
         assert_int_equal(hands_mesh_contains(bvh, p, &in, NULL), HANDS_OK);
         assert_int_equal(in, want);

@@ -7,20 +7,6 @@
 
 #include "hands/hand.h"
 
-static hands_hand_model *make(hands_side side)
-{
-    hands_hand_params p = hands_hand_params_defaults();
-    p.side = side;
-    hands_hand_model *m = NULL;
-    assert_int_equal(hands_hand_model_create(&p, &m, NULL), HANDS_OK);
-    return m;
-}
-
-static double dist(hands_vec3 a, hands_vec3 b)
-{
-    return sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
-}
-
 static void check_solution(const hands_hand_model *m, hands_finger f, const double *s, const hands_ik_result *r,
                            hands_vec3 target)
 {
@@ -32,13 +18,13 @@ static void check_solution(const hands_hand_model *m, hands_finger f, const doub
     assert_near(s[3], hands_coupling_eval(&d->coupling, s[2], NULL), 1e-12);
     hands_digit_pose p;
     hands_digit_fk(m, f, s, NULL, &p, NULL);
-    assert_near(dist(p.tip, r->tip), 0, 1e-12);          /* the reported tip is the FK tip */
-    assert_near(r->error, dist(r->tip, target), 1e-12);   /* and the error its distance */
+    assert_near(test_dist(p.tip, r->tip), 0, 1e-12);          /* the reported tip is the FK tip */
+    assert_near(r->error, test_dist(r->tip, target), 1e-12);   /* and the error its distance */
 }
 
 static void round_trips(hands_side side, int n)
 {
-    hands_hand_model *m = make(side);
+    hands_hand_model *m = test_hand_model(side);
     test_rng rng;
     test_rng_seed(&rng, 42 + side);
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
@@ -91,7 +77,7 @@ static double brute_force(const hands_hand_model *m, hands_finger f, hands_vec3 
                 hands_finger_apply_coupling(m, f, q);
                 hands_digit_pose p;
                 hands_digit_fk(m, f, q, NULL, &p, NULL);
-                best = fmin(best, dist(p.tip, target));
+                best = fmin(best, test_dist(p.tip, target));
             }
     return best;
 }
@@ -102,7 +88,7 @@ static double brute_force(const hands_hand_model *m, hands_finger f, hands_vec3 
 static void test_clamped_is_nearest(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     test_rng rng;
     test_rng_seed(&rng, 7);
     int clamped = 0;
@@ -140,7 +126,7 @@ static void test_clamped_is_nearest(void **state)
 static void test_bad_input(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     double s[5];
     hands_ik_result r;
     hands_error err;

@@ -10,15 +10,6 @@
 
 #define PI 3.14159265358979323846
 
-static hands_hand_model *make(hands_side side)
-{
-    hands_hand_params p = hands_hand_params_defaults();
-    p.side = side;
-    hands_hand_model *m = NULL;
-    assert_int_equal(hands_hand_model_create(&p, &m, NULL), HANDS_OK);
-    return m;
-}
-
 /* First column of a quaternion's rotation matrix, by the textbook formula. */
 static hands_vec3 quat_x_axis(hands_quat q)
 {
@@ -32,7 +23,7 @@ static hands_vec3 quat_x_axis(hands_quat q)
 static void test_finger_tip_closed_form(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     const hands_hand_spec *s = hands_hand_model_spec(m);
     test_rng rng;
     test_rng_seed(&rng, 3);
@@ -68,7 +59,7 @@ static void test_finger_tip_closed_form(void **state)
 static void test_middle_finger_dh_by_hand(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     const hands_digit_spec *d = &hands_hand_model_spec(m)->digit[HANDS_MIDDLE];
     double q[4] = {PI / 2, PI / 2, PI / 2, 0};
     hands_digit_pose p;
@@ -89,7 +80,7 @@ static void test_middle_finger_dh_by_hand(void **state)
 static void test_world_pose(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     double c = cos(PI / 4), q[5] = {0.1, 0.4, 0.3, 0.2, 0.5};
     hands_transform palm = {{c, 0, 0, c}, {1, 2, 3}};
     for (int f = 0; f < HANDS_FINGER_COUNT; f++) {
@@ -111,7 +102,7 @@ static void test_world_pose(void **state)
 static void test_left_hand_mirrors(void **state)
 {
     (void)state;
-    hands_hand_model *r = make(HANDS_RIGHT), *l = make(HANDS_LEFT);
+    hands_hand_model *r = test_hand_model(HANDS_RIGHT), *l = test_hand_model(HANDS_LEFT);
     double q[5] = {0.2, 0.5, 0.4, 0.3, 0.2};
     for (int f = 0; f < HANDS_FINGER_COUNT; f++) {
         hands_digit_pose a, b;
@@ -144,15 +135,10 @@ static void test_left_hand_mirrors(void **state)
     hands_hand_model_destroy(l);
 }
 
-static double dist(hands_vec3 a, hands_vec3 b)
-{
-    return sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
-}
-
 static void test_joint_positions(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     const hands_hand_spec *s = hands_hand_model_spec(m);
     hands_hand_state st;
     hands_hand_state_rest(m, &st);
@@ -166,23 +152,23 @@ static void test_joint_positions(void **state)
     assert_null(hands_joint_name(26));
     const hands_digit_spec *md = &s->digit[HANDS_MIDDLE];
     assert_near(j[25].x, 0.5 * (md->metacarpal.x + md->base.pos.x), 1e-15);
-    assert_near(dist(j[0], (hands_vec3){0, 0, 0}), 0, 0);
+    assert_near(test_dist(j[0], (hands_vec3){0, 0, 0}), 0, 0);
     /* thumb: CMC, MCP, IP, tip; segment lengths are the DH a of links 3, 4, 5 */
     const hands_digit_spec *t = &s->digit[HANDS_THUMB];
-    assert_near(dist(j[1], t->base.pos), 0, 1e-15);
-    assert_near(dist(j[1], j[2]), t->link[2].a, 1e-14);
-    assert_near(dist(j[2], j[3]), t->link[3].a, 1e-14);
-    assert_near(dist(j[3], j[4]), t->link[4].a, 1e-14);
+    assert_near(test_dist(j[1], t->base.pos), 0, 1e-15);
+    assert_near(test_dist(j[1], j[2]), t->link[2].a, 1e-14);
+    assert_near(test_dist(j[2], j[3]), t->link[3].a, 1e-14);
+    assert_near(test_dist(j[3], j[4]), t->link[4].a, 1e-14);
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
         const hands_digit_spec *d = &s->digit[f];
         int k = 5 + 5 * (f - HANDS_INDEX);
-        assert_near(dist(j[k], d->metacarpal), 0, 1e-15);
-        assert_near(dist(j[k + 1], d->base.pos), 0, 1e-15);
+        assert_near(test_dist(j[k], d->metacarpal), 0, 1e-15);
+        assert_near(test_dist(j[k + 1], d->base.pos), 0, 1e-15);
         for (int i = 1; i <= 3; i++)
-            assert_near(dist(j[k + i], j[k + i + 1]), d->link[i].a, 1e-14);
+            assert_near(test_dist(j[k + i], j[k + i + 1]), d->link[i].a, 1e-14);
         hands_digit_pose p;
         hands_digit_fk(m, (hands_finger)f, st.q + hands_finger_offset((hands_finger)f), NULL, &p, NULL);
-        assert_near(dist(j[k + 4], p.tip), 0, 1e-15);
+        assert_near(test_dist(j[k + 4], p.tip), 0, 1e-15);
     }
     hands_hand_state bad = st;
     bad.q[7] = NAN;
@@ -194,7 +180,7 @@ static void test_joint_positions(void **state)
 static void test_reach_and_spread(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     const hands_hand_spec *s = hands_hand_model_spec(m);
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
         const hands_digit_spec *d = &s->digit[f];
@@ -219,7 +205,7 @@ static void test_reach_and_spread(void **state)
             hands_digit_pose a, b;
             hands_digit_fk(m, HANDS_THUMB, qt, NULL, &a, NULL);
             hands_digit_fk(m, (hands_finger)f, qf, NULL, &b, NULL);
-            best = fmax(best, dist(a.tip, b.tip));
+            best = fmax(best, test_dist(a.tip, b.tip));
         }
         assert_true(best <= sp + 2e-3);
         assert_true(best >= sp - 1e-3);
@@ -234,7 +220,7 @@ static void test_reach_and_spread(void **state)
 static void test_bad_arguments(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     double q[5] = {0, NAN, 0, 0, 0};
     hands_digit_pose p;
     hands_error err;

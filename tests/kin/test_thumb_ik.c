@@ -9,20 +9,6 @@
 
 #define PI 3.14159265358979323846
 
-static hands_hand_model *make(hands_side side)
-{
-    hands_hand_params p = hands_hand_params_defaults();
-    p.side = side;
-    hands_hand_model *m = NULL;
-    assert_int_equal(hands_hand_model_create(&p, &m, NULL), HANDS_OK);
-    return m;
-}
-
-static double dist(hands_vec3 a, hands_vec3 b)
-{
-    return sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
-}
-
 static void check_solution(const hands_hand_model *m, const double *s, const hands_ik_result *r, hands_vec3 t)
 {
     const hands_digit_spec *d = &hands_hand_model_spec(m)->digit[HANDS_THUMB];
@@ -32,14 +18,14 @@ static void check_solution(const hands_hand_model *m, const double *s, const han
     }
     hands_digit_pose p;
     hands_digit_fk(m, HANDS_THUMB, s, NULL, &p, NULL);
-    assert_near(dist(p.tip, r->tip), 0, 1e-12);
-    assert_near(r->error, dist(r->tip, t), 1e-12);
+    assert_near(test_dist(p.tip, r->tip), 0, 1e-12);
+    assert_near(r->error, test_dist(r->tip, t), 1e-12);
 }
 
 /* Random angles in `lo..hi`, FK, IK from the rest posture. */
 static void round_trips(hands_side side, const double *lo, const double *hi, int n, uint64_t seed)
 {
-    hands_hand_model *m = make(side);
+    hands_hand_model *m = test_hand_model(side);
     test_rng rng;
     test_rng_seed(&rng, seed);
     double worst = 0;
@@ -73,7 +59,7 @@ static void test_round_trips_contract_ranges(void **state)
 static void test_round_trips_full_limits(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     const hands_digit_spec *d = &hands_hand_model_spec(m)->digit[HANDS_THUMB];
     round_trips(HANDS_RIGHT, d->lower, d->upper, 3000, 3);
     hands_hand_model_destroy(m);
@@ -84,7 +70,7 @@ static void test_round_trips_full_limits(void **state)
 static void test_clamped(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     const hands_digit_spec *d = &hands_hand_model_spec(m)->digit[HANDS_THUMB];
     double reach = hands_digit_reach(m, HANDS_THUMB);
     hands_vec3 cmc = d->base.pos;
@@ -98,7 +84,7 @@ static void test_clamped(void **state)
         assert_int_equal(hands_thumb_ik(m, targets[k], NULL, NULL, s, &r, NULL), HANDS_OK);
         assert_int_equal(r.status, HANDS_IK_CLAMPED);
         check_solution(m, s, &r, targets[k]);
-        assert_true(r.error >= dist(targets[k], cmc) - reach - 1e-9);
+        assert_true(r.error >= test_dist(targets[k], cmc) - reach - 1e-9);
         double best = INFINITY;
         for (int i = 0; i < 100000; i++) {
             double q[5];
@@ -106,7 +92,7 @@ static void test_clamped(void **state)
                 q[j] = test_rng_uniform(&rng, d->lower[j], d->upper[j]);
             hands_digit_pose p;
             hands_digit_fk(m, HANDS_THUMB, q, NULL, &p, NULL);
-            best = fmin(best, dist(p.tip, targets[k]));
+            best = fmin(best, test_dist(p.tip, targets[k]));
         }
         if (r.error > best + 1e-3)
             print_error("target %d: ik %.5f m, sampled %.5f m\n", k, r.error, best);
@@ -118,7 +104,7 @@ static void test_clamped(void **state)
 static void test_bad_input(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     double s[5], start[5] = {0, NAN, 0, 0, 0};
     hands_ik_result r;
     hands_error err;
@@ -151,7 +137,7 @@ static void test_bad_input(void **state)
 static void test_pad_direction(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     test_rng rng;
     test_rng_seed(&rng, 21);
     int aligned = 0, n = 300;
@@ -190,7 +176,7 @@ static double goal_deviation(const double *q)
 static void test_secondary_goal(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     test_rng rng;
     test_rng_seed(&rng, 31);
     double with = 0, without = 0;
@@ -223,7 +209,7 @@ static void test_secondary_goal(void **state)
 static void test_opposition(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     const hands_hand_spec *s = hands_hand_model_spec(m);
     double flex[4] = {0.5, 0.75, 1.0, 1.25};
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {

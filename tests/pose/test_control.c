@@ -10,15 +10,6 @@
 
 #include "hands/pose.h"
 
-static hands_hand_model *make(hands_side side)
-{
-    hands_hand_params p = hands_hand_params_defaults();
-    p.side = side;
-    hands_hand_model *m = NULL;
-    assert_int_equal(hands_hand_model_create(&p, &m, NULL), HANDS_OK);
-    return m;
-}
-
 static int in_group(unsigned g, int f) { return (g >> f) & 1u; }
 
 static void test_groups(void **state)
@@ -49,7 +40,7 @@ static void test_groups(void **state)
 static void test_set_digit(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     hands_hand_state s;
     hands_hand_state_rest(m, &s);
     hands_hand_state keep = s;
@@ -87,7 +78,7 @@ static void test_set_digit(void **state)
 static void test_place_digit(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_LEFT);
+    hands_hand_model *m = test_hand_model(HANDS_LEFT);
     hands_hand_state s;
     hands_hand_state_rest(m, &s);
     for (int f = 0; f < HANDS_FINGER_COUNT; f++) {
@@ -122,7 +113,7 @@ static void scrambled(const hands_hand_model *m, hands_hand_state *s)
 static void test_close_every_group(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     hands_system_postures sys;
     assert_int_equal(hands_system_postures_compute(m, &sys, NULL), HANDS_OK);
     const double *rest = sys.posture[HANDS_POSTURE_REST].q, *fist = sys.posture[HANDS_POSTURE_FIST].q,
@@ -176,7 +167,7 @@ static void test_spread_rule(void **state)
     (void)state;
     const double PI = 3.14159265358979323846;
     for (int side = 0; side < 2; side++) {
-        hands_hand_model *m = make(side ? HANDS_LEFT : HANDS_RIGHT);
+        hands_hand_model *m = test_hand_model(side ? HANDS_LEFT : HANDS_RIGHT);
         hands_hand_state start;
         scrambled(m, &start);
         struct {
@@ -232,7 +223,7 @@ static void test_spread_rule(void **state)
 static void test_spread_fans_out(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     hands_hand_state a, b;
     hands_hand_state_rest(m, &a);
     b = a;
@@ -250,7 +241,7 @@ static void test_spread_fans_out(void **state)
 static void test_paste_and_resolve(void **state)
 {
     (void)state;
-    hands_hand_model *m = make(HANDS_RIGHT);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
     hands_system_postures sys;
     assert_int_equal(hands_system_postures_compute(m, &sys, NULL), HANDS_OK);
     hands_hand_state start;

@@ -17,6 +17,27 @@ double test_rng_uniform(test_rng *r, double lo, double hi)
     return lo + (hi - lo) * ((double)(x >> 11) / 9007199254740992.0);
 }
 
+hands_vec3 test_rng_point(test_rng *r, hands_vec3 lo, hands_vec3 hi, double margin)
+{
+    hands_vec3 p = {test_rng_uniform(r, lo.x - margin, hi.x + margin), test_rng_uniform(r, lo.y - margin, hi.y + margin),
+                    test_rng_uniform(r, lo.z - margin, hi.z + margin)};
+    return p;
+}
+
+hands_hand_model *test_hand_model(hands_side side)
+{
+    hands_hand_params p = hands_hand_params_defaults();
+    p.side = side;
+    hands_hand_model *m = NULL;
+    assert_int_equal(hands_hand_model_create(&p, &m, NULL), HANDS_OK);
+    return m;
+}
+
+double test_dist(hands_vec3 a, hands_vec3 b)
+{
+    return sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
+}
+
 void test_assert_near(double a, double b, double tol, const char *sa, const char *sb,
                       const char *file, int line)
 {

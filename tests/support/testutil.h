@@ -8,6 +8,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "hands/hand.h"
+
 /* Deterministic xorshift64* random numbers, so failures reproduce. */
 typedef struct test_rng {
     uint64_t s;
@@ -15,6 +17,15 @@ typedef struct test_rng {
 
 void test_rng_seed(test_rng *r, uint64_t seed);
 double test_rng_uniform(test_rng *r, double lo, double hi);
+
+/* A point uniform in the box [lo - margin, hi + margin] (m). */
+hands_vec3 test_rng_point(test_rng *r, hands_vec3 lo, hands_vec3 hi, double margin);
+
+/* The default hand model of one side (fails the test if it does not build). */
+hands_hand_model *test_hand_model(hands_side side);
+
+/* |a - b| (m). */
+double test_dist(hands_vec3 a, hands_vec3 b);
 
 /* Asserts |a - b| <= tol with a readable message. */
 #define assert_near(a, b, tol) test_assert_near((a), (b), (tol), #a, #b, __FILE__, __LINE__)
