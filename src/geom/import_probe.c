@@ -5,7 +5,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/vecmath.h"
 #include "geom/sniff.h"
+#include "geom/tri_dist.h"
+#include "hands/query.h"
 
 #define PROBE_NAME "probe"
 #define PROBE_MAX_TRIANGLES 100000
@@ -79,6 +82,75 @@ static void check_mass(const hands_mesh *m, const hands_mass_properties *mp)
                 I[2][2] + I[0][0] >= I[1][1] - tol);
 }
 
+static v3 corner(const hands_mesh *m, int t, int k)
+{
+    const double *v = m->vertices + 3 * m->triangles[3 * t + k];
+    return v3_make(v[0], v[1], v[2]);
+}
+
+/* The exact distances a brute-force loop over every triangle finds. */
+static double brute_point(const hands_mesh *m, v3 p)
+{
+    double best = INFINITY;
+    for (int t = 0; t < m->triangle_count; t++) {
+        v3 q;
+        int f;
+        double d2 = hands__point_triangle(p, corner(m, t, 0), corner(m, t, 1), corner(m, t, 2), &q, &f);
+        best = d2 < best ? d2 : best;
+    }
+    return sqrt(best);
+}
+
+static double brute_segment(const hands_mesh *m, v3 p0, v3 p1)
+{
+    double best = INFINITY;
+    for (int t = 0; t < m->triangle_count; t++) {
+        double s;
+        v3 q;
+        int f;
+        double d2 = hands__segment_triangle(p0, p1, corner(m, t, 0), corner(m, t, 1), corner(m, t, 2), INFINITY, &s, &q, &f);
+        best = d2 < best ? d2 : best;
+    }
+    return sqrt(best);
+}
+
+static bool finite3(hands_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
+
+/* The index over an imported mesh, and a few point and capsule queries spread over its box:
+ * the distances the brute force finds, finite results, unit normals. */
+static void check_queries(const hands_mesh *m)
+{
+    hands_bvh *bvh = NULL;
+    hands_error err;
+    hands_status st = hands_bvh_build(m, NULL, &bvh, &err);
+    if (st != HANDS_OK) {
+        PROBE_CHECK(bvh == NULL && st == HANDS_ERR_BAD_MESH && err.message[0]);
+        return;
+    }
+    hands_vec3 lo, hi;
+    hands_mesh_bounds(m, &lo, &hi);
+    v3 size = v3_sub(hi, lo), mid = v3_scale(v3_add(lo, hi), 0.5);
+    double big = fmax(size.x, fmax(size.y, size.z));
+    for (int i = 0; i < 8; i++) {
+        /* points from the centre to beyond each corner */
+        v3 f = v3_make(i & 1 ? 0.7 : -0.7, i & 2 ? 0.7 : -0.7, i & 4 ? 0.7 : -0.7);
+        v3 p = v3_add(mid, v3_mul(f, v3_scale(size, 0.25 * (i % 4 + 1))));
+        hands_point_result pr;
+        PROBE_CHECK(hands_mesh_closest_point(bvh, p, &pr, NULL) == HANDS_OK);
+        double want = brute_point(m, p), tol = 1e-12 * (big + want);
+        PROBE_CHECK(fabs(pr.distance - want) <= tol && finite3(pr.point));
+        hands_capsule cap = {v3_sub(p, v3_scale(v3_make(f.z, f.x, f.y), 0.3 * big)),
+                             v3_add(p, v3_scale(v3_make(f.z, f.x, f.y), 0.3 * big)), 0.05 * big};
+        hands_capsule_result cr;
+        PROBE_CHECK(hands_mesh_capsule_query(bvh, &cap, &cr, NULL) == HANDS_OK);
+        want = brute_segment(m, cap.p0, cap.p1), tol = 1e-12 * (big + want);
+        PROBE_CHECK(fabs(cr.segment_distance - want) <= tol);
+        PROBE_CHECK(isfinite(cr.distance) && cr.depth >= 0 && finite3(cr.capsule_point) && finite3(cr.mesh_point));
+        PROBE_CHECK(fabs(v3_norm(cr.normal) - 1) <= 1e-9 && cr.triangle >= 0 && cr.triangle < m->triangle_count);
+    }
+    hands_bvh_destroy(bvh);
+}
+
 hands_status hands__import_probe(const unsigned char *data, size_t size)
 {
     hands_import_options o = hands_import_options_defaults();
@@ -94,6 +166,7 @@ hands_status hands__import_probe(const unsigned char *data, size_t size)
         return st;
     }
     check_mesh(m, &r);
+    check_queries(m);
     hands_mass_properties mp;
     hands_status ms = hands_mesh_mass_properties(m, NULL, &mp, &err);
     if (ms == HANDS_OK)

@@ -12,7 +12,8 @@
 const char *hands__probe_hint(const unsigned char *data, size_t size);
 
 /* Imports data[0..size) from memory (hint as above, a triangle limit of 100,000), computes its
- * topology and mass properties, and checks every invariant a successful result must satisfy
+ * topology, its index (with point and capsule queries checked against brute force) and mass
+ * properties, and checks every invariant a successful result must satisfy
  * (indices in range, finite coordinates, parts covering the triangles, the report agreeing with
  * the mesh, positive volume, a symmetric inertia tensor obeying the triangle inequality, ...).
  * A failed import must come with a message naming the data. A broken invariant is a bug and
