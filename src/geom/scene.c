@@ -119,7 +119,8 @@ static hands_status check_mesh(walk *w, unsigned index, const struct aiMesh *m, 
         const struct aiVector3D *p = &m->mVertices[i];
         if (!isfinite(p->x) || !isfinite(p->y) || !isfinite(p->z))
             return hands__fail(w->err, HANDS_ERR_BAD_MESH,
-                               "%s: vertex %u of mesh '%s' has a non-finite coordinate (%g %g %g)",
+                               "%s: vertex %u of mesh '%s' has a non-finite coordinate (%g %g %g): NaN, "
+                               "infinite, or beyond the 3.4e38 that the importer's single precision holds",
                                w->name, i, m->mName.data, p->x, p->y, p->z);
     }
     return HANDS_OK;
