@@ -229,10 +229,16 @@ static int physical(const integrals *s, v3 ref, v3 lo, v3 hi)
     v3 c = v3_make(s->x / s->v, s->y / s->v, s->z / s->v);
     double xx = s->xx - s->v * c.x * c.x, yy = s->yy - s->v * c.y * c.y, zz = s->zz - s->v * c.z * c.z;
     double xy = s->xy - s->v * c.x * c.y, yz = s->yz - s->v * c.y * c.z, zx = s->zx - s->v * c.z * c.x;
-    double tr = xx + yy + zz, tol = 1e-9 * fabs(tr);
-    int psd = xx >= -tol && yy >= -tol && zz >= -tol && xx * yy - xy * xy >= -tol * tr &&
-              yy * zz - yz * yz >= -tol * tr && zz * xx - zx * zx >= -tol * tr &&
-              xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * zx) + zx * (xy * yz - yy * zx) >= -tol * tr * tr;
+    /* the minors of the moments divided by their trace: products of raw moments (size^5 each)
+     * overflow for objects beyond about 1e25 m */
+    double tr = xx + yy + zz;
+    if (!(tr > 0))
+        return 0;
+    xx /= tr, yy /= tr, zz /= tr, xy /= tr, yz /= tr, zx /= tr;
+    const double tol = 1e-9;
+    int psd = xx >= -tol && yy >= -tol && zz >= -tol && xx * yy - xy * xy >= -tol && yy * zz - yz * yz >= -tol &&
+              zz * xx - zx * zx >= -tol &&
+              xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * zx) + zx * (xy * yz - yy * zx) >= -tol;
     v3 com = v3_add(c, ref), slack = v3_scale(v3_sub(hi, lo), 1e-9);
     return psd && com.x >= lo.x - slack.x && com.x <= hi.x + slack.x && com.y >= lo.y - slack.y &&
            com.y <= hi.y + slack.y && com.z >= lo.z - slack.z && com.z <= hi.z + slack.z;

@@ -143,6 +143,26 @@ static void test_box_is_exact(void **state)
     hands_mesh_destroy(m);
 }
 
+/* The solid check works on moments normalised by their trace: at 1e30 m the raw minors
+ * (products of size^5 moments, off-diagonal ones included) overflow to inf - inf and called a
+ * plain tetrahedron self-intersecting. */
+static void test_huge_tetrahedron_is_still_a_solid(void **state)
+{
+    (void)state;
+    for (double s = 1e-6; s <= 1e36; s *= 1e6) {
+        builder b = {0};
+        add_v(&b, 0, 0, 0), add_v(&b, s, 0, 0), add_v(&b, 0, s, 0), add_v(&b, 0, 0, s);
+        add_t(&b, 0, 2, 1), add_t(&b, 0, 1, 3), add_t(&b, 0, 3, 2), add_t(&b, 1, 2, 3);
+        hands_mesh *m = build(&b);
+        hands_mass_properties p = props(m, NULL);
+        double V = s * s * s / 6;
+        assert_int_equal(p.source, HANDS_MASS_SOURCE_MESH);
+        assert_near(p.volume, V, 1e-12 * V);
+        assert_near(p.center_of_mass.x, s / 4, 1e-12 * s);
+        hands_mesh_destroy(m);
+    }
+}
+
 static void test_prism_exact_and_cylinder_limit(void **state)
 {
     (void)state;
@@ -363,6 +383,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_box_is_exact),
+        cmocka_unit_test(test_huge_tetrahedron_is_still_a_solid),
         cmocka_unit_test(test_prism_exact_and_cylinder_limit),
         cmocka_unit_test(test_sphere_converges),
         cmocka_unit_test(test_rigid_motion_rotates_inertia),
