@@ -2,6 +2,8 @@
  *
  * Units: metres. Frame: whatever frame the mesh vertices are in (the world frame, Z up, for
  * an imported object); every point, direction and normal below is in that same frame.
+ * Range: vertices and query points closer than 1e15 m to the origin in every coordinate (the
+ * bounds are computed in float); farther ones are refused, never answered wrongly.
  *
  * Threads: a hands_bvh is read-only once built. Every query takes the index by const pointer,
  * keeps its working state on its own stack (fixed-size, no allocation) and writes only its
@@ -43,8 +45,9 @@ hands_bvh_options hands_bvh_defaults(void);
 
 /* Builds the index of mesh (not kept). opt may be NULL for the defaults. Fails with
  * HANDS_ERR_INVALID_ARGUMENT (NULL mesh or out, bad option), HANDS_ERR_BAD_MESH (no
- * triangles, non-finite vertex, index out of range) or HANDS_ERR_NO_MEMORY. Degenerate
- * (zero-area) triangles are kept; they behave as segments or points. */
+ * triangles, a vertex not finite or out of range (see above), an index out of range) or
+ * HANDS_ERR_NO_MEMORY. Degenerate (zero-area) triangles are kept; they behave as segments or
+ * points. */
 hands_status hands_bvh_build(const hands_mesh *mesh, const hands_bvh_options *opt, hands_bvh **out,
                              hands_error *err);
 
@@ -86,7 +89,8 @@ typedef struct hands_point_result {
 } hands_point_result;
 
 /* Exact closest point of the surface to p (m). For a solid mesh also says whether p is
- * inside. Fails with HANDS_ERR_INVALID_ARGUMENT on NULL pointers or a non-finite p. */
+ * inside. Fails with HANDS_ERR_INVALID_ARGUMENT on NULL pointers or a p not finite or out of
+ * range. */
 hands_status hands_mesh_closest_point(const hands_bvh *bvh, hands_vec3 p, hands_point_result *out,
                                       hands_error *err);
 
@@ -102,7 +106,8 @@ typedef struct hands_ray_hit {
 } hands_ray_hit;
 
 /* Casts origin + t * dir, 0 <= t <= t_max (t_max may be INFINITY), and reports the nearest
- * triangle it meets (either side). dir need not be unit but must be non-zero and finite. */
+ * triangle it meets (either side). origin must be finite and in range, dir non-zero and finite
+ * (it need not be unit). */
 hands_status hands_mesh_ray_cast(const hands_bvh *bvh, hands_vec3 origin, hands_vec3 dir, double t_max,
                                  hands_ray_hit *hit, hands_error *err);
 
@@ -168,7 +173,8 @@ typedef struct hands_capsule_result {
  * rounding) for the measure documented at hands_capsule_result. "Inside" is used only for a
  * solid mesh (hands_bvh_info.solid); an open surface is treated as infinitely thin. At most
  * HANDS_CAPSULE_MAX_CROSSINGS crossings (the ones nearest p0) shape the stretches. Fails with
- * HANDS_ERR_INVALID_ARGUMENT on NULL pointers, non-finite coordinates or a negative radius. */
+ * HANDS_ERR_INVALID_ARGUMENT on NULL pointers, coordinates not finite or out of range, or a
+ * negative radius. */
 hands_status hands_mesh_capsule_query(const hands_bvh *bvh, const hands_capsule *capsule,
                                       hands_capsule_result *out, hands_error *err);
 

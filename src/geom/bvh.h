@@ -91,6 +91,16 @@ struct hands_bvh {
     size_t bytes;
 };
 
+/* Vertices and query points lie closer than this to the origin (m): the bounds are computed in
+ * float, and the squares of their distances must stay finite there. */
+#define HANDS__BVH_MAX_COORD 1e15
+
+/* Whether every coordinate of p is below HANDS__BVH_MAX_COORD in magnitude (false for NaN). */
+static inline bool hands__bvh_in_range(v3 p)
+{
+    return fabs(p.x) < HANDS__BVH_MAX_COORD && fabs(p.y) < HANDS__BVH_MAX_COORD && fabs(p.z) < HANDS__BVH_MAX_COORD;
+}
+
 /* Centre and half extents of a node's box, in double, the same way for builder and queries. */
 static inline void hands__bvh_node_centre(const hands__bvh_node *n, v3 *c, v3 *h)
 {

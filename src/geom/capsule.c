@@ -126,8 +126,9 @@ static hands_status check(const hands_bvh *bvh, const hands_capsule *cap, const 
 {
     if (!bvh || !cap || !out)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "capsule query: bvh, capsule or out is NULL");
-    if (!v3_isfinite(cap->p0) || !v3_isfinite(cap->p1) || !isfinite(cap->radius))
-        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "capsule query: capsule has a non-finite coordinate");
+    if (!hands__bvh_in_range(cap->p0) || !hands__bvh_in_range(cap->p1) || !isfinite(cap->radius))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
+                           "capsule query: a coordinate is not finite or lies 1e15 m or more from the origin");
     if (cap->radius < 0)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "capsule query: radius %g is negative", cap->radius);
     return HANDS_OK;

@@ -271,8 +271,8 @@ hands_status hands_mesh_closest_point(const hands_bvh *bvh, hands_vec3 p, hands_
 {
     if (!bvh || !out)
         return bad(err, "closest point: bvh or out is NULL");
-    if (!v3_isfinite(p))
-        return bad(err, "closest point: the query point is not finite");
+    if (!hands__bvh_in_range(p))
+        return bad(err, "closest point: the query point is not finite or lies 1e15 m or more from the origin");
     hands__closest c;
     hands__bvh_closest_point(bvh, p, INFINITY, &c);
     out->distance = sqrt(c.d2);

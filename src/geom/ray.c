@@ -212,8 +212,9 @@ hands_status hands_mesh_ray_cast(const hands_bvh *bvh, hands_vec3 origin, hands_
 {
     if (!bvh || !hit)
         return bad(err, "ray cast: bvh or hit is NULL");
-    if (!v3_isfinite(origin) || !v3_isfinite(dir) || v3_norm2(dir) == 0 || isnan(t_max) || t_max < 0)
-        return bad(err, "ray cast: origin and dir must be finite, dir non-zero, t_max >= 0");
+    if (!hands__bvh_in_range(origin) || !v3_isfinite(dir) || v3_norm2(dir) == 0 || isnan(t_max) || t_max < 0)
+        return bad(err, "ray cast: origin must be finite and within 1e15 m of the origin, dir finite and non-zero, "
+                        "t_max >= 0");
     rayq r = make_ray(origin, dir);
     first_hit h = {&r, INFINITY, -1};
     double tmax = t_max;
@@ -230,8 +231,8 @@ hands_status hands_mesh_contains(const hands_bvh *bvh, hands_vec3 p, bool *insid
 {
     if (!bvh || !inside)
         return bad(err, "contains: bvh or inside is NULL");
-    if (!v3_isfinite(p))
-        return bad(err, "contains: the query point is not finite");
+    if (!hands__bvh_in_range(p))
+        return bad(err, "contains: the query point is not finite or lies 1e15 m or more from the origin");
     *inside = hands__bvh_contains(bvh, p);
     return HANDS_OK;
 }

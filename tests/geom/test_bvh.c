@@ -171,6 +171,13 @@ static void test_bad_input(void **state)
     m->vertices[4] = NAN; /* a hand-filled mesh can hold what hands_mesh_create refuses */
     assert_int_equal(hands_bvh_build(m, NULL, &bvh, &e), HANDS_ERR_BAD_MESH);
     assert_non_null(strstr(e.message, "vertex 1"));
+    /* float bounds square distances: 1e15 m is the documented limit, a hair above fails */
+    m->vertices[4] = -1.0000001e15;
+    assert_int_equal(hands_bvh_build(m, NULL, &bvh, &e), HANDS_ERR_BAD_MESH);
+    assert_non_null(strstr(e.message, "1e+15 m or more"));
+    m->vertices[4] = 0.9999999e15;
+    assert_int_equal(hands_bvh_build(m, NULL, &bvh, &e), HANDS_OK);
+    hands_bvh_destroy(bvh);
     m->vertices[4] = 0, m->triangles[5] = 7;
     assert_int_equal(hands_bvh_build(m, NULL, &bvh, &e), HANDS_ERR_BAD_MESH);
     assert_non_null(strstr(e.message, "triangle 1"));

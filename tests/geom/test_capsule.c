@@ -167,6 +167,9 @@ static void test_bad_input(void **state)
     assert_non_null(strstr(e.message, "negative"));
     c.radius = 0.1, c.p1.y = NAN;
     assert_int_equal(hands_mesh_capsule_query(bvh, &c, &r, &e), HANDS_ERR_INVALID_ARGUMENT);
+    c.p1.y = 5e15;
+    assert_int_equal(hands_mesh_capsule_query(bvh, &c, &r, &e), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(e.message, "1e15 m"));
     assert_int_equal(hands_mesh_capsule_query(NULL, &c, &r, &e), HANDS_ERR_INVALID_ARGUMENT);
     assert_int_equal(hands_mesh_capsule_query(bvh, NULL, &r, NULL), HANDS_ERR_INVALID_ARGUMENT);
     hands_bvh_destroy(bvh);

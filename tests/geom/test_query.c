@@ -108,9 +108,15 @@ static void test_open_mesh_and_errors(void **state)
     hands_error e;
     assert_int_equal(hands_mesh_closest_point(bvh, v3_make(INFINITY, 0, 0), &r, &e), HANDS_ERR_INVALID_ARGUMENT);
     assert_non_null(strstr(e.message, "not finite"));
+    assert_int_equal(hands_mesh_closest_point(bvh, v3_make(0, 2e15, 0), &r, &e), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(e.message, "1e15 m"));
+    /* far but in range: still the exact answer (the float bounds' squares stay finite) */
+    assert_int_equal(hands_mesh_closest_point(bvh, v3_make(0, 0.99e15, 0), &r, &e), HANDS_OK);
+    assert_true(r.distance > 0.98e15 && r.distance < 1e15);
     assert_int_equal(hands_mesh_closest_point(NULL, v3_make(0, 0, 0), &r, &e), HANDS_ERR_INVALID_ARGUMENT);
     bool in;
     assert_int_equal(hands_mesh_contains(bvh, v3_make(0, 0, NAN), &in, &e), HANDS_ERR_INVALID_ARGUMENT);
+    assert_int_equal(hands_mesh_contains(bvh, v3_make(-3e15, 0, 0), &in, &e), HANDS_ERR_INVALID_ARGUMENT);
     assert_int_equal(hands_mesh_contains(bvh, v3_make(0, 0, 0), NULL, &e), HANDS_ERR_INVALID_ARGUMENT);
     hands_bvh_destroy(bvh);
     hands_mesh_destroy(m);

@@ -38,6 +38,8 @@ static void test_ray_cast(void **state)
     hands_error e;
     assert_int_equal(hands_mesh_ray_cast(bvh, v3_make(0, 0, 0), v3_make(0, 0, 0), 1, &hit, &e), HANDS_ERR_INVALID_ARGUMENT);
     assert_int_equal(hands_mesh_ray_cast(bvh, v3_make(NAN, 0, 0), v3_make(1, 0, 0), 1, &hit, &e), HANDS_ERR_INVALID_ARGUMENT);
+    assert_int_equal(hands_mesh_ray_cast(bvh, v3_make(0, 0, 1e16), v3_make(0, 0, -1), INFINITY, &hit, &e),
+                     HANDS_ERR_INVALID_ARGUMENT);
     hands_bvh_destroy(bvh);
     hands_mesh_destroy(m);
 }
