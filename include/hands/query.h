@@ -23,10 +23,10 @@ extern "C" {
 /* ---------------------------------------------------------------- the index ---------- */
 
 /* A bounding-volume hierarchy over a mesh's triangles: a binary tree built top down with the
- * binned surface-area heuristic in O(n log n), then collapsed to a 4-wide tree whose child
- * records (64 bytes, one cache line each) hold an axis-aligned box (float, rounded outward)
- * and an oriented box (axes along the surface's mean normal) for subtrees of up to 64
- * triangles. It holds its own copy of the triangles (in leaf order, double precision), so the
+ * binned surface-area heuristic in O(n log n), then collapsed to a 4-wide tree whose blocks of
+ * four children (320 bytes, five cache lines) hold for each child an axis-aligned box (float,
+ * rounded outward) and an oriented box (axes along the surface's mean normal) for subtrees of
+ * up to 64 triangles. It holds its own copy of the triangles (in leaf order, double precision), so the
  * source mesh may be destroyed after the build. Arrays of 8 MiB and more are placed on
  * transparent huge pages where the system allows (Linux madvise). Opaque. */
 typedef struct hands_bvh hands_bvh;
@@ -54,7 +54,7 @@ hands_status hands_bvh_build(const hands_mesh *mesh, const hands_bvh_options *op
 /* Frees the index; NULL is a no-op. */
 void hands_bvh_destroy(hands_bvh *bvh);
 
-/* Total heap bytes held by the index: the tree (256 bytes per block of four children, empty
+/* Total heap bytes held by the index: the tree (320 bytes per block of four children, empty
  * slots included), the triangle copies (72 bytes each), the index map (4 bytes each), the struct,
  * each array rounded up to its alignment (2 MiB for huge-page arrays). */
 size_t hands_bvh_bytes(const hands_bvh *bvh);
