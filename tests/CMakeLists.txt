@@ -2,6 +2,11 @@
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 
+# GNU ld and lld take --wrap; elsewhere the allocation checks are skipped.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  set(HANDS_TEST_COUNT_ALLOCATIONS ON)
+endif()
+
 file(GLOB HANDS_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.c)
 foreach(src ${HANDS_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -13,6 +18,11 @@ foreach(src ${HANDS_UNIT_TESTS})
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(${t} PRIVATE hands_static PkgConfig::CMOCKA PkgConfig::CJSON PkgConfig::LAPACKE
                         PkgConfig::ASSIMP PkgConfig::CCD PkgConfig::QHULL m)
+  # Count the library's allocations (testutil.c), so "no allocation" claims are tested.
+  if(HANDS_TEST_COUNT_ALLOCATIONS)
+    target_compile_definitions(${t} PRIVATE HANDS_TEST_COUNT_ALLOCATIONS)
+    target_link_options(${t} PRIVATE "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=aligned_alloc")
+  endif()
   add_test(NAME ${t} COMMAND ${t})
   set_tests_properties(${t} PROPERTIES ENVIRONMENT
     "HANDS_SOURCE_DIR=${PROJECT_SOURCE_DIR};HANDS_EXE=$<TARGET_FILE:hands>;CMOCKA_MESSAGE_OUTPUT=stdout"

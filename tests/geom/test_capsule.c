@@ -330,6 +330,32 @@ static void test_two_threads(void **state)
     hands_mesh_destroy(m);
 }
 
+/* Queries allocate nothing (the index's build does: the counter is live). */
+static void test_no_allocation(void **state)
+{
+    (void)state;
+    long before = test_allocations();
+    hands_bvh *bvh = cube_bvh();
+    if (before >= 0)
+        assert_true(test_allocations() > before);
+    test_rng r;
+    test_rng_seed(&r, 99);
+    hands_bvh_info info;
+    hands_bvh_get_info(bvh, &info);
+    double sum = 0;
+    assert_no_allocation({
+        for (int i = 0; i < 2000; i++) {
+            hands_capsule c = {test_rng_point(&r, info.lo, info.hi, 0.02), test_rng_point(&r, info.lo, info.hi, 0.02),
+                               0.005};
+            hands_capsule_result out;
+            assert_int_equal(hands_mesh_capsule_query(bvh, &c, &out, NULL), HANDS_OK);
+            sum += out.distance;
+        }
+    });
+    assert_true(isfinite(sum));
+    hands_bvh_destroy(bvh);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -341,6 +367,7 @@ int main(void)
         cmocka_unit_test(test_random_mug),
         cmocka_unit_test(test_random_torus_and_open_box),
         cmocka_unit_test(test_two_threads),
+        cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

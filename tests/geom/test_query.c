@@ -122,12 +122,41 @@ static void test_open_mesh_and_errors(void **state)
     hands_mesh_destroy(m);
 }
 
+/* Point, inside and ray queries allocate nothing. */
+static void test_no_allocation(void **state)
+{
+    (void)state;
+    hands_mesh *m = meshgen_blob(30, 0.075, 0.12, 0.01);
+    hands_bvh *bvh = build(m);
+    hands_bvh_info info;
+    hands_bvh_get_info(bvh, &info);
+    test_rng r;
+    test_rng_seed(&r, 7);
+    int inside = 0;
+    assert_no_allocation({
+        for (int i = 0; i < 1000; i++) {
+            v3 p = test_rng_point(&r, info.lo, info.hi, 0.02);
+            hands_point_result pr;
+            hands_ray_hit hit;
+            bool in;
+            assert_int_equal(hands_mesh_closest_point(bvh, p, &pr, NULL), HANDS_OK);
+            assert_int_equal(hands_mesh_contains(bvh, p, &in, NULL), HANDS_OK);
+            assert_int_equal(hands_mesh_ray_cast(bvh, p, v3_make(0.3, -0.2, 1), INFINITY, &hit, NULL), HANDS_OK);
+            inside += in;
+        }
+    });
+    assert_true(inside > 0 && inside < 1000);
+    hands_bvh_destroy(bvh);
+    hands_mesh_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_points_blob_torus),
         cmocka_unit_test(test_points_box),
         cmocka_unit_test(test_open_mesh_and_errors),
+        cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -342,6 +342,26 @@ static void test_threads_share_a_model(void **state)
     teardown(&f);
 }
 
+/* With its workspace made, the arm IK (and FK) allocate nothing. */
+static void test_no_allocation(void **state)
+{
+    (void)state;
+    fixture f = setup_default();
+    const hands_arm_params *p = hands_arm_model_params(f.m);
+    hands_arm_pose ps;
+    hands_arm_ik_result r;
+    assert_no_allocation({
+        for (int i = 0; i < 100; i++) {
+            double q[7];
+            for (int j = 0; j < 7; j++)
+                q[j] = p->rest[j] + 0.002 * i;
+            assert_int_equal(hands_arm_fk(f.m, q, &ps, NULL), HANDS_OK);
+            assert_int_equal(hands_arm_ik_solve(f.m, f.ws, &ps.palm, NULL, &r, NULL), HANDS_OK);
+        }
+    });
+    teardown(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -355,6 +375,7 @@ int main(void)
         cmocka_unit_test(test_dls_alone_from_rest),
         cmocka_unit_test(test_tight_limits_hold),
         cmocka_unit_test(test_threads_share_a_model),
+        cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -188,12 +188,29 @@ static void test_table_coupling(void **state)
     hands_hand_model_destroy(m);
 }
 
+/* The finger IK allocates nothing. */
+static void test_no_allocation(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    double q[4];
+    hands_ik_result r;
+    assert_no_allocation({
+        for (int i = 0; i < 200; i++) {
+            hands_vec3 t = {0.12 + 0.0001 * i, 0.02, -0.04};
+            assert_int_equal(hands_finger_ik(m, HANDS_INDEX, t, q, &r, NULL), HANDS_OK);
+        }
+    });
+    hands_hand_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trips_right), cmocka_unit_test(test_round_trips_left),
         cmocka_unit_test(test_clamped_is_nearest), cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_table_coupling),
+        cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

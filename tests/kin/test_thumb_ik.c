@@ -237,6 +237,25 @@ static void test_opposition(void **state)
     hands_hand_model_destroy(m);
 }
 
+/* The thumb IK allocates nothing, with or without a pad direction. */
+static void test_no_allocation(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    hands_thumb_ik_options o = hands_thumb_ik_options_defaults();
+    o.use_direction = 1;
+    o.direction = (hands_vec3){0, -1, 0};
+    double q[5];
+    hands_ik_result r;
+    assert_no_allocation({
+        for (int i = 0; i < 200; i++) {
+            hands_vec3 t = {0.08 + 0.0001 * i, 0.01, -0.04};
+            assert_int_equal(hands_thumb_ik(m, t, NULL, i % 2 ? &o : NULL, q, &r, NULL), HANDS_OK);
+        }
+    });
+    hands_hand_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -244,6 +263,7 @@ int main(void)
         cmocka_unit_test(test_clamped),                     cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_pad_direction),               cmocka_unit_test(test_secondary_goal),
         cmocka_unit_test(test_opposition),
+        cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

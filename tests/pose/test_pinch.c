@@ -181,6 +181,20 @@ static void test_bad_input(void **state)
     hands_hand_model_destroy(m);
 }
 
+/* A pinch allocates nothing. */
+static void test_no_allocation(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    hands_hand_state st;
+    hands_hand_state_rest(m, &st);
+    assert_no_allocation({
+        for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
+            assert_int_equal(hands_pinch_compute(m, (hands_finger)f, NULL, &st, NULL, NULL), HANDS_OK);
+    });
+    hands_hand_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -189,6 +203,7 @@ int main(void)
         cmocka_unit_test(test_left_mirrors_right),
         cmocka_unit_test(test_options),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

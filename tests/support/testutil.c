@@ -6,6 +6,43 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifdef HANDS_TEST_COUNT_ALLOCATIONS
+/* The link maps the library's calls to these (--wrap); the counter is atomic because the thread
+ * tests allocate from several threads. */
+static _Atomic long allocations;
+void *__real_malloc(size_t n);
+void *__real_calloc(size_t n, size_t size);
+void *__real_realloc(void *p, size_t n);
+void *__real_aligned_alloc(size_t align, size_t n);
+void *__wrap_malloc(size_t n);
+void *__wrap_calloc(size_t n, size_t size);
+void *__wrap_realloc(void *p, size_t n);
+void *__wrap_aligned_alloc(size_t align, size_t n);
+void *__wrap_malloc(size_t n)
+{
+    allocations++;
+    return __real_malloc(n);
+}
+void *__wrap_calloc(size_t n, size_t size)
+{
+    allocations++;
+    return __real_calloc(n, size);
+}
+void *__wrap_realloc(void *p, size_t n)
+{
+    allocations++;
+    return __real_realloc(p, n);
+}
+void *__wrap_aligned_alloc(size_t align, size_t n)
+{
+    allocations++;
+    return __real_aligned_alloc(align, n);
+}
+long test_allocations(void) { return allocations; }
+#else
+long test_allocations(void) { return -1; }
+#endif
+
 void test_rng_seed(test_rng *r, uint64_t seed) { r->s = seed ? seed : 0x9E3779B97F4A7C15ull; }
 
 double test_rng_uniform(test_rng *r, double lo, double hi)

@@ -27,6 +27,20 @@ hands_hand_model *test_hand_model(hands_side side);
 /* |a - b| (m). */
 double test_dist(hands_vec3 a, hands_vec3 b);
 
+/* Allocations the library has made so far (malloc, calloc, realloc, aligned_alloc calls from
+ * statically linked code), or -1 where the link cannot count them. */
+long test_allocations(void);
+
+/* Asserts that the code (a block: commas allowed) allocates nothing, where allocations can be
+ * counted. */
+#define assert_no_allocation(...)                                                                                  \
+    do {                                                                                                           \
+        long before_ = test_allocations();                                                                         \
+        __VA_ARGS__;                                                                                               \
+        if (before_ >= 0)                                                                                          \
+            assert_int_equal(test_allocations(), before_);                                                         \
+    } while (0)
+
 /* Asserts |a - b| <= tol with a readable message. */
 #define assert_near(a, b, tol) test_assert_near((a), (b), (tol), #a, #b, __FILE__, __LINE__)
 void test_assert_near(double a, double b, double tol, const char *sa, const char *sb,
