@@ -16,3 +16,8 @@ add_executable(fuzz_import fuzz_import.c $<TARGET_OBJECTS:hands_fuzz_objects>)
 target_compile_options(fuzz_import PRIVATE -fsanitize=fuzzer,address,undefined -g)
 target_link_options(fuzz_import PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(fuzz_import PRIVATE hands_fuzz_objects)
+
+add_executable(fuzz_json fuzz_json.c $<TARGET_OBJECTS:hands_fuzz_objects>)
+target_compile_options(fuzz_json PRIVATE -fsanitize=fuzzer,address,undefined -g)
+target_link_options(fuzz_json PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_json PRIVATE hands_fuzz_objects)
