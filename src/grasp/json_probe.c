@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "hands/hands.h"
+#include "pose/library_internal.h"
 
 #define PROBE_NAME "probe"
 
@@ -79,6 +80,30 @@ static hands_status goals(const char *text, size_t len, hands_error *err)
     return st;
 }
 
+static hands_status library(const char *text, size_t len, hands_error *err)
+{
+    hands_posture_library *lib = calloc(1, sizeof *lib), *again = calloc(1, sizeof *again);
+    PROBE_CHECK(lib && again);
+    lib->lock_fd = again->lock_fd = -1;
+    hands_status st = library__parse(lib, text, len, PROBE_NAME, err);
+    if (st == HANDS_OK) {
+        char *json = library__to_json(lib);
+        PROBE_CHECK(json != NULL);
+        PROBE_CHECK(library__parse(again, json, strlen(json), PROBE_NAME, err) == HANDS_OK);
+        PROBE_CHECK(again->count == lib->count);
+        free(json);
+    }
+    hands_posture_library_close(again);
+    hands_posture_library_close(lib);
+    return st;
+}
+
+hands__json_reader hands__json_probe_reader(unsigned char first)
+{
+    int v = first >= '0' && first <= '9' ? first - '0' : first;
+    return (hands__json_reader)(v % HANDS__JSON_READERS);
+}
+
 hands_status hands__json_probe(const unsigned char *data, size_t size)
 {
     if (size == 0)
@@ -92,11 +117,12 @@ hands_status hands__json_probe(const unsigned char *data, size_t size)
     hands_error err;
     memset(&err, 0, sizeof err);
     hands_status st = HANDS_ERR_PARSE;
-    switch ((hands__json_reader)(data[0] % HANDS__JSON_READERS)) {
+    switch (hands__json_probe_reader(data[0])) {
     case HANDS__JSON_SCENE: st = scene(text, len, &err); break;
     case HANDS__JSON_HAND: st = hand(text, len, &err); break;
     case HANDS__JSON_ARM: st = arm(text, &err); break;
     case HANDS__JSON_GOALS: st = goals(text, len, &err); break;
+    case HANDS__JSON_LIBRARY: st = library(text, len, &err); break;
     case HANDS__JSON_READERS: break;
     }
     if (st != HANDS_OK)

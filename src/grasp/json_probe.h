@@ -7,15 +7,21 @@
 
 #include "hands/core.h"
 
-/* The readers the probe drives, picked by the first byte of the data (its value modulo
- * HANDS__JSON_READERS; the rest is the document): so that one corpus reaches all of them. */
+/* The readers the probe drives, picked by the first byte of the data (the rest is the
+ * document), so that one corpus reaches all of them: see hands__json_probe_reader. */
 typedef enum hands__json_reader {
     HANDS__JSON_SCENE = 0, /* hands_scene_parse */
     HANDS__JSON_HAND,      /* hands_hand_model_parse */
     HANDS__JSON_ARM,       /* hands_arm_params_from_json, then hands_arm_model_create */
     HANDS__JSON_GOALS,     /* hands_goal_base_parse onto the built-in goals */
+    HANDS__JSON_LIBRARY,   /* the posture library file's reader (what hands_posture_library_open
+                              reads from disk) */
     HANDS__JSON_READERS
 } hands__json_reader;
+
+/* The reader a first byte picks: a digit '0'.. by its value, any other byte by its code, both
+ * modulo HANDS__JSON_READERS (so seeds stay readable text and mutations reach every reader). */
+hands__json_reader hands__json_probe_reader(unsigned char first);
 
 /* Reads data[1..size) with the reader data[0] picks. A failure must come with its status in
  * the error and a message naming the document; a success must survive a round trip (written

@@ -43,6 +43,8 @@ static hands_status number(const cJSON *obj, const char *key, const char *field,
         return HANDS_OK;
     if (!cJSON_IsNumber(v))
         return bad(err, what, field, "must be a number");
+    if (!isfinite(v->valuedouble)) /* 1e999 parses to infinity */
+        return bad(err, what, field, "must be a finite number");
     *out = v->valuedouble;
     return HANDS_OK;
 }
@@ -57,9 +59,9 @@ static hands_status numbers(const cJSON *arr, int n, const char *field, const ch
     }
     int i = 0;
     for (const cJSON *v = arr->child; v; v = v->next, i++) {
-        if (!cJSON_IsNumber(v)) {
+        if (!cJSON_IsNumber(v) || !isfinite(v->valuedouble)) {
             char problem[64];
-            snprintf(problem, sizeof problem, "entry %d must be a number", i);
+            snprintf(problem, sizeof problem, "entry %d must be a finite number", i);
             return bad(err, what, field, problem);
         }
         out[i] = v->valuedouble;

@@ -28,7 +28,7 @@ static void test_corpus(void **state)
         assert_int_equal(hands_file_read(path, 1 << 24, &data, &size, NULL), HANDS_OK);
         hands_status st = hands__json_probe((const unsigned char *)data, size);
         if (size > 0)
-            readers[(unsigned char)data[0] % HANDS__JSON_READERS]++;
+            readers[hands__json_probe_reader((unsigned char)data[0])]++;
         free(data);
         if (!strncmp(e->d_name, "ok_", 3)) {
             if (st != HANDS_OK)
@@ -50,11 +50,14 @@ static void test_corpus(void **state)
 static void test_junk(void **state)
 {
     (void)state;
+    assert_int_equal(hands__json_probe_reader('3'), HANDS__JSON_GOALS);
+    assert_int_equal(hands__json_probe_reader('0' + HANDS__JSON_READERS), HANDS__JSON_SCENE);
+    assert_int_equal(hands__json_probe_reader(HANDS__JSON_READERS + 1), HANDS__JSON_HAND);
     assert_int_equal(hands__json_probe(NULL, 0), HANDS_ERR_PARSE);
     for (int r = 0; r < HANDS__JSON_READERS; r++) {
-        unsigned char junk[] = {(unsigned char)r, '{', '"', 0xff, '[', 0};
+        unsigned char junk[] = {(unsigned char)('0' + r), '{', '"', 0xff, '[', 0};
         assert_int_not_equal(hands__json_probe(junk, sizeof junk), HANDS_OK);
-        unsigned char empty[] = {(unsigned char)r};
+        unsigned char empty[] = {(unsigned char)('0' + r)};
         assert_int_not_equal(hands__json_probe(empty, 1), HANDS_OK);
     }
 }

@@ -87,6 +87,9 @@ static void test_bad_fields_are_named(void **state)
     expect("{\"schema\": \"hands.arm-model\", \"version\": 1.5}", HANDS_ERR_SCHEMA, "\"version\"");
     expect("{\"schema\": \"hands.arm-model\", \"version\": 2}", HANDS_ERR_VERSION, "version 2");
     expect(HEAD "\"stature\": \"tall\"}", HANDS_ERR_SCHEMA, "\"stature\" must be a number");
+    /* 1e999 parses to infinity (found by fuzz_json: written back it became null) */
+    expect(HEAD "\"stature\": 1e999}", HANDS_ERR_SCHEMA, "\"stature\" must be a finite number");
+    expect(HEAD "\"shoulder\": {\"position\": [1, -1e999, 3]}}", HANDS_ERR_SCHEMA, "entry 1 must be a finite number");
     expect(HEAD "\"side\": \"middle\"}", HANDS_ERR_SCHEMA, "\"side\"");
     expect(HEAD "\"elbow\": 1}", HANDS_ERR_SCHEMA, "\"elbow\" is not part");
     expect(HEAD "\"shoulder\": {\"position\": [1, 2]}}", HANDS_ERR_SCHEMA, "shoulder.position");
