@@ -1,22 +1,33 @@
-/* hands mesh-info: import a mesh file and report its geometry, topology and mass properties. */
+/* hands mesh-info: import a mesh file and report its geometry, topology and mass properties,
+ * and with --index the spatial index the queries use. */
+#define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "cli.h"
 
 static const char *const USAGE =
     "hands mesh-info FILE [--units m|cm|mm|in] [--scale S] [--up y|z] [--density D | --mass M]\n"
-    "                [--max-triangles N] [--json]";
+    "                [--max-triangles N] [--index] [--json]\n"
+    "  --index also builds the BVH the distance queries use and reports its size and build time";
 
 typedef struct args {
     const char *file;
     hands_import_options import;
     hands_mass_options mass;
     int json;
+    int index;
 } args;
+
+/* The BVH of the mesh and how long its build took. */
+typedef struct index_report {
+    hands_bvh_info info;
+    double build_ms;
+} index_report;
 
 static int parse_positive(const char *s, double *out)
 {
@@ -43,6 +54,7 @@ static int parse_args(int argc, char **argv, args *a)
     a->import = hands_import_options_defaults();
     a->mass = hands_mass_options_defaults();
     a->json = 0;
+    a->index = 0;
     int have_density = 0;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i];
@@ -52,6 +64,8 @@ static int parse_args(int argc, char **argv, args *a)
             return CLI_EXIT_OK;
         } else if (!strcmp(o, "--json")) {
             a->json = 1;
+        } else if (!strcmp(o, "--index")) {
+            a->index = 1;
         } else if (!strcmp(o, "--units")) {
             if (hands_length_unit_parse(v = cli_take_string(argc, argv, &i), &a->import.units, NULL) != HANDS_OK)
                 return cli_usage(USAGE, "--units takes m, cm, mm or in, not '%s'", v ? v : "");
@@ -99,8 +113,24 @@ static cJSON *json_inertia(const double in[3][3])
     return rows;
 }
 
+static cJSON *json_index(const index_report *x)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "kind", "bvh4");
+    cJSON_AddNumberToObject(o, "build_ms", x->build_ms);
+    cJSON_AddNumberToObject(o, "bytes", (double)x->info.bytes);
+    cJSON_AddNumberToObject(o, "bytes_per_triangle", (double)x->info.bytes / x->info.triangle_count);
+    cJSON_AddNumberToObject(o, "nodes", x->info.node_count);
+    cJSON_AddNumberToObject(o, "leaves", x->info.leaf_count);
+    cJSON_AddNumberToObject(o, "depth", x->info.depth);
+    cJSON_AddBoolToObject(o, "solid", x->info.solid);
+    if (x->info.solid)
+        cJSON_AddNumberToObject(o, "volume", x->info.volume < 0 ? -x->info.volume : x->info.volume);
+    return o;
+}
+
 static void print_json(const args *a, const hands_mesh *m, const hands_import_report *r,
-                       const hands_mass_properties *mp)
+                       const hands_mass_properties *mp, const index_report *x)
 {
     hands_vec3 lo, hi;
     hands_mesh_bounds(m, &lo, &hi);
@@ -135,6 +165,8 @@ static void print_json(const args *a, const hands_mesh *m, const hands_import_re
     cJSON_AddStringToObject(o, "mass_source_reason", mp->reason);
     cJSON_AddItemToObject(o, "center_of_mass", cli_json_vec3(mp->center_of_mass));
     cJSON_AddItemToObject(o, "inertia", json_inertia(mp->inertia));
+    if (x)
+        cJSON_AddItemToObject(o, "index", json_index(x));
     cJSON *w = cJSON_AddArrayToObject(o, "warnings");
     for (int i = 0; i < r->warning_count; i++)
         cJSON_AddItemToArray(w, cJSON_CreateString(r->warnings[i]));
@@ -152,7 +184,7 @@ static void print_json(const args *a, const hands_mesh *m, const hands_import_re
 }
 
 static void print_text(const args *a, const hands_mesh *m, const hands_import_report *r,
-                       const hands_mass_properties *mp)
+                       const hands_mass_properties *mp, const index_report *x)
 {
     hands_vec3 lo, hi;
     hands_mesh_bounds(m, &lo, &hi);
@@ -177,6 +209,12 @@ static void print_text(const args *a, const hands_mesh *m, const hands_import_re
     for (int i = 0; i < 3; i++)
         printf("%s%12.6g %12.6g %12.6g%s\n", i ? "              " : "inertia       ", mp->inertia[i][0],
                mp->inertia[i][1], mp->inertia[i][2], i == 2 ? " kg m^2 (about the centre)" : "");
+    if (x)
+        printf("index         4-wide BVH, %d nodes, %d leaves, depth %d, %.3g MB (%.0f B per triangle), "
+               "built in %.3g ms; %s\n",
+               x->info.node_count, x->info.leaf_count, x->info.depth, x->info.bytes / 1e6,
+               (double)x->info.bytes / x->info.triangle_count, x->build_ms,
+               x->info.solid ? "bounds a solid" : "an open surface (no inside)");
     for (int i = 0; i < r->warning_count; i++)
         printf("warning       %s\n", r->warnings[i]);
 }
@@ -198,10 +236,25 @@ int cli_cmd_mesh_info(int argc, char **argv)
         hands_mesh_destroy(mesh);
         return CLI_EXIT_FAIL;
     }
+    index_report x;
+    if (a.index) {
+        struct timespec t0, t1;
+        hands_bvh *bvh = NULL;
+        clock_gettime(CLOCK_MONOTONIC, &t0);
+        if (hands_bvh_build(mesh, NULL, &bvh, &err) != HANDS_OK) {
+            fprintf(stderr, "hands: %s: %s\n", a.file, err.message);
+            hands_mesh_destroy(mesh);
+            return CLI_EXIT_FAIL;
+        }
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        x.build_ms = 1e3 * (double)(t1.tv_sec - t0.tv_sec) + 1e-6 * (double)(t1.tv_nsec - t0.tv_nsec);
+        hands_bvh_get_info(bvh, &x.info);
+        hands_bvh_destroy(bvh);
+    }
     if (a.json)
-        print_json(&a, mesh, &report, &mp);
+        print_json(&a, mesh, &report, &mp, a.index ? &x : NULL);
     else
-        print_text(&a, mesh, &report, &mp);
+        print_text(&a, mesh, &report, &mp, a.index ? &x : NULL);
     hands_mesh_destroy(mesh);
     return CLI_EXIT_OK;
 }

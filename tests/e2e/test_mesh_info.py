@@ -107,6 +107,19 @@ def mug():
     check(abs(r2['inertia'][2][2] / r['inertia'][2][2] - 0.35 / r['mass']) < 1e-9, 'inertia scales with the mass')
     rc, out, err = run('mesh-info', MUG, '--units', 'cm', '--up', 'y')
     check(rc == 0 and 'watertight    yes' in out, 'mug text report')
+    # --index: the BVH's own solid check and volume (separate code from the mass properties) agree
+    # with the raw file's volume; its size holds at least the triangle copies (9 doubles) and the
+    # index map (one int) of every triangle
+    x = js('mesh-info', MUG, '--units', 'cm', '--up', 'y', '--index')['index']
+    n = len(F)
+    check(x['solid'] and abs(x['volume'] - vol) < 1e-6 * vol and abs(x['volume'] - r['volume']) < 1e-12 * vol,
+          f'index: solid, volume {x["volume"]} vs raw {vol}, mass properties {r["volume"]}')
+    check(n * 76 <= x['bytes'] <= n * 400 and abs(x['bytes_per_triangle'] - x['bytes'] / n) < 1e-9,
+          f'index bytes {x["bytes"]} for {n} triangles')
+    check(x['nodes'] >= x['leaves'] >= n / 16 and 1 <= x['depth'] < 48 and x['build_ms'] > 0,
+          f'index shape {x}')
+    rc, out, err = run('mesh-info', MUG, '--units', 'cm', '--up', 'y', '--index')
+    check(rc == 0 and 'B per triangle' in out and 'bounds a solid' in out, 'index text line')
 
 
 def bad_files(d):
