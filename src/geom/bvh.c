@@ -28,8 +28,9 @@ static hands_status check_input(const hands_mesh *mesh, const hands_bvh_options 
         return hands__fail(err, HANDS_ERR_BAD_MESH, "bvh: the mesh has no triangles");
     for (long i = 0; i < 3L * mesh->vertex_count; i++)
         if (!(fabs(mesh->vertices[i]) < HANDS__BVH_MAX_COORD))
-            return hands__fail(err, HANDS_ERR_BAD_MESH, "bvh: vertex %ld has coordinate %g: not finite, or %g m or more from the origin",
-                               i / 3, mesh->vertices[i], HANDS__BVH_MAX_COORD);
+            return hands__fail(err, HANDS_ERR_BAD_MESH,
+                               "bvh: vertex %ld has coordinate %g: not finite, or %g m or more from the origin", i / 3,
+                               mesh->vertices[i], HANDS__BVH_MAX_COORD);
     for (long i = 0; i < 3L * mesh->triangle_count; i++)
         if (mesh->triangles[i] < 0 || mesh->triangles[i] >= mesh->vertex_count)
             return hands__fail(err, HANDS_ERR_BAD_MESH, "bvh: triangle %ld has vertex index %d outside [0, %d)",

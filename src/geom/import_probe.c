@@ -108,7 +108,8 @@ static double brute_segment(const hands_mesh *m, v3 p0, v3 p1)
         double s;
         v3 q;
         int f;
-        double d2 = hands__segment_triangle(p0, p1, corner(m, t, 0), corner(m, t, 1), corner(m, t, 2), INFINITY, &s, &q, &f);
+        double d2 =
+            hands__segment_triangle(p0, p1, corner(m, t, 0), corner(m, t, 1), corner(m, t, 2), INFINITY, &s, &q, &f);
         best = d2 < best ? d2 : best;
     }
     return sqrt(best);
