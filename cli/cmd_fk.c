@@ -47,7 +47,7 @@ int cli_cmd_fk(int argc, char **argv)
         } else if (!strcmp(argv[i], "--angles")) {
             if ((nq = hand_cli_numbers(argc, argv, &i, HANDS_MAX_DOF + 1, q, USAGE)) < 0)
                 return CLI_EXIT_USAGE;
-        } else if (!strcmp(argv[i], "--help")) {
+        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             printf("usage: %s\n", USAGE);
             return CLI_EXIT_OK;
         } else {

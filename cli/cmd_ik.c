@@ -46,7 +46,7 @@ static int parse(int argc, char **argv, hand_cli *h, ik_args *a)
                 return cli_usage(USAGE, "--start takes %d angles, got %d", HANDS_THUMB_DOF, n);
             memcpy(a->start, tmp, sizeof a->start);
             a->has_start = 1;
-        } else if (!strcmp(o, "--help")) {
+        } else if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
             printf("usage: %s\n", USAGE);
             return -1;
         } else {

@@ -82,7 +82,7 @@ int cli_cmd_model(int argc, char **argv)
         if (!strcmp(argv[i], "--save")) {
             if (!(save = cli_take_string(argc, argv, &i)))
                 return cli_usage(USAGE, "--save needs a file");
-        } else if (!strcmp(argv[i], "--help")) {
+        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             printf("usage: %s\n", USAGE);
             return CLI_EXIT_OK;
         } else {
