@@ -19,6 +19,21 @@ void posture_json_body(const posture_ctx *c, const double *angles, cJSON *o)
         return;
     for (int f = 0; f < HANDS_FINGER_COUNT; f++) /* the tip closes each digit's 4 or 5 joints */
         cJSON_AddItemToObject(t, hands_finger_name((hands_finger)f), cli_json_vec3(joints[4 + 5 * f]));
+    /* the 26 WebXR / OpenXR joint poses, for retargeting by joint name (palm frame) */
+    hands_joint_pose jp[HANDS_JOINT_COUNT];
+    if (hands_hand_joint_poses(c->model, &s, NULL, jp, NULL) != HANDS_OK)
+        return;
+    cJSON *list = cJSON_AddArrayToObject(o, "joints");
+    for (int j = 0; j < HANDS_JOINT_COUNT; j++) {
+        cJSON *e = cJSON_CreateObject();
+        const hands_quat *q = &jp[j].pose.rot;
+        const double wxyz[4] = {q->w, q->x, q->y, q->z};
+        cJSON_AddStringToObject(e, "name", hands_joint_name(j));
+        cJSON_AddItemToObject(e, "position", cli_json_vec3(jp[j].pose.pos));
+        cJSON_AddItemToObject(e, "orientation", cli_json_doubles(wxyz, 4));
+        cJSON_AddNumberToObject(e, "radius", jp[j].radius);
+        cJSON_AddItemToArray(list, e);
+    }
 }
 
 const hands_system_postures *posture_system_get(const posture_ctx *c, int *rc)

@@ -226,6 +226,26 @@ hands_status hands_hand_joint_positions(const hands_hand_model *model, const han
                                         const hands_transform *palm_pose, hands_vec3 *out,
                                         hands_error *err);
 
+/* A joint as WebXR's XRJointPose and OpenXR's XrHandJointLocationEXT give it, for retargeting
+ * onto a rig by joint name: origin at the joint centre; -Z along the joint's bone away from the
+ * wrist (the bone from this joint to the next one of the digit; a tip keeps its distal bone's,
+ * the wrist and palm point to the middle finger); -Y perpendicular to the bone, out of the
+ * palm side of the hand (the pad side of a finger; the side each digit bone flexes toward);
+ * X = Y x Z (right-handed on both sides). radius: joint centre to the skin (m), the capsule
+ * radius of the joint's bone (wrist and palm: half the palm thickness). */
+typedef struct hands_joint_pose {
+    hands_transform pose; /* palm frame (palm_pose NULL) or world */
+    double radius;        /* m */
+} hands_joint_pose;
+
+/* Poses of the 26 joints (order of hands_joint_name) for a whole hand state, in palm
+ * coordinates (palm_pose NULL) or world; positions are those of hands_hand_joint_positions.
+ * out[HANDS_JOINT_COUNT]. No allocation. HANDS_ERR_INVALID_ARGUMENT for NULL arguments or a
+ * non-finite angle. */
+hands_status hands_hand_joint_poses(const hands_hand_model *model, const hands_hand_state *state,
+                                    const hands_transform *palm_pose, hands_joint_pose *out,
+                                    hands_error *err);
+
 /* Largest distance from digit f's frame-0 origin to its tip within the joint limits (m). */
 double hands_digit_reach(const hands_hand_model *model, hands_finger f);
 /* The paper's "spread" (section 4.4.1) of thumb and finger f (index .. little): the largest

@@ -60,14 +60,23 @@ hands_status hands_digit_fk(const hands_hand_model *model, hands_finger f, const
     return HANDS_OK;
 }
 
+hands_status hands__hand_state_check(const hands_hand_model *model, const hands_hand_state *state, const void *out,
+                                     const char *what, hands_error *err)
+{
+    if (!model || !state || !out)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "%s: NULL argument", what);
+    for (int j = 0; j < HANDS_HAND_DOF; j++)
+        if (!isfinite(state->q[j]))
+            return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "%s: angle %d is not finite", what, j);
+    return HANDS_OK;
+}
+
 hands_status hands_hand_joint_positions(const hands_hand_model *model, const hands_hand_state *state,
                                         const hands_transform *palm_pose, hands_vec3 *out, hands_error *err)
 {
-    if (!model || !state || !out)
-        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "joint positions: NULL argument");
-    for (int j = 0; j < HANDS_HAND_DOF; j++)
-        if (!isfinite(state->q[j]))
-            return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "joint positions: angle %d is not finite", j);
+    hands_status st = hands__hand_state_check(model, state, out, "joint positions", err);
+    if (st != HANDS_OK)
+        return st;
     out[0] = place_point(model, palm_pose, v3_make(0, 0, 0));
     int k = 1;
     for (int f = 0; f < HANDS_FINGER_COUNT; f++) {

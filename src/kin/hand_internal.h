@@ -52,6 +52,11 @@ hands_status hands__hand_model_build(const hands_hand_spec *spec, hands_status c
 static inline v3 hand_mirror_v3(v3 p) { return v3_make(p.x, -p.y, p.z); }
 xform hands__hand_mirror_xform(xform t);
 
+/* The checks of the whole-hand FK functions: model, state and out non-NULL, every angle
+ * finite; `what` starts the message ("joint poses"). */
+hands_status hands__hand_state_check(const hands_hand_model *model, const hands_hand_state *state, const void *out,
+                                     const char *what, hands_error *err);
+
 /* Palm-frame point of the side the model serves, from a right-hand point (and back). */
 static inline v3 hand_side_point(const hands_hand_model *m, v3 p)
 {

@@ -189,7 +189,44 @@ def usage():
     check('posture' in out, 'hands --help lists posture')
 
 
+def rotate(q, v):
+    """v rotated by the unit quaternion q = (w, x, y, z)."""
+    w, x, y, z = q
+    tx, ty, tz = 2 * (y * v[2] - z * v[1]), 2 * (z * v[0] - x * v[2]), 2 * (x * v[1] - y * v[0])
+    return (v[0] + w * tx + y * tz - z * ty, v[1] + w * ty + z * tx - x * tz, v[2] + w * tz + x * ty - y * tx)
+
+
+def joints():
+    """The 26 joint poses of `posture show --json`: names in WebXR order, unit quaternions, -Z of
+    each joint along its bone (from the positions given beside them), tips as the tips object."""
+    webxr = ['wrist', 'thumb-metacarpal', 'thumb-phalanx-proximal', 'thumb-phalanx-distal', 'thumb-tip']
+    for f in ['index', 'middle', 'ring', 'pinky']:
+        webxr += [f'{f}-finger-{b}' for b in ['metacarpal', 'phalanx-proximal', 'phalanx-intermediate',
+                                              'phalanx-distal', 'tip']]
+    for name in ['rest', 'fist', 'pinch-TM']:
+        for side in ['right', 'left']:
+            d = js('posture', '--side', side, 'show', name)
+            J = d['joints']
+            check([j['name'] for j in J] == webxr + ['palm'], f'{name} {side}: joint names in WebXR order')
+            check(all(abs(sum(c * c for c in j['orientation']) - 1) < 1e-12 and j['radius'] > 0 for j in J),
+                  f'{name} {side}: unit orientations, positive radii')
+            worst = 0.0
+            for first, n in [(1, 4), (5, 5), (10, 5), (15, 5), (20, 5)]:
+                for i in range(n):
+                    k = first + i
+                    a, b = (k, k + 1) if i + 1 < n else (k - 1, k)
+                    bone = [J[b]['position'][c] - J[a]['position'][c] for c in range(3)]
+                    length = math.sqrt(sum(c * c for c in bone))
+                    minus_z = rotate(J[k]['orientation'], (0, 0, -1))
+                    worst = max(worst, 1 - sum(minus_z[c] * bone[c] for c in range(3)) / length)
+            check(worst < 1e-12, f'{name} {side}: -Z along every bone (worst 1 - cos {worst:.1e})')
+            tips = [J[k]['position'] for k in (4, 9, 14, 19, 24)]
+            check(tips == [d['tips'][f] for f in ['thumb', 'index', 'middle', 'ring', 'little']],
+                  f'{name} {side}: tip joints are the tips')
+
+
 with tempfile.TemporaryDirectory() as tmp:
+    joints()
     pinches(tmp)
     round_trip(tmp)
     concurrent(tmp)
