@@ -17,23 +17,28 @@
  *   q2 MCP flexion, q3 PIP flexion, q4 DIP flexion; + flexion curls toward the palm.
  *   Frame 0 is at the MCP; link 1 has a = 0, alpha = -pi/2 so joints 2-4 move the finger in a
  *   plane containing z0. q4 is not free: q4 = f(q3), the model's coupling (2/3 q3 by default).
- * Thumb, 5 joints, q1..q5 = q[0..4]:
- *   (directions measured on the default hand at the rest posture)
- *   q1 CMC rotation about frame 0's z0, the metacarpal's axis with all angles 0 (at rest it also
- *      swings the metacarpal: + turns it ulnar and back toward the palm plane),
- *   q2 CMC flexion (+ sweeps the metacarpal across the front of the palm, ulnar and palmar:
- *      0 = alongside the index metacarpal, pi/6 + 0.08 = relaxed (21 deg ulnar, 9 deg palmar),
- *      1.1 = 44 deg ulnar, 28 deg palmar),
- *   q3 CMC palmar abduction (+ lifts the metacarpal away from the palm toward the palm side and
- *      radially: -0.6 = 23 deg behind the palm plane, 0 = in it, 1.1 = 44 deg palmar),
- *   q4 MCP flexion, q5 IP flexion (+ curls the tip toward the palm and the fingers: palmar,
- *      ulnar and proximal at rest, where the pad faces palmar-ulnar).
- *   The paper's joint-space goal q3 = 2 (q2 - pi/6), q5 = 7/5 q4 then reads: the metacarpal
- *   leaves the palm as it flexes past its relaxed angle (the circumduction path of opposition),
- *   and the IP joint flexes 1.4 times as much as the MCP (tendon synergy).
- *   Frame 0 is at the CMC with z0 along the metacarpal's long axis (pointing back toward the
- *   CMC); joints 1-3 intersect there (a spherical CMC), links 3-5 are the metacarpal and the
- *   two phalanges, and MCP and IP flexion axes start parallel to the CMC flexion axis.
+ * Thumb, 5 joints, q1..q5 = q[0..4], all 0 = the relaxed thumb of the WebXR generic hand rig
+ * (straight along its metacarpal, which points distally, radially and palmar, its pad facing
+ * ulnar; docs/hand-model.md):
+ *   q1 rotation about that relaxed metacarpal axis (+ pronation: the pad turns from ulnar toward
+ *      the fingers, as in opposition),
+ *   q2 CMC flexion (+ moves the thumb toward its pad: ulnar, across the palm; - radial),
+ *   q3 CMC palmar abduction (+ lifts the thumb away from the palm; - toward the palm plane),
+ *   q4 MCP flexion, q5 IP flexion (+ curls the tip toward the pad side).
+ *   Frame 0 is at the CMC with z0 along the relaxed metacarpal (pointing back toward the CMC)
+ *   and x0 along its pad direction; joints 1-3 intersect there (a spherical CMC), links 3-5 are
+ *   the metacarpal and the two phalanges, and the MCP and IP flexion axes start parallel to the
+ *   CMC flexion axis.
+ *   The thumb IK's joint-space goal is q1 = q3 and q5 = 7/5 q4: pronation grows with palmar
+ *   abduction (the conjunct rotation of opposition) and the IP flexes 1.4 times as much as the
+ *   MCP (the paper's tendon synergy). The paper's other relation, q3 = 2 (q2 - pi/6), was stated
+ *   for its own axes, which it does not give; on these it would ask for 60 degrees of adduction
+ *   at the relaxed flexion, outside the range.
+ * Pads. A digit's pad normal is the y axis of its tip frame: the side its distal link flexes
+ *   toward, turned about the distal bone by the last link's alpha (the pad's axial rotation; a
+ *   finger's other links must have alpha = 0). The default fingers' pads turn toward the thumb
+ *   by their rest supination (index 12, middle 8, ring 4, little 9 degrees); alpha = 0 is the
+ *   paper's model.
  * Tips are the centres of the finger pads: the tip point sits inside the pad, one pad radius
  * or so short of the skin's end, as the WebXR "tip" joints do.
  *
@@ -192,8 +197,8 @@ typedef struct hands_hand_state {
     double q[HANDS_HAND_DOF];
 } hands_hand_state;
 
-/* A relaxed posture inside the limits (fingers slightly flexed, thumb at q2 = pi/6 + 0.08
- * on the paper's joint-space goal), couplings applied. */
+/* A relaxed posture inside the limits (fingers slightly flexed, the thumb a little flexed and
+ * pronated from its relaxed zero, on the thumb IK's joint-space goal), couplings applied. */
 void hands_hand_state_rest(const hands_hand_model *model, hands_hand_state *state);
 /* Sets a finger's q[3] = f(q[2]) (no-op for the thumb). q has the finger's dof entries. */
 void hands_finger_apply_coupling(const hands_hand_model *model, hands_finger f, double *q);
@@ -302,7 +307,7 @@ hands_thumb_ik_options hands_thumb_ik_options_defaults(void);
 
 /* Thumb IK after the paper's 2.2.2: resolved-motion-rate control with a damped least-squares
  * pseudo-inverse (damping from the smallest singular value, Maciejewski & Klein 1988/1990),
- * the null-space goal q3 = 2 (q2 - pi/6), q5 = 7/5 q4, joint limits by an active set, and a
+ * the null-space goal q1 = q3, q5 = 7/5 q4 (above), joint limits by an active set, and a
  * few restarts from other postures when stuck. target: palm frame, m. q_start[5]: the start
  * posture (NULL: the rest posture); q[5] receives the solution (always inside the limits).
  * opts NULL: defaults. No allocation. HANDS_ERR_INVALID_ARGUMENT for non-finite input. */

@@ -81,19 +81,16 @@ bool hands_palm_region_contains(const hands_palm_region *r, hands_vec3 p);
 
 /* Options of the relaxed pinch (from hands_pinch_options_defaults()). */
 typedef struct hands_pinch_options {
-    double flexion;      /* the pinch finger's flexion: q2 and q3 go this fraction of the way from
-                            rest to their upper limits, the fist (default 0.3) */
-    double flexion_step; /* reduce the fraction by this while the thumb cannot reach (0.05) */
-    double min_flexion;  /* ... down to this; below it: HANDS_ERR_UNREACHABLE (0) */
+    double pad_weight;   /* m: weight of the pads' facing against the tips' meeting in the joint
+                            search (default 0.002: 1 mm of tip error counts as much as the pads
+                            0.5 rad from facing) */
+    double naturalness;  /* pull toward the natural pulp pinch the search starts from (default
+                            4e-6; 0: the pads as close to facing as the limits allow) */
+    int max_iterations;  /* cap on the joint search's steps (default 60) */
     double gap_min;      /* m: accepted tip gaps are [gap_min, gap_max], the search aims at */
     double gap_max;      /*    their middle (defaults 1e-5, 1e-4: touching within 0.1 mm, and
                             never so close that rounding the angles could make them overlap) */
-    int max_steps;       /* cap on the gap search's steps per flexion (default 40) */
-    int pad_iterations;  /* iterations of the pad-direction thumb IK (default 20). That IK always
-                            tries five starts, four far from the target: at its own default of
-                            100 they alone would take 150-400 us per pinch. With 20 the start at
-                            the position solution turns the pad most of the way (default hand:
-                            within 0.1 rad, mean over sizes, of what 100 reach) */
+    int max_steps;       /* cap on the gap search's steps (default 40) */
 } hands_pinch_options;
 
 hands_pinch_options hands_pinch_options_defaults(void);
@@ -102,25 +99,27 @@ hands_pinch_options hands_pinch_options_defaults(void);
 typedef struct hands_pinch_info {
     double tip_gap;         /* m: surface gap between the thumb's and the finger's distal link
                                capsules, in [gap_min, gap_max] */
-    double min_gap;         /* m: least gap of any thumb link capsule to any finger link capsule
-                               (>= 0: the digits do not interpenetrate) */
-    double flexion;         /* the flexion fraction used (options.flexion, or less) */
+    double min_gap;         /* m: least gap between a link of the thumb or the pinch finger and a
+                               link of another digit (the touching distal pair left out; >= 0:
+                               no digits interpenetrate) */
+    double flexion;         /* the pinch finger's flexion: the mean of q2 and q3 as fractions of
+                               their upper limits (0 straight, 1 the fist) */
     double direction_error; /* rad: angle between the thumb's pad normal and the reverse of the
                                finger's pad normal */
     int steps;              /* thumb IK calls of the gap search */
 } hands_pinch_info;
 
 /* The relaxed pinch of the thumb and finger f (index .. little), after the paper's 3.3 and
- * 4.4.4 (algorithm in src/pose/pinch.c): the finger flexes to the `flexion` fraction of its
- * fist; the thumb IK puts the thumb tip just off the finger's pad, along its pad normal, with the
- * thumb's pad turned toward the finger's (the IK's pad direction option); a secant search then
- * moves the thumb target along that normal until the distal capsules' gap is in
- * [gap_min, gap_max]. If the thumb cannot reach, or the digits would interpenetrate, the fraction
- * is reduced by flexion_step and the search runs again. On success the thumb's and f's angles
- * are written to state, the other digits kept; on failure state is untouched. opts NULL:
- * defaults; info may be NULL.
- * HANDS_ERR_UNREACHABLE when no fraction works; HANDS_ERR_INVALID_ARGUMENT for a bad finger or
- * options. No allocation. */
+ * 4.4.4 (algorithm in src/pose/pinch.c): the thumb and finger f are solved together (thumb
+ * q1..q5, finger q1..q3, q4 coupled) so that the thumb's pad lies on the finger's pad and the
+ * pads face as nearly as the joint limits allow, starting from and pulled toward a natural pulp
+ * pinch; a secant search then moves the thumb along the finger's pad normal until the distal
+ * capsules' gap is in [gap_min, gap_max]. No link of the thumb or of f may overlap a link of
+ * another digit (in the state given: its other fingers stay as they are). On success the
+ * thumb's and f's angles are written to state, the other digits kept; on failure state is
+ * untouched. opts NULL: defaults; info may be NULL.
+ * HANDS_ERR_UNREACHABLE when no start gives such a pinch; HANDS_ERR_INVALID_ARGUMENT for a bad
+ * finger or options. No allocation. */
 hands_status hands_pinch_compute(const hands_hand_model *model, hands_finger f,
                                  const hands_pinch_options *opts, hands_hand_state *state,
                                  hands_pinch_info *info, hands_error *err);

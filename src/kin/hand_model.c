@@ -102,18 +102,21 @@ typedef struct finger_anthro {
     double yaw;         /* rest direction in the palm plane, rad */
     double abd[2];      /* q1 range, rad */
     double radius[4];   /* metacarpal, proximal, middle, distal; x B */
+    double pad;         /* the pad's axial rotation toward the thumb, rad */
 } finger_anthro;
 
 static const finger_anthro anthro[5] = {
-    {{0}, 0, 0, {0}, 0, {0}, {0}}, /* thumb: below */
-    {{0.374, 0.265, 0.143, 0.097}, -0.015, 0.25, {0.166, 0.10}, 0.05, {-0.35, 0.35}, {0.11, 0.105, 0.095, 0.085}},
-    {{0.373, 0.277, 0.170, 0.108}, 0.0, 0.0, {0.165, 0.03}, 0.0, {-0.30, 0.30}, {0.11, 0.105, 0.095, 0.085}},
-    {{0.336, 0.259, 0.165, 0.107}, -0.040, -0.23, {0.152, -0.11}, -0.05, {-0.30, 0.30}, {0.105, 0.10, 0.09, 0.08}},
-    {{0.295, 0.206, 0.117, 0.093}, -0.100, -0.44, {0.190, -0.29}, -0.12, {-0.45, 0.30}, {0.10, 0.09, 0.08, 0.075}},
+    {{0}, 0, 0, {0}, 0, {0}, {0}, 0}, /* thumb: below */
+    {{0.374, 0.265, 0.143, 0.097}, -0.015, 0.25, {0.166, 0.10}, 0.05, {-0.35, 0.35}, {0.11, 0.105, 0.095, 0.085}, 0.21},
+    {{0.373, 0.277, 0.170, 0.108}, 0.0, 0.0, {0.165, 0.03}, 0.0, {-0.30, 0.30}, {0.11, 0.105, 0.095, 0.085}, 0.14},
+    {{0.336, 0.259, 0.165, 0.107}, -0.040, -0.23, {0.152, -0.11}, -0.05, {-0.30, 0.30}, {0.105, 0.10, 0.09, 0.08}, 0.07},
+    {{0.295, 0.206, 0.117, 0.093}, -0.100, -0.44, {0.190, -0.29}, -0.12, {-0.45, 0.30}, {0.10, 0.09, 0.08, 0.075}, 0.16},
 };
 
 #define TIP_FRACTION_FINGER 0.65
 #define TIP_FRACTION_THUMB 0.58
+#define THUMB_METACARPAL 0.21  /* x L: CMC -> MCP */
+#define THUMB_PAD_ROTATION 0.0 /* rad: the thumb pad's axial rotation (none in the default) */
 
 static hands_transform yaw_frame(double yaw, v3 pos)
 {
@@ -131,7 +134,7 @@ static void default_finger(hands_digit_spec *d, int f, double L, double B)
     d->link[0] = (hands_dh){0, -HANDS_PI / 2, 0, 0};
     d->link[1] = (hands_dh){a->seg[1] * L, 0, 0, 0};
     d->link[2] = (hands_dh){a->seg[2] * L, 0, 0, 0};
-    d->link[3] = (hands_dh){a->seg[3] * TIP_FRACTION_FINGER * L, 0, 0, 0};
+    d->link[3] = (hands_dh){a->seg[3] * TIP_FRACTION_FINGER * L, a->pad, 0, 0};
     double lo[4] = {a->abd[0], -0.35, 0.0, 0}, hi[4] = {a->abd[1], 1.57, 1.75, 0};
     for (int j = 0; j < 4; j++) {
         d->lower[j] = lo[j];
@@ -145,27 +148,23 @@ static void default_finger(hands_digit_spec *d, int f, double L, double B)
     d->coupling = hands_coupling_linear(2.0 / 3.0);
 }
 
-/* The thumb's frame 0 at the CMC: z0 = -m, y0 = -k, with m the metacarpal's direction with all
- * angles 0 and k the CMC flexion axis; m leans `spread` from +X toward the thumb and `tilt` out
- * of the palm plane (positive toward the palm side), k starts as m x (ulnar in the palm plane) and
- * is turned `pre` about m. The values come from a random search over base orientations and the
- * sign of link 3's alpha, kept to the anatomical ones: at the rest posture q4, q5 (MCP, IP
- * flexion) curl the tip toward the palm and the fingers with the pad facing palmar-ulnar, q2
- * (CMC flexion) moves it across the front of the palm (ulnar and palmar), q3 palmar, and the
- * metacarpal points distally; among those, the one whose relaxed pinches all form for hand sizes
- * 0.14 .. 0.22 m and that passes the IK and posture tests. (The previous spread 0.5, tilt 0.6,
- * pre -0.6 flexed the thumb toward the back of the hand.) The pads' angle in the pinches stays
- * about 2.3 rad: see docs/hand-model.md for why a base orientation cannot do better. */
+/* The thumb's frame 0 at the CMC, from the relaxed thumb of the WebXR generic hand rig (MIT
+ * licence, data/generic-hand/right.glb, bind pose, in the palm frame): the metacarpal's direction
+ * m (CMC -> MCP) and its pad direction p (the rig's -Y axis of the thumb-metacarpal joint, the
+ * side the thumb flexes toward). With all angles 0 the thumb lies straight along m with its pad
+ * facing p: z0 = -m, x0 = p, y0 = z0 x x0. The chain then gives (hand.h): q1 turns the thumb
+ * about its relaxed axis (+ pronation: the pad turns from ulnar toward the fingers), q2 CMC
+ * flexion toward the pad (ulnar, across the palm), q3 palmar abduction (away from the palm),
+ * q4, q5 MCP and IP flexion toward the pad. The CMC sits where the rig puts its
+ * thumb-metacarpal joint: 0.20 L distal, 0.295 B radial and 0.25 B palmar of the wrist. */
 static hands_transform thumb_base(double L, double B)
 {
-    double spread = 0.0, tilt = -0.34, pre = 0.84;
-    v3 m = v3_make(cos(tilt) * cos(spread), cos(tilt) * sin(spread), -sin(tilt));
-    v3 toward = v3_make(sin(spread), -cos(spread), 0);               /* ulnar, in the palm plane */
-    v3 k = v3_normalize_or(v3_cross(m, toward), v3_make(0, 0, -1));   /* flexion axis before pre */
-    k = v3_add(v3_scale(k, cos(pre)), v3_scale(v3_cross(m, k), sin(pre)));
-    v3 z0 = v3_neg(m), y0 = v3_neg(k), x0 = v3_cross(y0, z0);
+    v3 m = v3_normalize_or(v3_make(0.741, 0.450, -0.497), v3_make(1, 0, 0));
+    v3 p = v3_make(0.471, -0.877, -0.093);
+    p = v3_normalize_or(v3_sub(p, v3_scale(m, v3_dot(p, m))), v3_make(0, -1, 0));
+    v3 z0 = v3_neg(m), x0 = p, y0 = v3_cross(z0, x0);
     m3 R = {{{x0.x, y0.x, z0.x}, {x0.y, y0.y, z0.y}, {x0.z, y0.z, z0.z}}};
-    return xform_make(quat_from_m3(&R), v3_make(0.20 * L, 0.28 * B, -0.15 * B));
+    return xform_make(quat_from_m3(&R), v3_make(0.20 * L, 0.295 * B, -0.25 * B));
 }
 
 static void default_thumb(hands_digit_spec *d, double L, double B)
@@ -175,10 +174,10 @@ static void default_thumb(hands_digit_spec *d, double L, double B)
     d->base = thumb_base(L, B);
     d->link[0] = (hands_dh){0, HANDS_PI / 2, 0, 0};
     d->link[1] = (hands_dh){0, HANDS_PI / 2, 0, -HANDS_PI / 2};
-    d->link[2] = (hands_dh){0.251 * L, -HANDS_PI / 2, 0, 0};
+    d->link[2] = (hands_dh){THUMB_METACARPAL * L, -HANDS_PI / 2, 0, 0};
     d->link[3] = (hands_dh){0.196 * L, 0, 0, 0};
-    d->link[4] = (hands_dh){0.158 * TIP_FRACTION_THUMB * L, 0, 0, 0};
-    double lo[5] = {-0.35, -0.10, -0.60, -0.15, -0.25}, hi[5] = {0.90, 1.10, 1.10, 1.00, 1.40};
+    d->link[4] = (hands_dh){0.158 * TIP_FRACTION_THUMB * L, THUMB_PAD_ROTATION, 0, 0};
+    double lo[5] = {-0.60, -0.35, -0.40, -0.15, -0.25}, hi[5] = {1.20, 1.00, 1.20, 1.00, 1.40};
     double r[5] = {0, 0, 0.14, 0.12, 0.115};
     for (int j = 0; j < 5; j++) {
         d->lower[j] = lo[j];
@@ -299,9 +298,10 @@ hands_status hands__hand_model_build(const hands_hand_spec *spec, hands_status c
         return st;
     }
     build_fast(m);
-    /* rest thumb: on the paper's joint-space goal, inside every limit set */
+    /* rest thumb: a little pronated, abducted and flexed from the rig's relaxed thumb, on the
+     * joint-space goal q1 = q3, q5 = 7/5 q4, clamped into the limits */
     const hands_digit_spec *t = &m->spec.digit[HANDS_THUMB];
-    double rest[5] = {0.2, HANDS_PI / 6 + 0.08, 0.16, 0.3, 0.42};
+    double rest[5] = {0.1, 0.1, 0.1, 0.15, 0.21};
     for (int j = 0; j < 5; j++)
         m->thumb_rest[j] = fmin(fmax(rest[j], t->lower[j]), t->upper[j]);
     *out = m;

@@ -55,8 +55,12 @@ static hands_status check_link(const hands_digit_spec *d, int j, int finger, con
         return hands__fail(err, code,
                            "%s: the finger IK needs a = 0, d = 0, alpha = +-pi/2 (abduction axis meeting"
                            " the flexion axes)", lp);
-    if (finger && j >= 1 && (l->d != 0 || fabs(sin(l->alpha)) > ANGLE_EPS || cos(l->alpha) < 0))
+    if (finger && j >= 1 && j < 3 && (l->d != 0 || fabs(sin(l->alpha)) > ANGLE_EPS || cos(l->alpha) < 0))
         return hands__fail(err, code, "%s: the finger IK needs d = 0 and alpha = 0 (planar flexion)", lp);
+    /* the tip link's alpha only turns the pad about the distal bone (its axial rotation) */
+    if (finger && j == 3 && (l->d != 0 || !(fabs(l->alpha) < HANDS_PI / 2)))
+        return hands__fail(err, code, "%s: the finger IK needs d = 0, and the pad's axial rotation alpha"
+                           " must lie inside (-pi/2, pi/2)", lp);
     if (finger && j == 3)
         return HANDS_OK; /* the coupled joint's limits follow from the coupling */
     if ((st = check_finite(d->lower[j], lp, "lower", code, err)) || (st = check_finite(d->upper[j], lp, "upper", code, err)))

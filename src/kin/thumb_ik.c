@@ -7,8 +7,9 @@
  * epsilon, lambda^2 = (1 - (sigma/epsilon)^2) lambda_max^2 inside it. We further scale lambda^2
  * by min(1, |e| / 1 mm) so the damping fades as the tip arrives: near a stretched thumb sigma
  * stays small at the solution, and undamped Gauss-Newton steps then converge quadratically
- * where constant damping would creep. z pulls toward the paper's joint-space goal
- * q3 = 2 (q2 - pi/6), q5 = 7/5 q4 (gradient of half the squared deviation), as the paper's RMRC
+ * where constant damping would creep. z pulls toward the joint-space goal q1 = q3, q5 = 7/5 q4
+ * (gradient of half the squared deviation; hand.h says why it replaces the paper's
+ * q3 = 2 (q2 - pi/6)), as the paper's RMRC
  * does along the motion: it acts while the tip travels and fades within the last millimetre so
  * it does not fight the final convergence, and it is left out of damped steps, where
  * J+ J is no projector and it would leak into the task.
@@ -16,8 +17,8 @@
  * Joint limits: an active set. A joint at a limit whose step would push it further out is
  * frozen (its Jacobian column and goal term removed) and the step recomputed; every step is
  * clamped into the limits. When an attempt stalls short of the target, the solver restarts from
- * the middle of the limits and from the start posture moved halfway toward it, and keeps the
- * best. With a pad direction it always tries five starts (three axial rotations) and keeps the
+ * the middle of the limits, from the start posture moved halfway toward it, and from the middle
+ * with the axial rotation q1 at a quarter and three quarters of its range, and keeps the best. With a pad direction it always tries five starts (three axial rotations) and keeps the
  * best-facing pad among those on target: the null-space search is local.
  *
  * The linear solves are 3x3 (position) or 5x5 (with the pad direction), by an inline Cholesky
@@ -250,13 +251,14 @@ static void step(const task *t, const dir_task *dt, const double *z, const int *
         dq[j] += scale * x[j];
 }
 
-/* Gradient step of the paper's joint-space goal, scaled down near the target. */
+/* Gradient step of the joint-space goal q1 = q3, q5 = 7/5 q4 (hand.h), scaled down near the
+ * target. */
 static void secondary(const double *q, double gain, double *z)
 {
-    double r1 = q[2] - 2 * (q[1] - HANDS_PI / 6), r2 = q[4] - 1.4 * q[3];
-    z[0] = 0;
-    z[1] = gain * 2 * r1;
-    z[2] = -gain * r1;
+    double r1 = q[0] - q[2], r2 = q[4] - 1.4 * q[3];
+    z[0] = -gain * r1;
+    z[1] = 0;
+    z[2] = gain * r1;
     z[3] = gain * 1.4 * r2;
     z[4] = -gain * r2;
 }
@@ -374,7 +376,7 @@ hands_status hands_thumb_ik(const hands_hand_model *model, hands_vec3 target, co
     int total = best.iterations;
     /* restarts: when stuck short of the target; with a pad direction always (the null space
      * is searched locally, so other starts find other pad orientations) */
-    int nseeds = o.use_direction ? 5 : 3;
+    int nseeds = 5;
     for (int s = 1; s < nseeds && (!best.reached || o.use_direction); s++) {
         solve_from(model, goal, dp, seeds[s], &o, &a);
         total += a.iterations;

@@ -36,14 +36,43 @@ int hands__digit_capsules(const hands_hand_model *m, hands_finger f, const doubl
     return n;
 }
 
+static int all_capsules(const hands_hand_model *m, hands_finger f, const double *q, pose_capsule *caps, int *distal)
+{
+    int n = hands__digit_capsules(m, f, q, caps);
+    *distal = n - 1;
+    const hands_digit_spec *d = &hands_hand_model_spec(m)->digit[f];
+    if (f != HANDS_THUMB && d->metacarpal_radius > 0 && n > 0) {
+        hands_vec3 a = d->metacarpal, b = d->base.pos;
+        if (hands_hand_model_spec(m)->side == HANDS_LEFT)
+            a.y = -a.y, b.y = -b.y;
+        caps[n].a = a, caps[n].b = b, caps[n].radius = d->metacarpal_radius;
+        n++;
+    }
+    return n;
+}
+
+int hands__digit_capsules_all(const hands_hand_model *m, hands_finger f, const double *q, pose_capsule *caps)
+{
+    int distal;
+    return all_capsules(m, f, q, caps, &distal);
+}
+
+double hands__digits_min_gap_except(const hands_hand_model *m, hands_finger f, const double *qf, hands_finger g,
+                                    const double *qg, int skip_distal)
+{
+    pose_capsule cf[HANDS_MAX_DOF + 1], cg[HANDS_MAX_DOF + 1];
+    int df, dg, nf = all_capsules(m, f, qf, cf, &df), ng = all_capsules(m, g, qg, cg, &dg);
+    double best = INFINITY;
+    /* two metacarpals are bones of the one palm: they may touch, so they are not a pair */
+    for (int i = 0; i < nf; i++)
+        for (int j = 0; j < ng; j++)
+            if (!(skip_distal && i == df && j == dg) && !(i > df && j > dg))
+                best = fmin(best, hands__capsule_gap(&cf[i], &cg[j]));
+    return best;
+}
+
 double hands__digits_min_gap(const hands_hand_model *m, hands_finger f, const double *qf, hands_finger g,
                              const double *qg)
 {
-    pose_capsule cf[HANDS_MAX_DOF], cg[HANDS_MAX_DOF];
-    int nf = hands__digit_capsules(m, f, qf, cf), ng = hands__digit_capsules(m, g, qg, cg);
-    double best = INFINITY;
-    for (int i = 0; i < nf; i++)
-        for (int j = 0; j < ng; j++)
-            best = fmin(best, hands__capsule_gap(&cf[i], &cg[j]));
-    return best;
+    return hands__digits_min_gap_except(m, f, qf, g, qg, 0);
 }

@@ -1,22 +1,27 @@
-/* Relaxed pinches (paper 3.3, 4.4.4): the thumb tip placed against a finger tip so that the two
- * distal link capsules touch to within 0.1 mm without interpenetrating.
+/* Relaxed pinches (paper 3.3, 4.4.4): the thumb's pad placed against a finger's pad, the two
+ * pads facing, the distal link capsules touching to within 0.1 mm, no two links of different
+ * digits overlapping.
  *
- * 1. The pinch finger flexes to a fraction phi of the way from rest to fist (q2, q3 toward their
- *    upper limits, q1 as at rest, q4 coupled): moderately curled, as in a relaxed pinch.
- * 2. Its tip p and pad normal n follow by FK. The thumb IK puts the thumb tip at p + s0 n, with
- *    s0 the sum of the two distal radii (where the pads just touch if both distal links are
- *    perpendicular to n): first for position only from the rest posture (cheap, and it says
- *    whether the thumb reaches at all), then from there with the pad direction option set to -n,
- *    pad toward pad.
- * 3. The links are not quite perpendicular to n, so a 1-D search on s moves the thumb target
+ * 1. Pads facing. The thumb's five angles and the finger's q1..q3 (q4 coupled) are solved
+ *    together by damped Gauss-Newton inside their limits (analytic Jacobian): the thumb tip on
+ *    the finger's pad point pushed out along its pad normal n by s0, the sum of the two distal
+ *    radii (where the pads just touch when both distal links are perpendicular to n), and the
+ *    thumb's pad normal on -n. The pad rows are weighted by pad_weight (m per unit of normal),
+ *    so the position is met first and the pads come as close to facing as the limits allow. The
+ *    pads can face along a one-parameter family of postures; a weak pull (naturalness) toward a
+ *    natural pulp pinch, which is also where the search starts, picks the member nearest it.
+ *    The thumb IK's pad direction alone cannot do this: with the finger held, a thumb inside its
+ *    limits rarely faces the finger's pad (docs/hand-model.md).
+ * 2. The links are not quite perpendicular to n, so a 1-D search on s moves the thumb target
  *    along n: the gap g(s) grows about one for one with s. Secant steps (slope 1 to begin with),
  *    kept inside the bracket once one is known and bisected when a step would leave it, aim at
  *    the middle of [gap_min, gap_max] and stop as soon as g is in it. Each step re-solves the
  *    thumb IK for position only, warm-started with the null-space goal off, so the pad keeps the
- *    direction step 2 gave it: 0-2 steps on the default hand.
- * 4. The pinch is accepted when no thumb link capsule overlaps any finger link capsule. When the
- *    thumb cannot reach or another link pair overlaps, phi drops by flexion_step and all runs
- *    again, down to min_flexion. */
+ *    direction step 1 gave it.
+ * 3. The pinch is accepted when no link of the thumb or the finger overlaps a link of another
+ *    digit (finger metacarpals included; only the two distal links, which touch on purpose, are
+ *    exempt). Otherwise the second start is tried, then both again with a quarter of the pads'
+ *    weight (the tips must meet; the pads face as well as they then can). */
 #include <math.h>
 #include <string.h>
 
@@ -26,13 +31,12 @@
 hands_pinch_options hands_pinch_options_defaults(void)
 {
     hands_pinch_options o;
-    o.flexion = 0.3;
-    o.flexion_step = 0.05;
-    o.min_flexion = 0.0;
+    o.pad_weight = 0.002;
+    o.naturalness = 1.5e-6;
+    o.max_iterations = 60;
     o.gap_min = 1e-5;
     o.gap_max = 1e-4;
     o.max_steps = 40;
-    o.pad_iterations = 20;
     return o;
 }
 
@@ -90,56 +94,220 @@ int hands__thumb_touch(const hands_hand_model *m, const hands__touch *t, double 
     return 0;
 }
 
-/* The finger at fraction phi of the way from rest to fist. */
-static void flex_finger(const hands_hand_model *m, hands_finger f, double phi, double *q)
+/* ---- pads facing: the thumb and the pinch finger solved together ------------------------- */
+
+/* Unknowns: the thumb's five angles and the finger's q1, q2, q3 (q4 coupled). */
+#define NV 8
+#define NR 6
+
+typedef struct pinch_eval {
+    double r[NR];
+    double J[NR][NV];
+} pinch_eval;
+
+static void unpack(const hands_hand_model *m, hands_finger f, const double *x, double *qt, double *qf)
 {
-    const hands_digit_spec *d = &hands_hand_model_spec(m)->digit[f];
-    hands_hand_state rest;
-    hands_hand_state_rest(m, &rest);
-    const double *r = rest.q + hands_finger_offset(f);
-    q[0] = r[0];
-    for (int j = 1; j < 3; j++)
-        q[j] = r[j] + phi * (d->upper[j] - r[j]);
-    hands_finger_apply_coupling(m, f, q);
+    memcpy(qt, x, HANDS_THUMB_DOF * sizeof *x);
+    qf[0] = x[5], qf[1] = x[6], qf[2] = x[7];
+    hands_finger_apply_coupling(m, f, qf);
 }
 
-/* One attempt at flexion phi (steps 1-4); 0 on success with the finger in qf, thumb in qt. */
-static int attempt(const hands_hand_model *m, hands_finger f, double phi, const hands_pinch_options *o,
-                   double *qf, double *qt, hands_pinch_info *info)
+/* A digit's joint axes and origins, tip and pad, in right-hand palm coordinates (a left hand's
+ * FK is mirrored back: its frames' z columns and points flip y; the rotations then keep their
+ * right-hand sense). */
+typedef struct digit_kin {
+    v3 axis[HANDS_MAX_DOF], origin[HANDS_MAX_DOF], tip, pad;
+} digit_kin;
+
+static v3 unmirror(const hands_hand_model *m, v3 v)
 {
-    flex_finger(m, f, phi, qf);
+    return hands_hand_model_spec(m)->side == HANDS_LEFT ? v3_make(v.x, -v.y, v.z) : v;
+}
+
+static void digit_kinematics(const hands_hand_model *m, hands_finger f, const double *q, digit_kin *k)
+{
+    hands_digit_pose p;
+    hands_digit_fk(m, f, q, NULL, &p, NULL);
+    for (int j = 0; j < p.dof; j++) {
+        const hands_transform *t = j == 0 ? &p.base : &p.frame[j - 1];
+        k->axis[j] = unmirror(m, quat_rotate(t->rot, v3_make(0, 0, 1)));
+        k->origin[j] = unmirror(m, t->pos);
+    }
+    k->tip = unmirror(m, p.tip);
+    k->pad = unmirror(m, p.pad_normal);
+}
+
+/* Residuals and their Jacobian (analytic: revolute joints, the finger's q4 following q3 with the
+ * coupling's slope): the thumb tip at the finger's pad point pushed out by s0 along its pad
+ * normal (m), and the thumb's pad normal plus the finger's (zero when the pads face), weighted
+ * by w. */
+static void evaluate(const hands_hand_model *m, hands_finger f, const double *x, double *qf, double s0,
+                     double w, pinch_eval *e)
+{
+    double qt[HANDS_THUMB_DOF], slope;
+    unpack(m, f, x, qt, qf);
+    hands_coupling_eval(&hands_hand_model_spec(m)->digit[f].coupling, qf[2], &slope);
+    digit_kin t, g;
+    digit_kinematics(m, HANDS_THUMB, qt, &t);
+    digit_kinematics(m, f, qf, &g);
+    v3 d = v3_sub(t.tip, v3_madd(g.tip, g.pad, s0)), n = v3_add(t.pad, g.pad);
+    double r[NR] = {d.x, d.y, d.z, w * n.x, w * n.y, w * n.z};
+    memcpy(e->r, r, sizeof r);
+    v3 cols[NV][2];
+    for (int j = 0; j < HANDS_THUMB_DOF; j++) {
+        cols[j][0] = v3_cross(t.axis[j], v3_sub(t.tip, t.origin[j]));
+        cols[j][1] = v3_cross(t.axis[j], t.pad);
+    }
+    v3 fcol[HANDS_FINGER_DOF][2];
+    for (int j = 0; j < HANDS_FINGER_DOF; j++) {
+        v3 dpad = v3_cross(g.axis[j], g.pad);
+        fcol[j][0] = v3_neg(v3_madd(v3_cross(g.axis[j], v3_sub(g.tip, g.origin[j])), dpad, s0));
+        fcol[j][1] = dpad;
+    }
+    for (int j = 0; j < 3; j++)
+        for (int k = 0; k < 2; k++)
+            cols[5 + j][k] = j == 2 ? v3_madd(fcol[2][k], fcol[3][k], slope) : fcol[j][k];
+    for (int j = 0; j < NV; j++) {
+        v3 a = cols[j][0], b = v3_scale(cols[j][1], w);
+        double c[NR] = {a.x, a.y, a.z, b.x, b.y, b.z};
+        for (int i = 0; i < NR; i++)
+            e->J[i][j] = c[i];
+    }
+}
+
+/* Solves the symmetric positive definite NV x NV system A x = b in place (A column-major, its
+ * lower triangle overwritten by the Cholesky factor, b by x); 0 if A is not positive definite.
+ * Written out because LAPACK's dposv (OpenBLAS) may allocate, and pinches allocate nothing. */
+static int cholesky_solve(double *A, double *b)
+{
+    for (int j = 0; j < NV; j++) {
+        double d = A[j + NV * j];
+        for (int k = 0; k < j; k++)
+            d -= A[j + NV * k] * A[j + NV * k];
+        if (!(d > 0))
+            return 0;
+        d = sqrt(d);
+        A[j + NV * j] = d;
+        for (int i = j + 1; i < NV; i++) {
+            double v = A[i + NV * j];
+            for (int k = 0; k < j; k++)
+                v -= A[i + NV * k] * A[j + NV * k];
+            A[i + NV * j] = v / d;
+        }
+    }
+    for (int i = 0; i < NV; i++) { /* L y = b */
+        for (int k = 0; k < i; k++)
+            b[i] -= A[i + NV * k] * b[k];
+        b[i] /= A[i + NV * i];
+    }
+    for (int i = NV - 1; i >= 0; i--) { /* L^T x = y */
+        for (int k = i + 1; k < NV; k++)
+            b[i] -= A[k + NV * i] * b[k];
+        b[i] /= A[i + NV * i];
+    }
+    return 1;
+}
+
+/* Damped Gauss-Newton on the unknowns x (updated) inside their limits, from and pulled toward
+ * the natural posture x0. Returns the final position error (m). No allocation. */
+static double face_pads(const hands_hand_model *m, hands_finger f, const double *x0, double *x, double *qf,
+                        double s0, const hands_pinch_options *o)
+{
+    const hands_hand_spec *sp = hands_hand_model_spec(m);
+    double lo[NV], hi[NV];
+    for (int j = 0; j < HANDS_THUMB_DOF; j++)
+        lo[j] = sp->digit[HANDS_THUMB].lower[j], hi[j] = sp->digit[HANDS_THUMB].upper[j];
+    for (int j = 0; j < 3; j++)
+        lo[5 + j] = sp->digit[f].lower[j], hi[5 + j] = sp->digit[f].upper[j];
+    const double w = o->pad_weight, mu = o->naturalness, lambda = 1e-4;
+    pinch_eval e;
+    for (int it = 0; it < o->max_iterations; it++) {
+        evaluate(m, f, x, qf, s0, w, &e);
+        double (*J)[NV] = e.J;
+        double A[NV * NV], b[NV];
+        for (int j = 0; j < NV; j++) {
+            b[j] = -mu * (x[j] - x0[j]);
+            for (int i = 0; i < NR; i++)
+                b[j] -= J[i][j] * e.r[i];
+            for (int k = 0; k < NV; k++) {
+                double a = j == k ? lambda + mu : 0;
+                for (int i = 0; i < NR; i++)
+                    a += J[i][j] * J[i][k];
+                A[j + NV * k] = a;
+            }
+        }
+        if (!cholesky_solve(A, b))
+            break;
+        double big = 0;
+        for (int j = 0; j < NV; j++)
+            big = fmax(big, fabs(b[j]));
+        double scale = big > 0.3 ? 0.3 / big : 1.0, moved = 0;
+        for (int j = 0; j < NV; j++) {
+            double nx = fmin(fmax(x[j] + scale * b[j], lo[j]), hi[j]);
+            moved = fmax(moved, fabs(nx - x[j]));
+            x[j] = nx;
+        }
+        if (moved < 1e-5)
+            break;
+    }
+    evaluate(m, f, x, qf, s0, w, &e);
+    return sqrt(e.r[0] * e.r[0] + e.r[1] * e.r[1] + e.r[2] * e.r[2]);
+}
+
+/* Per finger, thumb q1..q5 and finger q1..q3: [1] a natural pulp pinch (the thumb opposed, its
+ * MCP and IP a little flexed; the finger flexed mostly at the MCP), which the search is pulled
+ * toward; [0] where the search ends on the default hand, the first start (so it takes a few
+ * steps); [1] is the second start. */
+static const double natural[HANDS_FINGER_COUNT][2][NV] = {
+    {{0}},
+    {{0.97, 0.05, 0.52, 0.03, -0.14, -0.16, 1.08, 0.06},  {0.80, 0.20, 0.50, 0.40, 0.50, 0.00, 0.80, 0.60}},
+    {{0.93, -0.15, 0.82, 0.05, -0.15, -0.14, 1.39, 0.01},  {0.60, 0.10, 0.80, 0.40, 0.50, 0.00, 1.00, 0.60}},
+    {{1.01, -0.25, 1.04, 0.08, -0.13, -0.08, 1.38, 0.01},  {0.70, 0.20, 1.00, 0.40, 0.50, 0.00, 1.00, 0.60}},
+    {{1.19, -0.04, 1.11, 0.27, -0.08, 0.25, 0.89, 0.00},  {0.80, 0.30, 1.10, 0.50, 0.50, 0.00, 0.80, 0.60}},
+};
+
+/* The least capsule gap between the pinching digits and every other digit, and between the two
+ * pinching digits but for their distal links. */
+static double pinch_clearance(const hands_hand_model *m, hands_finger f, const hands_hand_state *s)
+{
+    double g = INFINITY;
+    for (int a = 0; a < HANDS_FINGER_COUNT; a++)
+        for (int b = a + 1; b < HANDS_FINGER_COUNT; b++)
+            if (a == HANDS_THUMB || a == (int)f || b == (int)f)
+                g = fmin(g, hands__digits_min_gap_except(m, (hands_finger)a, s->q + hands_finger_offset((hands_finger)a),
+                                                         (hands_finger)b, s->q + hands_finger_offset((hands_finger)b),
+                                                         a == HANDS_THUMB && b == (int)f));
+    return g;
+}
+
+/* One attempt from natural posture k (steps 1-3); 0 on success with the hand in *s. */
+static int attempt(const hands_hand_model *m, hands_finger f, int k, const hands_pinch_options *o,
+                   hands_hand_state *s, hands_pinch_info *info)
+{
+    const hands_hand_spec *sp = hands_hand_model_spec(m);
+    double x[NV], qt[HANDS_THUMB_DOF], *qf = s->q + hands_finger_offset(f);
+    memcpy(x, natural[f][k], sizeof x);
+    double s0 = sp->digit[f].radius[3] + sp->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
+    if (face_pads(m, f, natural[f][1], x, qf, s0, o) > 1e-3)
+        return -1;
+    unpack(m, f, x, qt, qf);
     hands_digit_pose fp, tp;
     pose_capsule fc[HANDS_MAX_DOF];
-    if (hands_digit_fk(m, f, qf, NULL, &fp, NULL) != HANDS_OK)
-        return -1;
+    hands_digit_fk(m, f, qf, NULL, &fp, NULL);
     int nf = hands__digit_capsules(m, f, qf, fc);
-    hands__touch t = {fp.tip, fp.pad_normal, fc[nf - 1], 0, o->gap_min, o->gap_max, o->max_steps};
-    t.s0 = t.other.radius + hands_hand_model_spec(m)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
-    hands_vec3 target = v3_madd(t.point, t.normal, t.s0);
-    /* step 2: reach, then turn the pad */
-    hands_ik_result r;
-    double qp[HANDS_THUMB_DOF];
-    if (hands_thumb_ik(m, target, NULL, NULL, qp, &r, NULL) != HANDS_OK || r.status != HANDS_IK_REACHED)
-        return -1;
-    hands_thumb_ik_options io = hands_thumb_ik_options_defaults();
-    io.use_direction = 1;
-    io.direction = v3_neg(fp.pad_normal);
-    io.max_iterations = o->pad_iterations;
-    if (hands_thumb_ik(m, target, qp, &io, qt, &r, NULL) != HANDS_OK || !(r.error < 1e-3))
-        memcpy(qt, qp, sizeof qp); /* the pad could not turn: keep the position solution */
-    /* step 3 */
+    hands__touch t = {fp.tip, fp.pad_normal, fc[nf - 1], s0, o->gap_min, o->gap_max, o->max_steps};
     double gap;
     int steps;
     if (hands__thumb_touch(m, &t, qt, &gap, &steps) != 0)
         return -1;
-    /* step 4 */
-    double least = hands__digits_min_gap(m, HANDS_THUMB, qt, f, qf);
+    memcpy(s->q, qt, sizeof qt);
+    double least = pinch_clearance(m, f, s);
     if (least < 0)
         return -1;
     hands_digit_fk(m, HANDS_THUMB, qt, NULL, &tp, NULL);
     info->tip_gap = gap;
     info->min_gap = least;
-    info->flexion = phi;
+    info->flexion = 0.5 * (qf[1] / sp->digit[f].upper[1] + qf[2] / sp->digit[f].upper[2]);
     info->direction_error = acos(fmax(-1.0, fmin(1.0, -v3_dot(tp.pad_normal, fp.pad_normal))));
     info->steps = steps;
     return 0;
@@ -147,20 +315,18 @@ static int attempt(const hands_hand_model *m, hands_finger f, double phi, const 
 
 static hands_status check_options(const hands_pinch_options *o, hands_error *err)
 {
-    if (!(o->flexion >= 0 && o->flexion <= 1) || !(o->min_flexion >= 0 && o->min_flexion <= o->flexion) ||
-        !(o->flexion_step > 0 && o->flexion_step <= 1))
+    if (!(o->pad_weight > 0 && o->pad_weight <= 1) || !(o->naturalness >= 0 && o->naturalness <= 1))
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
-                           "pinch options: flexion %g, min_flexion %g, flexion_step %g must satisfy"
-                           " 0 <= min_flexion <= flexion <= 1 and 0 < flexion_step <= 1",
-                           o->flexion, o->min_flexion, o->flexion_step);
+                           "pinch options: pad_weight %g must lie in (0, 1] m and naturalness %g in [0, 1]",
+                           o->pad_weight, o->naturalness);
     if (!(o->gap_max > 0 && o->gap_max <= 0.01) || !(o->gap_min >= 0 && o->gap_min < o->gap_max))
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
                            "pinch options: gaps [%g, %g] m must satisfy 0 <= gap_min < gap_max <= 0.01",
                            o->gap_min, o->gap_max);
-    if (o->max_steps < 1 || o->pad_iterations < 1)
+    if (o->max_steps < 1 || o->max_iterations < 1)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
-                           "pinch options: max_steps %d and pad_iterations %d must be >= 1", o->max_steps,
-                           o->pad_iterations);
+                           "pinch options: max_steps %d and max_iterations %d must be >= 1", o->max_steps,
+                           o->max_iterations);
     return HANDS_OK;
 }
 
@@ -175,21 +341,21 @@ hands_status hands_pinch_compute(const hands_hand_model *model, hands_finger f, 
     hands_status st = check_options(&o, err);
     if (st != HANDS_OK)
         return st;
-    double qf[HANDS_FINGER_DOF], qt[HANDS_THUMB_DOF];
     hands_pinch_info local;
-    for (int k = 0;; k++) { /* phi = flexion, flexion - step, ..., min_flexion last */
-        double phi = fmax(o.flexion - k * o.flexion_step, o.min_flexion);
-        if (attempt(model, f, phi, &o, qf, qt, &local) == 0) {
-            memcpy(state->q, qt, sizeof qt);
-            memcpy(state->q + hands_finger_offset(f), qf, sizeof qf);
+    /* both starts; then both again with the pads' weight quartered, for hands whose pads cannot
+     * face where the tips meet: the tips first, the pads as close as they then come */
+    for (int k = 0; k < 4; k++) {
+        hands_hand_state s = *state;
+        hands_pinch_options ok = o;
+        ok.pad_weight = k < 2 ? o.pad_weight : 0.25 * o.pad_weight;
+        if (attempt(model, f, k % 2, &ok, &s, &local) == 0) {
+            *state = s;
             if (info)
                 *info = local;
             return HANDS_OK;
         }
-        if (phi <= o.min_flexion)
-            break;
     }
     return hands__fail(err, HANDS_ERR_UNREACHABLE,
-                       "pinch-T%c: the thumb cannot touch the %s finger's tip at any flexion in [%g, %g]",
-                       "TIMRL"[f], hands_finger_name(f), o.min_flexion, o.flexion);
+                       "pinch-T%c: the thumb cannot touch the %s finger's pad without a link overlapping"
+                       " another digit", "TIMRL"[f], hands_finger_name(f));
 }

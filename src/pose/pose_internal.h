@@ -18,6 +18,11 @@ typedef struct pose_capsule {
 int hands__digit_capsules(const hands_hand_model *m, hands_finger f, const double *q,
                           pose_capsule *caps);
 
+/* The same plus, for a finger, its metacarpal (CMC -> MCP, fixed in the palm) last.
+ * caps[HANDS_MAX_DOF + 1]; returns how many were written (the distal link is at
+ * hands__digit_capsules' count - 1). */
+int hands__digit_capsules_all(const hands_hand_model *m, hands_finger f, const double *q, pose_capsule *caps);
+
 /* Distance between the segments p0-p1 and q0-q1 (either may be a point), m. Closed form: the
  * interior stationary point of the squared distance when it lies in the unit square, else the
  * least of the four endpoint-to-segment distances (the minimum of a convex quadratic over a
@@ -30,6 +35,12 @@ double hands__capsule_gap(const pose_capsule *a, const pose_capsule *b);
 /* The least capsule gap between any link of digit f at qf and any link of digit g at qg. */
 double hands__digits_min_gap(const hands_hand_model *m, hands_finger f, const double *qf,
                              hands_finger g, const double *qg);
+
+/* The same, leaving out the pair of distal links when skip_distal is nonzero (two digits whose
+ * tips touch on purpose). Fingers count their metacarpal capsules (CMC -> MCP, fixed in the
+ * palm) as links too. */
+double hands__digits_min_gap_except(const hands_hand_model *m, hands_finger f, const double *qf,
+                                    hands_finger g, const double *qg, int skip_distal);
 
 /* A thumb-touch search (pinch.c): the thumb target runs along point + s normal until the gap
  * between the thumb's distal capsule and `other` lies in [gap_min, gap_max], aiming at their

@@ -92,7 +92,9 @@ static void flat_posture(const hands_hand_model *m, hands_hand_state *s)
 {
     const hands_hand_spec *sp = hands_hand_model_spec(m);
     const hands_digit_spec *t = &sp->digit[HANDS_THUMB];
-    double thumb[HANDS_THUMB_DOF] = {0, t->lower[1], -0.6, 0, 0};
+    /* the thumb straight and pointing outward: CMC extended (radial) and adducted toward the
+     * palm plane as far as they go, no axial rotation */
+    double thumb[HANDS_THUMB_DOF] = {0, t->lower[1], t->lower[2], 0, 0};
     for (int j = 0; j < HANDS_THUMB_DOF; j++)
         s->q[j] = clampd(thumb[j], t->lower[j], t->upper[j]);
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
@@ -103,7 +105,7 @@ static void flat_posture(const hands_hand_model *m, hands_hand_state *s)
     }
 }
 
-/* The fingers' link capsules, fixed while the fist's thumb moves. */
+/* The fingers' link capsules and metacarpals, fixed while the fist's thumb moves. */
 typedef struct finger_caps {
     pose_capsule c[HANDS_FINGER_COUNT * HANDS_MAX_DOF];
     int n;
@@ -113,17 +115,17 @@ static void collect_fingers(const hands_hand_model *m, const hands_hand_state *s
 {
     fc->n = 0;
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
-        fc->n += hands__digit_capsules(m, (hands_finger)f, s->q + hands_finger_offset((hands_finger)f), fc->c + fc->n);
+        fc->n += hands__digit_capsules_all(m, (hands_finger)f, s->q + hands_finger_offset((hands_finger)f), fc->c + fc->n);
 }
 
-/* Least gap between the thumb's phalanges at q and the fingers. The metacarpal is left out: it is
- * the thenar side of the palm, which the curled fingertips of a broad fist press into. */
-static double thumb_gap(const hands_hand_model *m, const double *q, const finger_caps *fc)
+/* Least gap between the thumb's links at q, from link `first` on (0: the metacarpal, 1: the
+ * phalanges), and the fingers. */
+static double thumb_gap(const hands_hand_model *m, const double *q, const finger_caps *fc, int first)
 {
     pose_capsule t[HANDS_MAX_DOF];
     int n = hands__digit_capsules(m, HANDS_THUMB, q, t);
     double g = INFINITY;
-    for (int i = 1; i < n; i++)
+    for (int i = first; i < n; i++)
         for (int j = 0; j < fc->n; j++)
             g = fmin(g, hands__capsule_gap(&t[i], &fc->c[j]));
     return g;
@@ -135,30 +137,118 @@ static void thumb_lerp(const double *a, const double *b, double t, double *q)
         q[j] = a[j] + t * (b[j] - a[j]);
 }
 
-/* The fist: fingers fully flexed; the thumb swings in joint space from its flat posture toward
- * its closed one (q2..q5 at their upper limits, q1 as at rest) until its phalanges first touch
- * a finger (capsule gap in [1e-5, 1e-4] m): march in 1/16 steps to the first sample in or below that
- * band, then bisect. A thumb that meets nothing ends closed. Returns the final gap. */
+/* Least gap between finger f's links at q and the thumb's at qt. */
+static double finger_thumb_gap(const hands_hand_model *m, hands_finger f, const double *q, const double *qt)
+{
+    return hands__digits_min_gap(m, f, q, HANDS_THUMB, qt);
+}
+
+/* A fist's finger: q1 0, MCP and PIP fully flexed; where the curled finger would reach into
+ * the thumb at qt, the PIP flexes only until it touches it (gap in [1e-5, 1e-4] m, bisection). */
+static void fist_finger(const hands_hand_model *m, hands_finger f, const double *qt, double *q)
+{
+    const hands_digit_spec *d = &hands_hand_model_spec(m)->digit[f];
+    q[0] = clampd(0, d->lower[0], d->upper[0]);
+    q[1] = d->upper[1];
+    q[2] = d->upper[2];
+    hands_finger_apply_coupling(m, f, q);
+    if (finger_thumb_gap(m, f, q, qt) >= 1e-5)
+        return;
+    double lo = d->lower[2], hi = d->upper[2];
+    for (int i = 0; i < 60; i++) {
+        q[2] = 0.5 * (lo + hi);
+        hands_finger_apply_coupling(m, f, q);
+        double g = finger_thumb_gap(m, f, q, qt);
+        if (g >= 1e-5 && g <= 1e-4)
+            return;
+        if (g > 1e-4)
+            lo = q[2];
+        else
+            hi = q[2];
+    }
+    q[2] = lo;
+    hands_finger_apply_coupling(m, f, q);
+}
+
+/* Starts of the fist's thumb: rest, then the CMC more extended and abducted, which keeps the
+ * metacarpal clear of the curled fingertips. */
+static const double fist_starts[4][HANDS_THUMB_DOF] = {
+    {0}, {0.3, -0.3, 0.6, 0.5, 0.7}, {0.6, -0.35, 0.9, 0.6, 0.8}, {0.0, -0.35, 0.3, 0.8, 1.0}};
+
+/* The fist's thumb over the fingers, as a fist closes: its pad on the outer face of finger f's
+ * intermediate phalanx (which lies across the bottom of the fist) at fraction `at` from the PIP,
+ * or for at < 0 of its proximal phalanx (across the front) at fraction -at back from the PIP,
+ * touching within [1e-5, 1e-4] m by the pinch's touch search, from each start in turn (the first
+ * is rest); 0 with q filled when no link of the thumb from `first` on then overlaps a finger. */
+static int fist_thumb_on(const hands_hand_model *m, hands_finger f, double at, const hands_hand_state *rest,
+                         const finger_caps *fc, int first, const double *qf, double *q, double *gap)
+{
+    pose_capsule c[HANDS_MAX_DOF];
+    int n = hands__digit_capsules(m, f, qf, c);
+    if (n < 3)
+        return -1;
+    /* at >= 0: on the intermediate phalanx, from the PIP; < 0: on the proximal one, back from it */
+    const pose_capsule *on = at >= 0 ? &c[n - 2] : &c[n - 3];
+    v3 point = at >= 0 ? v3_lerp(on->a, on->b, at) : v3_lerp(on->b, on->a, -at);
+    v3 axis = v3_normalize_or(v3_sub(on->b, on->a), v3_make(1, 0, 0));
+    v3 out = v3_normalize_or(v3_make(1, 0, -1), v3_make(0, 0, -1)); /* the fist's front and bottom */
+    v3 normal = v3_normalize_or(v3_sub(out, v3_scale(axis, v3_dot(out, axis))), out);
+    const hands_hand_spec *sp = hands_hand_model_spec(m);
+    hands__touch t = {point, normal, *on, on->radius + sp->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1], 1e-5,
+                      1e-4, 40};
+    for (int k = 0; k < 4; k++) {
+        int steps;
+        memcpy(q, k == 0 ? rest->q : fist_starts[k], HANDS_THUMB_DOF * sizeof *q);
+        if (hands__thumb_touch(m, &t, q, gap, &steps) == 0 && thumb_gap(m, q, fc, first) >= 1e-5 - 1e-12)
+            return 0;
+    }
+    return -1;
+}
+
+/* The thumb placed over the index or middle finger (fist_thumb_on, the first target that
+ * works), its links from `first` on clear of the fingers in *s; 0 with q filled. */
+static int fist_thumb(const hands_hand_model *m, const hands_hand_state *rest, const hands_hand_state *s, int first,
+                      double *q, double *g)
+{
+    static const double at[4] = {-0.1, -0.25, 0.25, 0.5};
+    finger_caps fc;
+    collect_fingers(m, s, &fc);
+    for (int f = HANDS_INDEX; f <= HANDS_MIDDLE; f++)
+        for (int k = 0; k < 4; k++)
+            if (fist_thumb_on(m, (hands_finger)f, at[k], rest, &fc, first, s->q + hands_finger_offset((hands_finger)f), q,
+                              g) == 0)
+                return 0;
+    return -1;
+}
+
+/* The fist: fingers fully flexed, but where a curled finger would reach into the relaxed thumb
+ * (a short or broad hand's index into the thenar side) its PIP stops where it touches it; the
+ * thumb over the index or middle finger, every link clear. Where that fails the
+ * thumb swings in joint space from its flat posture toward its closed one (q2..q5 at their
+ * upper limits, q1 as at rest) until it first touches a finger (capsule gap in [1e-5, 1e-4] m):
+ * march in 1/16 steps to the first sample in or below that band, then bisect. A thumb that
+ * meets nothing ends closed. Returns the final gap of the thumb's links to the fingers. */
 static double fist_posture(const hands_hand_model *m, const hands_hand_state *rest, hands_hand_state *s)
 {
     enum { MARCH = 16, BISECT = 40 };
     const double gmin = 1e-5, gmax = 1e-4;
     const hands_hand_spec *sp = hands_hand_model_spec(m);
     const hands_digit_spec *t = &sp->digit[HANDS_THUMB];
-    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
-        const hands_digit_spec *d = &sp->digit[f];
-        double *q = s->q + hands_finger_offset((hands_finger)f);
-        q[0] = clampd(0, d->lower[0], d->upper[0]);
-        q[1] = d->upper[1];
-        q[2] = d->upper[2];
-        hands_finger_apply_coupling(m, (hands_finger)f, q);
+    double q[HANDS_THUMB_DOF], g;
+    finger_caps fc;
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
+        fist_finger(m, (hands_finger)f, rest->q, s->q + hands_finger_offset((hands_finger)f));
+    if (fist_thumb(m, rest, s, 0, q, &g) == 0) {
+        memcpy(s->q, q, sizeof q);
+        collect_fingers(m, s, &fc);
+        return thumb_gap(m, q, &fc, 0);
     }
+    collect_fingers(m, s, &fc);
     hands_hand_state flat;
     flat_posture(m, &flat);
-    finger_caps fc;
-    collect_fingers(m, s, &fc);
     double closed[HANDS_THUMB_DOF] = {rest->q[0], t->upper[1], t->upper[2], t->upper[3], t->upper[4]};
-    double q[HANDS_THUMB_DOF], lo = 0, g = thumb_gap(m, flat.q, &fc), glo = g;
+    double lo = 0, glo;
+    g = glo = thumb_gap(m, flat.q, &fc, 0);
     memcpy(q, flat.q, sizeof q);
     if (g <= gmax) { /* already touching when flat: keep it there */
         memcpy(s->q, q, sizeof q);
@@ -167,7 +257,7 @@ static double fist_posture(const hands_hand_model *m, const hands_hand_state *re
     int k = 1;
     for (; k <= MARCH; k++) {
         thumb_lerp(flat.q, closed, (double)k / MARCH, q);
-        g = thumb_gap(m, q, &fc);
+        g = thumb_gap(m, q, &fc, 0);
         if (g <= gmax)
             break;
         lo = (double)k / MARCH, glo = g;
@@ -177,7 +267,7 @@ static double fist_posture(const hands_hand_model *m, const hands_hand_state *re
         for (int i = 0; i < BISECT && !(g >= gmin && g <= gmax); i++) {
             double mid = 0.5 * (lo + hi);
             thumb_lerp(flat.q, closed, mid, q);
-            g = thumb_gap(m, q, &fc);
+            g = thumb_gap(m, q, &fc, 0);
             if (g > gmax)
                 lo = mid, glo = g;
             else if (g < gmin)

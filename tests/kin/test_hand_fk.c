@@ -54,8 +54,9 @@ static void test_finger_tip_closed_form(void **state)
  *   link 1: Rz(90) Rx(-90) -> x1 = (0,1,0), y1 = (0,0,-1), z1 = (-1,0,0)
  *   link 2: Rz(90) then a = L1 along the new x, i.e. along y1: + (0, 0, -L1); x2 = y1, y2 = -x1
  *   link 3: Rz(90), + L2 along y2 = (0,-1,0); x3 = y2 = (0,-1,0), y3 = -x2 = (0,0,1)
- *   link 4: Rz(0),  + L3 along x3.
- * tip = (xm, -L2 - L3, -L1); last frame x = (0,-1,0), y (pad) = (0,0,1). */
+ *   link 4: Rz(0),  + L3 along x3, then Rx(alpha4) turns the pad about the bone.
+ * tip = (xm, -L2 - L3, -L1); last frame x = (0,-1,0), y = (0,0,1), z = x X y = (-1,0,0), so the
+ * pad (y after Rx(alpha4)) = cos(alpha4) y + sin(alpha4) z = (-sin alpha4, 0, cos alpha4). */
 static void test_middle_finger_dh_by_hand(void **state)
 {
     (void)state;
@@ -70,9 +71,10 @@ static void test_middle_finger_dh_by_hand(void **state)
     assert_near(p.tip.y, -L2 - L3, 1e-15);
     assert_near(p.tip.z, -L1, 1e-15);
     assert_near(p.frame[1].pos.z, -L1, 1e-15); /* the PIP */
-    assert_near(p.pad_normal.x, 0, 1e-15);
+    double a4 = d->link[3].alpha;
+    assert_near(p.pad_normal.x, -sin(a4), 1e-15);
     assert_near(p.pad_normal.y, 0, 1e-15);
-    assert_near(p.pad_normal.z, 1, 1e-15);
+    assert_near(p.pad_normal.z, cos(a4), 1e-15);
     hands_hand_model_destroy(m);
 }
 

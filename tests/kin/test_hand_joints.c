@@ -109,8 +109,11 @@ static void test_flat_hand_by_hand(void **state)
         assert_int_equal(hands_hand_joint_poses(m, &st, NULL, jp, NULL), HANDS_OK);
         for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
             for (int i = 1; i < 5; i++) {
+                /* the distal bone (its joint and the tip) is turned about itself by the pad's
+                 * axial rotation, the tip link's alpha */
+                double a = i >= 3 ? hands_hand_model_spec(m)->digit[f].link[3].alpha : 0;
                 const hands_joint_pose *j = &jp[first_joint[f] + i];
-                assert_near(axis(j, 1).z, 1, 1e-9);
+                assert_near(axis(j, 1).z, cos(a), 1e-9);
                 assert_true(axis(j, 2).x < -0.9);
             }
         hands_vec3 x = axis(&jp[0], 0), y = axis(&jp[0], 1), z = axis(&jp[0], 2);

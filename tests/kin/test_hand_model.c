@@ -138,14 +138,15 @@ static void test_limits(void **state)
     hands_hand_state_rest(m, &st);
     for (int f = 0; f < HANDS_FINGER_COUNT; f++)
         assert_int_equal(hands_finger_check_limits(m, (hands_finger)f, st.q + hands_finger_offset((hands_finger)f), 1), -1);
-    /* the rest thumb sits on the paper's joint-space goal */
-    assert_near(st.q[2], 2 * (st.q[1] - 3.14159265358979323846 / 6), 1e-12);
+    /* the rest thumb sits on the thumb IK's joint-space goal q1 = q3, q5 = 7/5 q4 (hand.h) */
+    assert_near(st.q[0], st.q[2], 1e-12);
     assert_near(st.q[4], 1.4 * st.q[3], 1e-12);
     hands_hand_model_destroy(m);
 }
 
-/* Tip motion of the thumb for a small step of joint j from the rest posture (unit vector). */
-static hands_vec3 thumb_step(const hands_hand_model *m, int j, hands_vec3 *pad)
+/* Tip motion of the thumb for a small step of joint j from the rest posture (unit vector), and
+ * the rate of its pad normal (per radian). */
+static hands_vec3 thumb_step(const hands_hand_model *m, int j, hands_vec3 *pad, hands_vec3 *dpad)
 {
     hands_hand_state st;
     hands_hand_state_rest(m, &st);
@@ -155,15 +156,20 @@ static hands_vec3 thumb_step(const hands_hand_model *m, int j, hands_vec3 *pad)
     hands_digit_fk(m, HANDS_THUMB, st.q, NULL, &b, NULL);
     if (pad)
         *pad = a.pad_normal;
+    if (dpad)
+        *dpad = (hands_vec3){(b.pad_normal.x - a.pad_normal.x) / 1e-5, (b.pad_normal.y - a.pad_normal.y) / 1e-5,
+                             (b.pad_normal.z - a.pad_normal.z) / 1e-5};
     hands_vec3 d = {b.tip.x - a.tip.x, b.tip.y - a.tip.y, b.tip.z - a.tip.z};
     double n = sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
     return (hands_vec3){d.x / n, d.y / n, d.z / n};
 }
 
 /* Anatomical directions of the default thumb at rest, in the palm frame (+Y radial, the palm
- * facing -Z): MCP and IP flexion curl the tip toward the palm side and the fingers (-Z, -Y) with
- * the pad facing palmar-ulnar; CMC flexion carries it across the front of the palm (-Y, -Z);
- * palmar abduction lifts it toward the palm side (-Z). The old thumb flexed toward +Z. */
+ * facing -Z). The relaxed thumb's pad faces ulnar, toward the index finger's radial side (the
+ * WebXR generic hand's relaxed thumb: pad (0.47, -0.88, -0.09)); MCP and IP flexion curl the tip
+ * toward it, ulnar; CMC flexion carries the thumb ulnar across the palm; palmar abduction lifts
+ * it away from the palm (-Z); pronation (q1) turns the pad from ulnar toward the fingers' pads
+ * above it (+Z). The thumb before this one flexed toward the back of the hand. */
 static void test_thumb_directions(void **state)
 {
     (void)state;
@@ -173,13 +179,15 @@ static void test_thumb_directions(void **state)
         p.hand_length = sizes[k][0], p.hand_breadth = sizes[k][1];
         hands_hand_model *m = NULL;
         assert_int_equal(hands_hand_model_create(&p, &m, NULL), HANDS_OK);
-        hands_vec3 pad, d4 = thumb_step(m, 3, &pad), d5 = thumb_step(m, 4, NULL);
-        hands_vec3 d2 = thumb_step(m, 1, NULL), d3 = thumb_step(m, 2, NULL);
-        assert_true(d4.z < -0.5 && d4.y < -0.2);
-        assert_true(d5.z < -0.3 && d5.y < -0.1);
-        assert_true(pad.z < -0.3 && pad.y < -0.1);
-        assert_true(d2.y < -0.2 && d2.z < -0.5);
-        assert_true(d3.z < -0.3);
+        hands_vec3 pad, dpad1;
+        hands_vec3 d4 = thumb_step(m, 3, &pad, NULL), d5 = thumb_step(m, 4, NULL, NULL);
+        hands_vec3 d2 = thumb_step(m, 1, NULL, NULL), d3 = thumb_step(m, 2, NULL, NULL);
+        thumb_step(m, 0, NULL, &dpad1);
+        assert_true(pad.y < -0.7);
+        assert_true(d4.y < -0.7 && d5.y < -0.7);
+        assert_true(d2.y < -0.7);
+        assert_true(d3.z < -0.6);
+        assert_true(dpad1.z > 0.5);
         /* the rest metacarpal (CMC -> MCP) points distally */
         hands_hand_state st;
         hands_hand_state_rest(m, &st);

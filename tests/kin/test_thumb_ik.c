@@ -166,11 +166,11 @@ static void test_pad_direction(void **state)
     hands_hand_model_destroy(m);
 }
 
-/* The null-space goal pulls the posture toward q3 = 2 (q2 - pi/6), q5 = 7/5 q4 along the way
+/* The null-space goal pulls the posture toward q1 = q3, q5 = 7/5 q4 (hand.h) along the way
  * from a start far off that goal. */
 static double goal_deviation(const double *q)
 {
-    return fabs(q[2] - 2 * (q[1] - PI / 6)) + fabs(q[4] - 1.4 * q[3]);
+    return fabs(q[0] - q[2]) + fabs(q[4] - 1.4 * q[3]);
 }
 
 static void test_secondary_goal(void **state)
@@ -181,9 +181,9 @@ static void test_secondary_goal(void **state)
     test_rng_seed(&rng, 31);
     double with = 0, without = 0;
     for (int k = 0; k < 300; k++) {
-        double q[5] = {test_rng_uniform(&rng, -0.2, 0.6), test_rng_uniform(&rng, 0.3, 0.9), 0,
+        double q[5] = {test_rng_uniform(&rng, -0.2, 0.8), test_rng_uniform(&rng, -0.2, 0.6), 0,
                        test_rng_uniform(&rng, 0, 0.6), 0};
-        q[2] = 2 * (q[1] - PI / 6) + test_rng_uniform(&rng, -0.1, 0.1); /* near the goal */
+        q[2] = q[0] + test_rng_uniform(&rng, -0.1, 0.1); /* near the goal */
         q[4] = 1.4 * q[3];
         hands_digit_pose p;
         hands_digit_fk(m, HANDS_THUMB, q, NULL, &p, NULL);

@@ -75,4 +75,46 @@ static inline int ref_digit_capsules(const hands_hand_model *m, hands_finger f, 
     return n;
 }
 
+/* A finger's metacarpal capsule (CMC -> MCP, fixed in the palm), in the palm frame of the
+ * model's side; 0 for the thumb (its metacarpal is a link). */
+static inline int ref_metacarpal_capsule(const hands_hand_model *m, hands_finger f, ref_capsule *out)
+{
+    const hands_hand_spec *s = hands_hand_model_spec(m);
+    const hands_digit_spec *d = &s->digit[f];
+    if (f == HANDS_THUMB || !(d->metacarpal_radius > 0))
+        return 0;
+    double k = s->side == HANDS_LEFT ? -1 : 1;
+    out->a = (hands_vec3){d->metacarpal.x, k * d->metacarpal.y, d->metacarpal.z};
+    out->b = (hands_vec3){d->base.pos.x, k * d->base.pos.y, d->base.pos.z};
+    out->r = d->metacarpal_radius;
+    return 1;
+}
+
+/* The least capsule gap between links of two different digits of a whole hand state: every
+ * pair, finger metacarpals included, two metacarpals excepted (bones of one palm); with
+ * touching = index .. little, the distal links of the thumb and that finger are left out too
+ * (a pinch's tips touch on purpose). Brute force over all pairs. */
+static inline double ref_hand_min_gap(const hands_hand_model *m, const hands_hand_state *st, int touching)
+{
+    ref_capsule c[HANDS_FINGER_COUNT][6];
+    int n[HANDS_FINGER_COUNT], links[HANDS_FINGER_COUNT];
+    for (int f = 0; f < HANDS_FINGER_COUNT; f++) {
+        links[f] = ref_digit_capsules(m, (hands_finger)f, st->q + hands_finger_offset((hands_finger)f), c[f]);
+        n[f] = links[f] + ref_metacarpal_capsule(m, (hands_finger)f, &c[f][links[f]]);
+    }
+    double best = INFINITY;
+    for (int f = 0; f < HANDS_FINGER_COUNT; f++)
+        for (int g = f + 1; g < HANDS_FINGER_COUNT; g++)
+            for (int i = 0; i < n[f]; i++)
+                for (int j = 0; j < n[g]; j++) {
+                    if (i >= links[f] && j >= links[g])
+                        continue;
+                    if (f == HANDS_THUMB && g == touching && i == links[f] - 1 && j == links[g] - 1)
+                        continue;
+                    double d = ref_capsule_gap(&c[f][i], &c[g][j]);
+                    best = d < best ? d : best;
+                }
+    return best;
+}
+
 #endif

@@ -95,14 +95,34 @@ static void check_capsules(hands_side side)
         if (side == HANDS_LEFT && f == HANDS_INDEX)
             assert_true(c[2].b.y < 0);
     }
-    /* two digits' least gap = the least of the pairwise gaps, by the reference search */
-    ref_capsule rt[5], ri[5];
+    /* two digits' least gap = the least of the pairwise gaps, the index's metacarpal included,
+     * by the reference search; without the distal pair when asked */
+    ref_capsule rt[6], ri[6];
     int nt = ref_digit_capsules(m, HANDS_THUMB, q[0], rt), ni = ref_digit_capsules(m, HANDS_INDEX, q[1], ri);
-    double best = INFINITY;
+    int nm = ni + ref_metacarpal_capsule(m, HANDS_INDEX, &ri[ni]);
+    assert_int_equal(nm, ni + 1);
+    double best = INFINITY, but_distal = INFINITY;
     for (int i = 0; i < nt; i++)
-        for (int j = 0; j < ni; j++)
-            best = fmin(best, ref_capsule_gap(&rt[i], &ri[j]));
+        for (int j = 0; j < nm; j++) {
+            double g = ref_capsule_gap(&rt[i], &ri[j]);
+            best = fmin(best, g);
+            if (!(i == nt - 1 && j == ni - 1))
+                but_distal = fmin(but_distal, g);
+        }
     assert_near(hands__digits_min_gap(m, HANDS_THUMB, q[0], HANDS_INDEX, q[1]), best, 1e-9);
+    assert_near(hands__digits_min_gap_except(m, HANDS_THUMB, q[0], HANDS_INDEX, q[1], 1), but_distal, 1e-9);
+    /* two fingers' metacarpals are one palm's bones: not a pair */
+    double qm[4] = {0, 0, 0, 0};
+    ref_capsule a[6], b[6];
+    int na = ref_digit_capsules(m, HANDS_INDEX, qm, a), nb = ref_digit_capsules(m, HANDS_MIDDLE, qm, b);
+    na += ref_metacarpal_capsule(m, HANDS_INDEX, &a[na]);
+    nb += ref_metacarpal_capsule(m, HANDS_MIDDLE, &b[nb]);
+    double fingers = INFINITY;
+    for (int i = 0; i < na; i++)
+        for (int j = 0; j < nb; j++)
+            if (!(i == na - 1 && j == nb - 1))
+                fingers = fmin(fingers, ref_capsule_gap(&a[i], &b[j]));
+    assert_near(hands__digits_min_gap(m, HANDS_INDEX, qm, HANDS_MIDDLE, qm), fingers, 1e-9);
     /* bad input: no capsules */
     pose_capsule c[HANDS_MAX_DOF];
     assert_int_equal(hands__digit_capsules(m, HANDS_FINGER_COUNT, q[1], c), 0);

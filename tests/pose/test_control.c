@@ -57,11 +57,11 @@ static void test_set_digit(void **state)
     for (int j = 0; j < HANDS_HAND_DOF; j++)
         if (j < 5 || j >= 9)
             assert_near(s.q[j], keep.q[j], 0);
-    /* thumb: all five free, limits -0.35 .. 0.90 for q1 */
+    /* thumb: all five free, q1 clamped to its lower limit (-0.60) */
     double t[5] = {-1, 0.2, 0.3, 0.4, 0.5};
     assert_int_equal(hands_pose_set_digit(m, HANDS_THUMB, t, &s, &clamped, NULL), HANDS_OK);
     assert_int_equal(clamped, 1);
-    assert_near(s.q[0], -0.35, 0);
+    assert_near(s.q[0], -0.60, 0);
     assert_near(s.q[4], 0.5, 0);
     /* bad input leaves the state alone */
     hands_hand_state before = s;
@@ -160,12 +160,11 @@ static void test_close_every_group(void **state)
 
 /* The spread rule by hand, with the default hand's numbers (src/kin/hand_model.c): knuckles at
  * y = 0.25 B (index), 0 (middle), -0.23 B (ring), -0.44 B (little); q1 limits index +-0.35,
- * middle and ring +-0.30, little -0.45 .. 0.30; the thumb's q2 limits -0.10 .. 1.10 and rest
- * q2 = pi/6 + 0.08. */
+ * middle and ring +-0.30, little -0.45 .. 0.30; the thumb's q2 (CMC flexion) limits
+ * -0.35 .. 1.00 and rest q2 = 0.1. */
 static void test_spread_rule(void **state)
 {
     (void)state;
-    const double PI = 3.14159265358979323846;
     for (int side = 0; side < 2; side++) {
         hands_hand_model *m = test_hand_model(side ? HANDS_LEFT : HANDS_RIGHT);
         hands_hand_state start;
@@ -202,8 +201,8 @@ static void test_spread_rule(void **state)
                 for (int j = 1; j < 4; j++) /* only the first joint moves */
                     assert_near(s.q[o + j], start.q[o + j], 0);
             }
-            double rest2 = PI / 6 + 0.08;
-            double want2 = !(g & 1u) ? start.q[1] : rest2 + cases[c].amount * (-0.10 - rest2);
+            double rest2 = 0.1;
+            double want2 = !(g & 1u) ? start.q[1] : rest2 + cases[c].amount * (-0.35 - rest2);
             assert_near(s.q[1], want2, 1e-12);
             for (int j = 0; j < 5; j++)
                 if (j != 1)
@@ -212,7 +211,7 @@ static void test_spread_rule(void **state)
         /* the thumb inward goes across the palm toward q2's upper limit */
         hands_hand_state s = start;
         assert_int_equal(hands_pose_spread(m, HANDS_FINGER_BIT_THUMB, -0.5, &s, NULL), HANDS_OK);
-        assert_near(s.q[1], PI / 6 + 0.08 + 0.5 * (1.10 - PI / 6 - 0.08), 1e-12);
+        assert_near(s.q[1], 0.1 + 0.5 * (1.00 - 0.1), 1e-12);
         assert_int_equal(hands_pose_spread(m, 0, 0.5, &s, NULL), HANDS_ERR_INVALID_ARGUMENT);
         assert_int_equal(hands_pose_spread(m, 3, -1.01, &s, NULL), HANDS_ERR_INVALID_ARGUMENT);
         hands_hand_model_destroy(m);

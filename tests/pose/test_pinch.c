@@ -1,8 +1,10 @@
 /* Relaxed pinches: for hands of 0.14 .. 0.22 m, both sides and several breadths, the thumb and
  * the finger tips touch (distal capsule gap in [0, 0.1 mm], measured by an independent search),
- * no pair of their link capsules interpenetrates, every angle is inside its limits, the finger
- * flexion is the documented fraction of the fist, the other fingers are untouched; options
- * steer the gap; bad input and impossible pinches fail cleanly. */
+ * the pads face (within 0.5 rad for TI and TM, 0.7 for TR and TL: in a pulp pinch people press
+ * the pads within about 20 degrees of opposite, force vectors 160 +- 5 degrees apart), no two
+ * links of different digits interpenetrate (every pair of the hand, by brute force), every
+ * angle is inside its limits, the other fingers are untouched; options steer the gap and the
+ * facing; bad input and impossible pinches fail cleanly. */
 #include <math.h>
 #include <string.h>
 
@@ -33,23 +35,16 @@ static double check_pinch(const hands_hand_model *m, hands_finger f, const hands
     ref_capsule ct[5], cf[5];
     int nt = ref_digit_capsules(m, HANDS_THUMB, qt, ct), nf = ref_digit_capsules(m, f, qf, cf);
     assert_true(nt == 3 && nf == 3);
-    double tip_gap = ref_capsule_gap(&ct[nt - 1], &cf[nf - 1]), least = INFINITY;
-    for (int i = 0; i < nt; i++)
-        for (int j = 0; j < nf; j++)
-            least = fmin(least, ref_capsule_gap(&ct[i], &cf[j]));
+    double tip_gap = ref_capsule_gap(&ct[nt - 1], &cf[nf - 1]);
+    double least = ref_hand_min_gap(m, s, (int)f);
     if (!(tip_gap >= gap_lo && tip_gap <= gap_hi && least >= -1e-9))
         print_error("%s: tip gap %.3g m, least link gap %.3g m\n", hands_finger_name(f), tip_gap, least);
     assert_true(tip_gap >= gap_lo && tip_gap <= gap_hi);
     assert_true(least >= -1e-9);
     assert_near(info->tip_gap, tip_gap, 1e-9);
-    assert_near(info->min_gap, least, 1e-9);
-    /* the finger: q1 as at rest, q2, q3 the reported fraction of the way to their upper limits */
-    hands_hand_state rest;
-    hands_hand_state_rest(m, &rest);
-    const double *r = rest.q + hands_finger_offset(f);
-    assert_near(qf[0], r[0], 1e-15);
-    for (int j = 1; j < 3; j++)
-        assert_near(qf[j], r[j] + info->flexion * (sp->digit[f].upper[j] - r[j]), 1e-12);
+    assert_true(info->min_gap >= least - 1e-9);
+    /* the reported flexion: the mean of q2, q3 as fractions of their upper limits */
+    assert_near(info->flexion, 0.5 * (qf[1] / sp->digit[f].upper[1] + qf[2] / sp->digit[f].upper[2]), 1e-12);
     /* the other fingers are untouched */
     for (int g = HANDS_INDEX; g < HANDS_FINGER_COUNT; g++)
         if (g != (int)f)
@@ -78,7 +73,13 @@ static void pinch_all(double length, double ratio, hands_side side)
             print_error("L %.3f, B/L %.2f: %s\n", length, ratio, e.message);
         assert_int_equal(st, HANDS_OK);
         check_pinch(m, (hands_finger)f, &before, &s, &info, 0, 1e-4);
-        assert_true(info.flexion <= 0.3 + 1e-12 && info.flexion >= 0);
+        /* the pads face for the breadths of adult hands (B/L up to 0.5); on broader ones the
+         * little finger lies beyond the facing thumb's reach, and TL meets tip first */
+        double limit = f <= HANDS_MIDDLE ? 0.5 : (ratio <= 0.5 || f == HANDS_RING ? 0.7 : INFINITY);
+        if (!(info.direction_error <= limit))
+            print_error("L %.3f, B/L %.2f, %s: pads %.3f rad from facing\n", length, ratio,
+                        hands_finger_name((hands_finger)f), info.direction_error);
+        assert_true(info.direction_error <= limit);
     }
     hands_hand_model_destroy(m);
 }
@@ -125,25 +126,35 @@ static void test_left_mirrors_right(void **state)
     hands_hand_model_destroy(l);
 }
 
-/* The options steer the result: another gap window is met, another flexion is used. */
+/* The options steer the result: another gap window is met; a weaker pull toward the natural
+ * pinch gives another pinch, as valid. */
 static void test_options(void **state)
 {
     (void)state;
     hands_hand_model *m = make(0.19, 0.085 / 0.19, HANDS_RIGHT);
     hands_pinch_options o = hands_pinch_options_defaults();
-    assert_near(o.flexion, 0.3, 0);
     assert_near(o.gap_min, 1e-5, 0);
     assert_near(o.gap_max, 1e-4, 0);
     o.gap_min = 2e-3; /* 2 .. 2.5 mm apart */
     o.gap_max = 2.5e-3;
-    o.flexion = 0.2;
-    hands_hand_state before, s;
+    hands_hand_state before, s, d;
     hands_hand_state_rest(m, &before);
     s = before;
     hands_pinch_info info;
     assert_int_equal(hands_pinch_compute(m, HANDS_RING, &o, &s, &info, NULL), HANDS_OK);
     check_pinch(m, HANDS_RING, &before, &s, &info, 2e-3, 2.5e-3);
-    assert_near(info.flexion, 0.2, 1e-12);
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+        o = hands_pinch_options_defaults();
+        d = s = before;
+        assert_int_equal(hands_pinch_compute(m, (hands_finger)f, &o, &d, NULL, NULL), HANDS_OK);
+        o.naturalness *= 0.5;
+        assert_int_equal(hands_pinch_compute(m, (hands_finger)f, &o, &s, &info, NULL), HANDS_OK);
+        check_pinch(m, (hands_finger)f, &before, &s, &info, 0, 1e-4);
+        double moved = 0;
+        for (int j = 0; j < HANDS_THUMB_DOF; j++)
+            moved = fmax(moved, fabs(s.q[j] - d.q[j]));
+        assert_true(moved > 1e-3);
+    }
     hands_hand_model_destroy(m);
 }
 
@@ -159,25 +170,31 @@ static void test_bad_input(void **state)
     assert_int_equal(hands_pinch_compute(m, HANDS_FINGER_COUNT, NULL, &s, NULL, &e), HANDS_ERR_INVALID_ARGUMENT);
     assert_int_equal(hands_pinch_compute(NULL, HANDS_INDEX, NULL, &s, NULL, &e), HANDS_ERR_INVALID_ARGUMENT);
     assert_int_equal(hands_pinch_compute(m, HANDS_INDEX, NULL, NULL, NULL, &e), HANDS_ERR_INVALID_ARGUMENT);
-    hands_pinch_options bad[6];
-    for (int i = 0; i < 6; i++)
+    hands_pinch_options bad[7];
+    for (int i = 0; i < 7; i++)
         bad[i] = hands_pinch_options_defaults();
-    bad[0].flexion = 1.5;
-    bad[1].min_flexion = 0.5; /* above flexion */
-    bad[2].flexion_step = 0;
+    bad[0].pad_weight = 0;
+    bad[1].naturalness = -1;
+    bad[2].max_iterations = 0;
     bad[3].gap_min = 2e-4;    /* above gap_max */
     bad[4].gap_max = NAN;
-    bad[5].pad_iterations = 0;
-    for (int i = 0; i < 6; i++) {
+    bad[5].max_steps = 0;
+    bad[6].naturalness = NAN;
+    for (int i = 0; i < 7; i++) {
         assert_int_equal(hands_pinch_compute(m, HANDS_INDEX, &bad[i], &s, NULL, &e), HANDS_ERR_INVALID_ARGUMENT);
         assert_non_null(strstr(e.message, "pinch options"));
     }
-    /* a finger curled into the fist is out of the thumb's reach: unreachable, state untouched */
-    hands_pinch_options fist = hands_pinch_options_defaults();
-    fist.flexion = fist.min_flexion = 1.0;
-    assert_int_equal(hands_pinch_compute(m, HANDS_INDEX, &fist, &s, NULL, &e), HANDS_ERR_UNREACHABLE);
+    /* a thumb locked straight in its relaxed pose cannot meet the index finger's pad:
+     * unreachable, state untouched */
+    hands_hand_spec spec = *hands_hand_model_spec(m);
+    for (int j = 0; j < HANDS_THUMB_DOF; j++)
+        spec.digit[HANDS_THUMB].lower[j] = spec.digit[HANDS_THUMB].upper[j] = 0;
+    hands_hand_model *locked = NULL;
+    assert_int_equal(hands_hand_model_create_from_spec(&spec, &locked, NULL), HANDS_OK);
+    assert_int_equal(hands_pinch_compute(locked, HANDS_INDEX, NULL, &s, NULL, &e), HANDS_ERR_UNREACHABLE);
     assert_non_null(strstr(e.message, "pinch-TI"));
     assert_memory_equal(&s, &keep, sizeof s);
+    hands_hand_model_destroy(locked);
     hands_hand_model_destroy(m);
 }
 
@@ -186,11 +203,13 @@ static void test_no_allocation(void **state)
 {
     (void)state;
     hands_hand_model *m = test_hand_model(HANDS_RIGHT);
-    hands_hand_state st;
-    hands_hand_state_rest(m, &st);
+    hands_hand_state rest, st[4];
+    hands_hand_state_rest(m, &rest);
+    for (int k = 0; k < 4; k++)
+        st[k] = rest;
     assert_no_allocation({
         for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
-            assert_int_equal(hands_pinch_compute(m, (hands_finger)f, NULL, &st, NULL, NULL), HANDS_OK);
+            assert_int_equal(hands_pinch_compute(m, (hands_finger)f, NULL, &st[f - 1], NULL, NULL), HANDS_OK);
     });
     hands_hand_model_destroy(m);
 }

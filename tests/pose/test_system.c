@@ -1,6 +1,8 @@
 /* System postures: names and reserved names, the palm region (hand-computed box), rest, flat
- * and fist (fingertips in the region; the thumb touching but not inside a finger), pinches as
- * a set, the maximum spreads (hands_hand_max_spread, and geometric similarity across sizes). */
+ * and fist (fingertips in the region; the thumb touching but not inside a finger, over the
+ * index or middle finger), the thumb where the anatomy puts it (radial and palmar at rest and
+ * flat), no two links of different digits overlapping in any system posture (every pair, by
+ * brute force), pinches as a set, the maximum spreads. */
 #include <math.h>
 #include <string.h>
 
@@ -87,27 +89,42 @@ static void check_fist(const hands_hand_model *m, const hands_system_postures *s
         const double *q = fist->q + hands_finger_offset((hands_finger)f);
         assert_near(q[0], 0, 0);
         assert_near(q[1], sp->digit[f].upper[1], 0);
-        assert_near(q[2], sp->digit[f].upper[2], 0);
+        assert_true(q[2] <= sp->digit[f].upper[2]);
         assert_near(q[3], 2.0 / 3.0 * q[2], 1e-12);
+        /* a PIP may stop short of its limit where the curled finger met the thumb's thenar side
+         * (a short or broad hand's index); the no-overlap check below covers it */
+        assert_true(q[2] >= sp->digit[f].lower[2]);
         hands_vec3 tip = j[4 + 5 * f];
+        if (q[2] < sp->digit[f].upper[2])
+            continue; /* stopped by the thumb: not curled into the palm's region */
         if (!hands_palm_region_contains(&r, tip))
             print_error("%s tip (%.4f, %.4f, %.4f) outside the palm region\n", hands_finger_name((hands_finger)f), tip.x,
                         tip.y, tip.z);
         assert_true(hands_palm_region_contains(&r, tip));
     }
-    /* the thumb: inside its limits, its phalanges touching the fingers within 0.1 mm */
+    /* the thumb: inside its limits, touching the fingers within 0.1 mm */
     assert_int_equal(hands_finger_check_limits(m, HANDS_THUMB, fist->q, 0), -1);
     ref_capsule t[5], c[5];
     int nt = ref_digit_capsules(m, HANDS_THUMB, fist->q, t);
     double least = INFINITY;
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
         int n = ref_digit_capsules(m, (hands_finger)f, fist->q + hands_finger_offset((hands_finger)f), c);
-        for (int a = 1; a < nt; a++) /* phalanges: the metacarpal is the palm's thenar side */
+        for (int a = 0; a < nt; a++)
             for (int b = 0; b < n; b++)
                 least = fmin(least, ref_capsule_gap(&t[a], &c[b]));
     }
     assert_true(least >= 0 && least <= 1e-4);
     assert_near(sys->fist_thumb_gap, least, 1e-9);
+    /* the thumb tip on the palm side, over the index or middle finger: within 25 mm (scaled
+     * with the hand) of one of their intermediate phalanges */
+    hands_vec3 tip = j[4];
+    double near = INFINITY;
+    for (int f = HANDS_INDEX; f <= HANDS_MIDDLE; f++)
+        near = fmin(near, ref_point_segment(tip, j[5 * f + 2], j[5 * f + 3]));
+    if (!(tip.z < 0 && near <= 0.025 * sp->hand_length / 0.19))
+        print_error("fist thumb tip (%.4f, %.4f, %.4f), %.1f mm from the index/middle intermediate\n", tip.x, tip.y,
+                    tip.z, 1000 * near);
+    assert_true(tip.z < 0 && near <= 0.025 * sp->hand_length / 0.19);
 }
 
 static void test_rest_flat_fist(void **state)
@@ -122,16 +139,38 @@ static void test_rest_flat_fist(void **state)
         hands_hand_state rest;
         hands_hand_state_rest(m, &rest);
         assert_memory_equal(&sys.posture[HANDS_POSTURE_REST], &rest, sizeof rest);
-        /* flat: fingers straight, thumb straight in the palm plane and stretched outward
-         * (q2 lower limit -0.10, q3 = -0.6 at its lower limit -0.60) */
+        /* flat: fingers straight, the thumb straight and pointing outward, its CMC extended and
+         * adducted to their limits */
+        const hands_digit_spec *td = &hands_hand_model_spec(m)->digit[HANDS_THUMB];
         const double *q = sys.posture[HANDS_POSTURE_FLAT].q;
-        const double thumb[5] = {0, -0.10, -0.60, 0, 0};
+        const double thumb[5] = {0, td->lower[1], td->lower[2], 0, 0};
         for (int j = 0; j < 5; j++)
             assert_near(q[j], thumb[j], 1e-15);
         for (int j = 5; j < HANDS_HAND_DOF; j++)
             assert_near(q[j], 0, 0);
         /* flat: the fingertips lie in the palm plane, ahead of the knuckles */
         hands_vec3 jp[HANDS_JOINT_COUNT];
+        hands_hand_joint_positions(m, &sys.posture[HANDS_POSTURE_FLAT], NULL, jp, NULL);
+        double side = k == 1 ? -1 : 1, L = sizes[k][0], B = sizes[k][1];
+        /* the thumb tip radial of the index knuckle by a quarter of the breadth and not behind the
+         * back of the hand (the default hand: y >= 0.05 m, z <= 0.01 m; WebXR generic hand's flat
+         * thumb tip: 0.072 m radial, 0.056 m palmar) */
+        assert_true(side * jp[4].y >= side * jp[6].y + 0.25 * B);
+        assert_true(jp[4].z <= 0.01 * L / 0.19);
+        if (k == 1)
+            assert_true(-jp[4].y >= 0.05 && jp[4].z <= 0.01);
+        /* rest: the thumb tip radial of the index knuckle and on the palm side */
+        hands_hand_joint_positions(m, &rest, NULL, jp, NULL);
+        assert_true(side * jp[4].y > side * jp[6].y && jp[4].z < 0);
+        /* every system posture: no two links of different digits overlap (a pinch's own two
+         * distal links touch on purpose) */
+        for (int p = 0; p < HANDS_SYSTEM_POSTURE_COUNT; p++) {
+            hands_finger pf = hands_pinch_finger((hands_system_posture)p);
+            double g = ref_hand_min_gap(m, &sys.posture[p], (int)pf);
+            if (!(g >= -1e-9))
+                print_error("L %.2f B %.3f %s: links %.4f m deep\n", L, B, hands_system_posture_name((hands_system_posture)p), -g);
+            assert_true(g >= -1e-9);
+        }
         hands_hand_joint_positions(m, &sys.posture[HANDS_POSTURE_FLAT], NULL, jp, NULL);
         for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
             assert_near(jp[4 + 5 * f].z, 0, 1e-12);
