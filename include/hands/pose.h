@@ -149,8 +149,9 @@ hands_status hands_system_postures_compute(const hands_hand_model *model, hands_
                                            hands_error *err);
 
 /* The paper's maximum spreads (4.4.1), from hands_hand_max_spread: spread[f] for f = index ..
- * little is the thumb-finger tip distance with the hand flat and the thumb pointing outward,
- * spread[HANDS_THUMB] = 0; returns the hand's maximum spread, the largest of them (m). */
+ * little is the widest thumb-finger aperture a grasp can use (between the pads' surfaces, the
+ * finger flat, the thumb straight on the palm side with the pads facing), spread[HANDS_THUMB]
+ * = 0; returns the hand's maximum spread, the largest of them (m). */
 double hands_hand_spreads(const hands_hand_model *model, double spread[HANDS_FINGER_COUNT]);
 
 /* ---- single-finger control ------------------------------------------------------------------ */

@@ -147,18 +147,37 @@ double hands_digit_reach(const hands_hand_model *model, hands_finger f)
     return fmax(best, v3_dist(chain_fk(c, q, NULL).p, c->base.p));
 }
 
+/* Thumb-finger aperture between the pads' surfaces, when a grasp can use it: the thumb tip on
+ * the palm side, the pads within SPREAD_FACING of facing each other and each within it of the
+ * line between the tips (the pinch line the forces run along); -1 otherwise. Right-hand palm
+ * frame. */
+#define SPREAD_FACING 0.7
+static double usable_aperture(v3 tt, v3 tp, double rt, v3 ft, v3 fp, double rf)
+{
+    double d = v3_dist(tt, ft), c = cos(SPREAD_FACING);
+    if (!(tt.z < 0) || !(d > 0))
+        return -1;
+    v3 u = v3_scale(v3_sub(ft, tt), 1 / d);
+    if (v3_dot(tp, u) < c || -v3_dot(fp, u) < c || -v3_dot(tp, fp) < c)
+        return -1;
+    return d - rt - rf;
+}
+
 double hands_hand_max_spread(const hands_hand_model *model, hands_finger f)
 {
     if (!model || f <= HANDS_THUMB || f >= HANDS_FINGER_COUNT)
         return 0;
-    enum { G = 9 };
+    enum { G = 11 };
     const hands_digit_spec *dt = &model->spec.digit[HANDS_THUMB], *df = &model->spec.digit[f];
-    v3 ftip[G];
+    double rt = dt->radius[HANDS_THUMB_DOF - 1], rf = df->radius[HANDS_FINGER_DOF - 1];
+    v3 ftip[G], fpad[G];
     for (int i = 0; i < G; i++) {
         double q[4] = {grid(df->lower[0], df->upper[0], i, G), clampd(0, df->lower[1], df->upper[1]),
                        clampd(0, df->lower[2], df->upper[2]), 0};
         hands_finger_apply_coupling(model, f, q);
-        ftip[i] = chain_fk(&model->chain[f], q, NULL).p;
+        rframe t = chain_fk(&model->chain[f], q, NULL);
+        ftip[i] = t.p;
+        fpad[i] = v3_make(t.R.m[0][1], t.R.m[1][1], t.R.m[2][1]);
     }
     double best = 0;
     for (int i = 0; i < G * G * G; i++) {
@@ -167,9 +186,10 @@ double hands_hand_max_spread(const hands_hand_model *model, hands_finger f)
             q[j] = grid(dt->lower[j], dt->upper[j], r % G, G);
         q[3] = clampd(0, dt->lower[3], dt->upper[3]);
         q[4] = clampd(0, dt->lower[4], dt->upper[4]);
-        v3 tt = chain_fk(&model->chain[HANDS_THUMB], q, NULL).p;
+        v3 tt, tp;
+        hands__thumb_fk_fast(model, q, &tt, &tp);
         for (int k = 0; k < G; k++)
-            best = fmax(best, v3_dist(tt, ftip[k]));
+            best = fmax(best, usable_aperture(tt, tp, rt, ftip[k], fpad[k], rf));
     }
     return best;
 }

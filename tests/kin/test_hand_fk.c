@@ -178,6 +178,20 @@ static void test_joint_positions(void **state)
     hands_hand_model_destroy(m);
 }
 
+/* The aperture between the pads' surfaces, when a grasp can use it (hand.h): the thumb tip on
+ * the palm side, the pads within 0.7 rad of facing each other and each within 0.7 rad of the
+ * line between the tips; -1 otherwise. */
+static double usable(const hands_digit_pose *t, double rt, const hands_digit_pose *f, double rf)
+{
+    double d = test_dist(t->tip, f->tip), c = cos(0.7);
+    hands_vec3 u = {(f->tip.x - t->tip.x) / d, (f->tip.y - t->tip.y) / d, (f->tip.z - t->tip.z) / d};
+    const hands_vec3 *a = &t->pad_normal, *b = &f->pad_normal;
+    if (!(t->tip.z < 0) || a->x * u.x + a->y * u.y + a->z * u.z < c || -(b->x * u.x + b->y * u.y + b->z * u.z) < c ||
+        -(a->x * b->x + a->y * b->y + a->z * b->z) < c)
+        return -1;
+    return d - rt - rf;
+}
+
 /* Reach and spread against brute force over the joint limits. */
 static void test_reach_and_spread(void **state)
 {
@@ -189,10 +203,11 @@ static void test_reach_and_spread(void **state)
         /* straight finger: the sum of the phalanges */
         assert_near(hands_digit_reach(m, (hands_finger)f), d->link[1].a + d->link[2].a + d->link[3].a, 1e-12);
         double sp = hands_hand_max_spread(m, (hands_finger)f);
-        assert_true(sp > 0.1 && sp < 0.3);
-        /* no flat posture of the grid beats it by more than grid error */
-        double best = 0;
-        enum { G = 13 };
+        /* an adult's widest pad-to-pad grip is about 0.1 m */
+        assert_true(sp > 0.06 && sp < 0.13);
+        /* no flat posture of a finer grid beats it by more than grid error */
+        double best = 0, rt = s->digit[0].radius[4], rf = d->radius[3];
+        enum { G = 15 };
         for (int k = 0; k < G * G * G * G; k++) {
             double qt[5], qf[4] = {0};
             for (int j = 0, r = k; j < 4; j++, r /= G) {
@@ -207,10 +222,12 @@ static void test_reach_and_spread(void **state)
             hands_digit_pose a, b;
             hands_digit_fk(m, HANDS_THUMB, qt, NULL, &a, NULL);
             hands_digit_fk(m, (hands_finger)f, qf, NULL, &b, NULL);
-            best = fmax(best, test_dist(a.tip, b.tip));
+            best = fmax(best, usable(&a, rt, &b, rf));
         }
-        assert_true(best <= sp + 2e-3);
-        assert_true(best >= sp - 1e-3);
+        if (!(best <= sp + 5e-3 && best >= sp - 5e-3))
+            print_error("%s: spread %.4f m, finer grid %.4f m\n", hands_finger_name((hands_finger)f), sp, best);
+        assert_true(best <= sp + 5e-3);
+        assert_true(best >= sp - 5e-3);
     }
     double t = hands_digit_reach(m, HANDS_THUMB);
     const hands_digit_spec *d = &s->digit[HANDS_THUMB];

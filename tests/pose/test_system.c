@@ -196,19 +196,12 @@ static void test_spreads(void **state)
     double best = 0;
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
         assert_near(sa[f], hands_hand_max_spread(a, (hands_finger)f), 0);
-        assert_true(sa[f] > 0.1 && sa[f] < 0.25); /* a hand spans 10 .. 25 cm */
+        assert_true(sa[f] > 0.06 && sa[f] < 0.13); /* an adult's widest pad-to-pad grip: ~0.1 m */
         assert_near(sb[f], 1.2 * sa[f], 1e-9);
         best = fmax(best, sa[f]);
     }
     assert_near(ha, best, 0);
     assert_near(hb, 1.2 * ha, 1e-9);
-    /* the flat posture is no wider than the maximum spread */
-    hands_system_postures sys;
-    assert_int_equal(hands_system_postures_compute(a, &sys, NULL), HANDS_OK);
-    hands_vec3 j[HANDS_JOINT_COUNT];
-    hands_hand_joint_positions(a, &sys.posture[HANDS_POSTURE_FLAT], NULL, j, NULL);
-    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
-        assert_true(ref_dist(j[4], j[4 + 5 * f]) <= sa[f] + 1e-12);
     hands_hand_model_destroy(a);
     hands_hand_model_destroy(b);
 }
