@@ -139,7 +139,10 @@ typedef struct hands_digit_spec {
 
 typedef struct hands_hand_spec {
     hands_side side;
-    double hand_length;            /* m: wrist joint centre to the end of the middle finger */
+    double hand_length;            /* m: the anthropometric hand length, distal wrist crease to the
+                                      end of the middle finger (the default hand puts the wrist
+                                      joint centre, the palm frame's origin, 0.04 of it behind
+                                      the crease) */
     double hand_breadth;           /* m: across the MCP knuckles */
     double palm_thickness;         /* m: of the palm slab, centred on the XY plane */
     hands_digit_spec digit[HANDS_FINGER_COUNT];

@@ -103,16 +103,22 @@ typedef struct finger_anthro {
     double abd[2];      /* q1 range, rad */
     double radius[4];   /* metacarpal, proximal, middle, distal; x B */
     double pad;         /* the pad's axial rotation toward the thumb, rad */
+    double arch[2];     /* z of the MCP and of the CMC, x L: the palm's transverse arch */
 } finger_anthro;
 
 static const finger_anthro anthro[5] = {
-    {{0}, 0, 0, {0}, 0, {0}, {0}, 0}, /* thumb: below */
-    {{0.374, 0.265, 0.143, 0.097}, -0.015, 0.25, {0.166, 0.10}, 0.05, {-0.35, 0.35}, {0.11, 0.105, 0.095, 0.085}, 0.21},
-    {{0.373, 0.277, 0.170, 0.108}, 0.0, 0.0, {0.165, 0.03}, 0.0, {-0.30, 0.30}, {0.11, 0.105, 0.095, 0.085}, 0.14},
-    {{0.336, 0.259, 0.165, 0.107}, -0.040, -0.23, {0.152, -0.11}, -0.05, {-0.30, 0.30}, {0.105, 0.10, 0.09, 0.08}, 0.07},
-    {{0.295, 0.206, 0.117, 0.093}, -0.100, -0.44, {0.190, -0.29}, -0.12, {-0.45, 0.30}, {0.10, 0.09, 0.08, 0.075}, 0.16},
+    {{0}, 0, 0, {0}, 0, {0}, {0}, 0, {0}}, /* thumb: below */
+    {{0.374, 0.265, 0.143, 0.097}, -0.015, 0.25, {0.166, 0.10}, 0.05, {-0.35, 0.35}, {0.11, 0.105, 0.095, 0.085}, 0.21, {-0.0200, -0.0200}},
+    {{0.373, 0.277, 0.170, 0.108}, 0.0, 0.0, {0.165, 0.03}, 0.0, {-0.30, 0.30}, {0.11, 0.105, 0.095, 0.085}, 0.14, {0.0000, -0.0150}},
+    {{0.336, 0.259, 0.165, 0.107}, -0.040, -0.23, {0.152, -0.11}, -0.05, {-0.30, 0.30}, {0.105, 0.10, 0.09, 0.08}, 0.07, {-0.0050, -0.0115}},
+    {{0.295, 0.206, 0.117, 0.093}, -0.100, -0.44, {0.190, -0.29}, -0.12, {-0.45, 0.30}, {0.10, 0.09, 0.08, 0.075}, 0.16, {-0.0200, -0.0155}},
 };
 
+/* The palm frame's origin, the wrist joint centre, lies this far (x L) proximal of the distal
+ * wrist crease, from which the anthropometric hand length L and Buchholz's knuckle positions
+ * are measured: the WebXR generic hand's wrist joint, fitted with the default hand (hands
+ * posture import --fit-size), sits 0.04 L behind them. */
+#define WRIST_TO_CREASE 0.03
 #define TIP_FRACTION_FINGER 0.65
 #define TIP_FRACTION_THUMB 0.58
 #define THUMB_METACARPAL 0.21  /* x L: CMC -> MCP */
@@ -127,10 +133,10 @@ static void default_finger(hands_digit_spec *d, int f, double L, double B)
 {
     const finger_anthro *a = &anthro[f];
     double mid_x = L * (1.0 - anthro[HANDS_MIDDLE].seg[1] - anthro[HANDS_MIDDLE].seg[2] -
-                        anthro[HANDS_MIDDLE].seg[3]);
+                        anthro[HANDS_MIDDLE].seg[3]) + WRIST_TO_CREASE * L;
     memset(d, 0, sizeof *d);
     d->dof = 4;
-    d->base = yaw_frame(a->yaw, v3_make(mid_x + a->mcp_dx * L, a->mcp_y * B, 0));
+    d->base = yaw_frame(a->yaw, v3_make(mid_x + a->mcp_dx * L, a->mcp_y * B, a->arch[0] * L));
     d->link[0] = (hands_dh){0, -HANDS_PI / 2, 0, 0};
     d->link[1] = (hands_dh){a->seg[1] * L, 0, 0, 0};
     d->link[2] = (hands_dh){a->seg[2] * L, 0, 0, 0};
@@ -143,7 +149,7 @@ static void default_finger(hands_digit_spec *d, int f, double L, double B)
     d->radius[0] = 0;
     for (int j = 1; j < 4; j++)
         d->radius[j] = a->radius[j] * B;
-    d->metacarpal = v3_make(a->cmc[0] * L, a->cmc[1] * B, 0);
+    d->metacarpal = v3_make((a->cmc[0] + WRIST_TO_CREASE) * L, a->cmc[1] * B, a->arch[1] * L);
     d->metacarpal_radius = a->radius[0] * B;
     d->coupling = hands_coupling_linear(2.0 / 3.0);
 }

@@ -117,7 +117,11 @@ static void test_flat_hand_by_hand(void **state)
                 assert_true(axis(j, 2).x < -0.9);
             }
         hands_vec3 x = axis(&jp[0], 0), y = axis(&jp[0], 1), z = axis(&jp[0], 2);
-        assert_near(y.z, 1, 1e-9);
+        /* the wrist's bone runs to the middle metacarpal, a little below the palm plane (the
+         * palm's arch): its Y, the palm normal made perpendicular to it, has z = sqrt(1 - b.z^2) */
+        hands_vec3 mc = hands_hand_model_spec(m)->digit[HANDS_MIDDLE].metacarpal;
+        double bz = mc.z / sqrt(mc.x * mc.x + mc.y * mc.y + mc.z * mc.z);
+        assert_near(y.z, sqrt(1 - bz * bz), 1e-9);
         assert_true(z.x < -0.99 && x.y < -0.99);
         assert_near(jp[25].radius, 0.5 * hands_hand_model_spec(m)->palm_thickness, 1e-15);
         hands_hand_model_destroy(m);

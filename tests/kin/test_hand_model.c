@@ -81,10 +81,11 @@ static void test_sizes_scale(void **state)
         if (i == 0)
             ref = r;
         assert_near(r, ref, 1e-12);
-        /* the middle fingertip ends one hand length from the wrist (tip point + the pad rest) */
+        /* the middle fingertip ends one hand length from the wrist crease (tip point + the pad
+         * rest), the wrist joint 0.03 L behind the crease (src/kin/hand_model.c) */
         const hands_digit_spec *d = &hands_hand_model_spec(m)->digit[HANDS_MIDDLE];
         double to_end = d->base.pos.x + d->link[1].a + d->link[2].a + d->link[3].a / 0.65;
-        assert_near(to_end, lengths[i], 1e-12);
+        assert_near(to_end, 1.03 * lengths[i], 1e-12);
         hands_hand_model_destroy(m);
     }
     hands_hand_params bad = hands_hand_params_defaults();

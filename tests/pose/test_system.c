@@ -53,7 +53,8 @@ static void test_names(void **state)
 }
 
 /* The default hand's region, from the numbers documented in src/kin/hand_model.c: the middle
- * MCP at x = L (1 - 0.277 - 0.170 - 0.108) = 0.445 L (the most distal knuckle); the index MCP
+ * MCP at x = L (1 - 0.277 - 0.170 - 0.108 + 0.03) = 0.475 L (the most distal knuckle, the
+ * wrist joint 0.03 L behind the crease the lengths start from); the index MCP
  * at y = 0.25 B with a proximal radius 0.105 B, the little MCP at y = -0.44 B with 0.09 B. */
 static void test_palm_region(void **state)
 {
@@ -61,11 +62,11 @@ static void test_palm_region(void **state)
     const double L = 0.19, B = 0.085;
     hands_hand_model *m = make(L, B, HANDS_RIGHT);
     hands_palm_region r = hands_palm_region_of(m);
-    assert_near(r.x_max, 0.445 * L, 1e-12);
+    assert_near(r.x_max, 0.475 * L, 1e-12);
     assert_near(r.y_max, 0.355 * B, 1e-12);
     assert_near(r.y_min, -0.53 * B, 1e-12);
     assert_near(r.z_min, -0.25 * L, 1e-12);
-    hands_vec3 in = {0.05, 0, -0.02}, above = {0.05, 0, 0.001}, beyond = {0.09, 0, -0.02}, deep = {0.05, 0, -0.05};
+    hands_vec3 in = {0.05, 0, -0.02}, above = {0.05, 0, 0.001}, beyond = {0.095, 0, -0.02}, deep = {0.05, 0, -0.05};
     assert_true(hands_palm_region_contains(&r, in));
     assert_false(hands_palm_region_contains(&r, above));
     assert_false(hands_palm_region_contains(&r, beyond));
@@ -172,8 +173,8 @@ static void test_rest_flat_fist(void **state)
             assert_true(g >= -1e-9);
         }
         hands_hand_joint_positions(m, &sys.posture[HANDS_POSTURE_FLAT], NULL, jp, NULL);
-        for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
-            assert_near(jp[4 + 5 * f].z, 0, 1e-12);
+        for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) /* at the knuckle's height */
+            assert_near(jp[4 + 5 * f].z, hands_hand_model_spec(m)->digit[f].base.pos.z, 1e-12);
         check_fist(m, &sys);
         for (int f = 0; f < 4; f++) {
             assert_true(sys.pinch[f].tip_gap >= 0 && sys.pinch[f].tip_gap <= 1e-4);
