@@ -18,6 +18,8 @@ foreach(src ${HANDS_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/benchutil.c)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  # the benchmarks' data (data/generic-hand/, ...) is read from the source tree
+  target_compile_definitions(${name} PRIVATE HANDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE hands_static PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::ASSIMP
                         PkgConfig::CCD PkgConfig::QHULL m)
   if(src MATCHES "\\.cpp$")

@@ -3,10 +3,14 @@
 #include <string.h>
 
 #include "hand_cli.h"
+#include "rig_cli.h"
 
 static const char *const USAGE =
     "hands model [--hand-length L] [--hand-breadth B] [--side left|right] [--model FILE]"
-    " [--save FILE] [--json]\n  lengths in metres (hand length 0.12 .. 0.25)";
+    " [--from-rig FILE] [--save FILE] [--json]\n"
+    "  lengths in metres (hand length 0.12 .. 0.25)\n"
+    "  --from-rig FILE: the hand of a rig's bind pose (a glTF .glb/.gltf with WebXR hand joint names,\n"
+    "    or a joint list): its knuckles and bone lengths, the default joint axes and limits";
 
 static cJSON *digit_json(const hands_hand_model *m, hands_finger f)
 {
@@ -68,11 +72,29 @@ static void print_text(const hands_hand_model *m)
     }
 }
 
+/* The hand built from a rig's bind pose; NULL after printing the error (*rc = 1). */
+static hands_hand_model *model_from_rig(const char *path, const hand_cli *h, int *rc)
+{
+    hands_side side;
+    hands_rig_joints palm;
+    if ((*rc = rig_cli_load(path, h, NULL, &side, &palm)) != 0)
+        return NULL;
+    hands_hand_spec spec;
+    hands_hand_model *m = NULL;
+    hands_error err;
+    if (hands_hand_spec_from_rig(&palm, side, &spec, &err) != HANDS_OK ||
+        hands_hand_model_create_from_spec(&spec, &m, &err) != HANDS_OK) {
+        *rc = rig_cli_fail(path, &err);
+        return NULL;
+    }
+    return m;
+}
+
 int cli_cmd_model(int argc, char **argv)
 {
     hand_cli h;
     hand_cli_init(&h);
-    const char *save = NULL;
+    const char *save = NULL, *rig = NULL;
     for (int i = 1; i < argc; i++) {
         int r = hand_cli_option(&h, argc, argv, &i, USAGE);
         if (r < 0)
@@ -82,6 +104,9 @@ int cli_cmd_model(int argc, char **argv)
         if (!strcmp(argv[i], "--save")) {
             if (!(save = cli_take_string(argc, argv, &i)))
                 return cli_usage(USAGE, "--save needs a file");
+        } else if (!strcmp(argv[i], "--from-rig")) {
+            if (!(rig = cli_take_string(argc, argv, &i)))
+                return cli_usage(USAGE, "--from-rig needs a file");
         } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             printf("usage: %s\n", USAGE);
             return CLI_EXIT_OK;
@@ -89,8 +114,10 @@ int cli_cmd_model(int argc, char **argv)
             return cli_usage(USAGE, "unknown argument '%s'", argv[i]);
         }
     }
+    if (rig && (h.model_path || h.size_given))
+        return cli_usage(USAGE, "--from-rig takes its sizes from the rig: no --model, --hand-length or --hand-breadth");
     int mrc = 0;
-    hands_hand_model *m = hand_cli_model(&h, USAGE, &mrc);
+    hands_hand_model *m = rig ? model_from_rig(rig, &h, &mrc) : hand_cli_model(&h, USAGE, &mrc);
     if (!m)
         return mrc;
     hands_error err;

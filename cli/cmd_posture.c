@@ -12,6 +12,9 @@ static const char *const USAGE =
     "  delete NAME | rename OLD NEW [--overwrite]\n"
     "  close|open|spread --group LETTERS --amount A [--from POSTURE] [--save NAME]\n"
     "  paste POSTURE --group LETTERS [--from POSTURE] [--save NAME]\n"
+    "  import FILE [--name NAME] [--fit-size]   (a glTF .glb/.gltf rig with WebXR hand joint names, or\n"
+    "    a joint list as 'show --json' writes it: fits the angles, --fit-size the hand's size too,\n"
+    "    reports the residual of every joint (m); --name saves the posture)\n"
     "  angles: thumb q1..q5, then index, middle, ring, little q1..q4 (rad); groups from TIMRL;\n"
     "  amounts in [-1, 1]: close 0 rest .. 1 fist, open 0 rest .. 1 flat (negative: the other way),\n"
     "  spread 1 fans the group out, -1 draws it in (rules in include/hands/pose.h)";
@@ -39,6 +42,12 @@ static int parse_option(int argc, char **argv, int *i, posture_args *a)
         return take_value(argc, argv, i, &a->description);
     if (!strcmp(o, "--group"))
         return take_value(argc, argv, i, &a->group);
+    if (!strcmp(o, "--name"))
+        return take_value(argc, argv, i, &a->name);
+    if (!strcmp(o, "--fit-size")) {
+        a->fit_size = 1;
+        return 0;
+    }
     if (!strcmp(o, "--overwrite")) {
         a->overwrite = 1;
         return 0;
@@ -89,7 +98,7 @@ static int parse(int argc, char **argv, posture_args *a)
     }
     if (a->nwords == 0)
         return cli_usage(USAGE, "a command is required (list, show, save, delete, rename, close, open, spread,"
-                                " paste, pinch, spreads)");
+                                " paste, pinch, spreads, import)");
     return 0;
 }
 
@@ -98,7 +107,8 @@ static int words_of(const char *cmd)
 {
     static const struct { const char *name; int words; } table[] = {
         {"list", 1}, {"spreads", 1}, {"show", 2}, {"pinch", 2}, {"save", 2}, {"delete", 2},
-        {"rename", 3}, {"close", 1}, {"open", 1}, {"spread", 1}, {"paste", 2}};
+        {"rename", 3}, {"close", 1}, {"open", 1}, {"spread", 1}, {"paste", 2},
+        {"import", 2}};
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
         if (!strcmp(cmd, table[i].name))
             return table[i].words;
@@ -153,8 +163,7 @@ static int resolve(const posture_ctx *c, const char *name, posture_view *v, char
     return 0;
 }
 
-/* A name the library may take, checked before any file is touched (bad usage: exit 2). */
-static int check_new_name(const char *name)
+int posture_check_new_name(const char *name)
 {
     hands_error err;
     if (hands_posture_name_check(name, &err) != HANDS_OK)
@@ -164,8 +173,7 @@ static int check_new_name(const char *name)
     return 0;
 }
 
-/* Stores angles under name: lock, put, commit. */
-static int store(const posture_ctx *c, const char *name, const double *angles)
+int posture_store(const posture_ctx *c, const char *name, const double *angles)
 {
     hands_posture p;
     memset(&p, 0, sizeof p);
@@ -273,7 +281,7 @@ static int cmd_save(const posture_ctx *c, const char *name)
     const posture_args *a = c->a;
     if (!!a->from == !!a->has_angles)
         return cli_usage(USAGE, "save needs exactly one of --from POSTURE and --angles q1 .. q21");
-    int rc = check_new_name(name);
+    int rc = posture_check_new_name(name);
     if (rc)
         return rc;
     posture_view v;
@@ -289,7 +297,7 @@ static int cmd_save(const posture_ctx *c, const char *name)
         memset(&v, 0, sizeof v);
         memcpy(v.angles, s.q, sizeof v.angles);
     }
-    if ((rc = store(c, name, v.angles)) != 0)
+    if ((rc = posture_store(c, name, v.angles)) != 0)
         return rc;
     posture_view saved = {name, "user", a->description, {0}};
     memcpy(saved.angles, v.angles, sizeof saved.angles);
@@ -335,7 +343,7 @@ static int cmd_rename(const posture_ctx *c, const char *old_name, const char *ne
 {
     if (hands_system_posture_from_name(old_name, NULL))
         return cli_usage(USAGE, "'%s' is a system posture; it cannot be renamed", old_name);
-    int rc = check_new_name(new_name);
+    int rc = posture_check_new_name(new_name);
     return rc ? rc : edit_library(c, old_name, new_name);
 }
 
@@ -355,7 +363,7 @@ static int cmd_control(const posture_ctx *c, const char *cmd, const char *source
     if (!paste && !(a->amount >= -1 && a->amount <= 1))
         return cli_usage(USAGE, "--amount %g is outside [-1, 1]", a->amount);
     if (a->save) {
-        int rc = check_new_name(a->save);
+        int rc = posture_check_new_name(a->save);
         if (rc)
             return rc;
     }
@@ -381,7 +389,7 @@ static int cmd_control(const posture_ctx *c, const char *cmd, const char *source
     }
     if (st != HANDS_OK)
         return cli_fail(&err);
-    if (a->save && (rc = store(c, a->save, s.q)) != 0)
+    if (a->save && (rc = posture_store(c, a->save, s.q)) != 0)
         return rc;
     posture_view out = {a->save, a->save ? "user" : NULL, a->save ? a->description : NULL, {0}};
     memcpy(out.angles, s.q, sizeof out.angles);
@@ -421,6 +429,8 @@ static int run(posture_ctx *c)
         return cmd_delete(c, a->words[1]);
     if (!strcmp(cmd, "rename"))
         return cmd_rename(c, a->words[1], a->words[2]);
+    if (!strcmp(cmd, "import"))
+        return posture_cmd_import(c, a->words[1]);
     return cmd_control(c, cmd, a->words[1]);
 }
 

@@ -8,6 +8,8 @@ void hand_cli_init(hand_cli *h)
     h->params = hands_hand_params_defaults();
     h->model_path = NULL;
     h->json = 0;
+    h->side_given = 0;
+    h->size_given = 0;
 }
 
 int hand_cli_option(hand_cli *h, int argc, char **argv, int *i, const char *usage)
@@ -25,6 +27,7 @@ int hand_cli_option(hand_cli *h, int argc, char **argv, int *i, const char *usag
             h->params.hand_length = v;
         else
             h->params.hand_breadth = v;
+        h->size_given = 1;
         return 1;
     }
     if (!strcmp(a, "--side")) {
@@ -35,6 +38,7 @@ int hand_cli_option(hand_cli *h, int argc, char **argv, int *i, const char *usag
             h->params.side = HANDS_RIGHT;
         else
             return cli_usage(usage, "--side takes left or right, not '%s'", s ? s : ""), -1;
+        h->side_given = 1;
         return 1;
     }
     if (!strcmp(a, "--model")) {

@@ -9,6 +9,8 @@ typedef struct hand_cli {
     hands_hand_params params;
     const char *model_path; /* --model FILE: load instead of sizing */
     int json;
+    int side_given;         /* --side was given */
+    int size_given;         /* --hand-length or --hand-breadth was given */
 } hand_cli;
 
 void hand_cli_init(hand_cli *h);

@@ -11,13 +11,13 @@ typedef struct command {
 } command;
 
 static const command commands[] = {
-    {"model", cli_cmd_model, "print the hand model (DH table, limits, lengths, reach)"},
+    {"model", cli_cmd_model, "print the hand model (DH table, limits, lengths, reach), or build one from a rig"},
     {"fk", cli_cmd_fk, "forward kinematics of one finger or the thumb"},
     {"ik", cli_cmd_ik, "inverse kinematics: place a fingertip"},
     {"arm-ik", cli_cmd_arm_ik, "inverse kinematics of the arm for a palm pose"},
     {"arm-fk", cli_cmd_arm_fk, "forward kinematics of the arm: palm, elbow, wrist"},
     {"mesh-info", cli_cmd_mesh_info, "import a mesh and report its geometry"},
-    {"posture", cli_cmd_posture, "system postures, the posture library, group control"},
+    {"posture", cli_cmd_posture, "system postures, the posture library, group control, rig import"},
     {"classify", cli_cmd_classify, "classify an object as a primitive; with a scene, its surfaces"},
 };
 

@@ -14,8 +14,10 @@ typedef struct posture_args {
     const char *words[POSTURE_MAX_WORDS]; /* subcommand and its positional arguments */
     int nwords;
     const char *from, *save, *description, *group;
+    const char *name;           /* import --name NAME */
     double amount, angles[HANDS_HAND_DOF];
     int has_amount, has_angles, overwrite;
+    int fit_size;               /* import --fit-size */
 } posture_args;
 
 /* The system postures, computed on first use (list, delete, rename and save --angles need none). */
@@ -41,6 +43,20 @@ typedef struct posture_view {
     const char *description;    /* may be NULL */
     double angles[HANDS_HAND_DOF];
 } posture_view;
+
+/* A name the library may take, checked before any file is touched: prints the usage error and
+ * returns CLI_EXIT_USAGE if not, else 0. */
+int posture_check_new_name(const char *name);
+
+/* Stores angles[21] under name in c's library as `posture save` does (lock, put, commit; with
+ * --description and --overwrite); 0, or the exit code after printing the error. */
+int posture_store(const posture_ctx *c, const char *name, const double *angles);
+
+/* `hands posture import FILE` (posture_import.c). */
+int posture_cmd_import(const posture_ctx *c, const char *file);
+
+/* {"thumb": [5], "index": [4], ..., "little": [4]} of angles[21]. */
+cJSON *posture_json_angles(const double *angles);
 
 /* Adds "angles" (thumb .. little arrays) and "tips" (palm frame [x, y, z] per digit, for the
  * posture applied to the model) to o. */

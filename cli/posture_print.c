@@ -4,12 +4,18 @@
 
 #include "posture_cli.h"
 
-void posture_json_body(const posture_ctx *c, const double *angles, cJSON *o)
+cJSON *posture_json_angles(const double *angles)
 {
-    cJSON *a = cJSON_AddObjectToObject(o, "angles");
+    cJSON *a = cJSON_CreateObject();
     for (int f = 0; f < HANDS_FINGER_COUNT; f++)
         cJSON_AddItemToObject(a, hands_finger_name((hands_finger)f),
                               cli_json_doubles(angles + hands_finger_offset((hands_finger)f), hands_finger_dof((hands_finger)f)));
+    return a;
+}
+
+void posture_json_body(const posture_ctx *c, const double *angles, cJSON *o)
+{
+    cJSON_AddItemToObject(o, "angles", posture_json_angles(angles));
     hands_hand_state s;
     hands_hand_state_rest(c->model, &s);
     hands_vec3 joints[HANDS_JOINT_COUNT];

@@ -15,6 +15,7 @@
 #include "hands/scene.h"
 #include "hands/library.h"
 #include "hands/pose.h"
+#include "hands/rig.h"
 #include "hands/classify.h"
 #include "hands/environment.h"
 

@@ -1,6 +1,7 @@
 /* The fuzzing probe for the JSON readers (see json_probe.h). */
 #include "grasp/json_probe.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -98,6 +99,30 @@ static hands_status library(const char *text, size_t len, hands_error *err)
     return st;
 }
 
+static hands_status rig(const char *data, size_t len, hands_error *err)
+{
+    hands_rig_joints j;
+    hands_status st = hands_rig_parse(data, len, PROBE_NAME, &j, err);
+    if (st != HANDS_OK)
+        return st;
+    PROBE_CHECK(j.side_hint == HANDS_RIG_SIDE_UNKNOWN || j.side_hint == HANDS_RIGHT || j.side_hint == HANDS_LEFT);
+    for (int k = 0; k < HANDS_JOINT_COUNT; k++) {
+        PROBE_CHECK(j.present[k] == 1 || (k == HANDS_JOINT_COUNT - 1 && j.present[k] == 0));
+        PROBE_CHECK(isfinite(j.position[k].x) && isfinite(j.position[k].y) && isfinite(j.position[k].z));
+    }
+    for (int side = 0; side < 2; side++) {
+        hands_rig_joints p;
+        hands_error e;
+        hands_status ps = hands_rig_palm_frame(&j, (hands_side)side, &p, NULL, &e);
+        if (ps != HANDS_OK) {
+            check_failure(ps, &e);
+            continue;
+        }
+        PROBE_CHECK(p.position[0].x == 0 && p.position[0].y == 0 && p.position[0].z == 0);
+    }
+    return HANDS_OK;
+}
+
 hands__json_reader hands__json_probe_reader(unsigned char first)
 {
     int v = first >= '0' && first <= '9' ? first - '0' : first;
@@ -123,6 +148,7 @@ hands_status hands__json_probe(const unsigned char *data, size_t size)
     case HANDS__JSON_ARM: st = arm(text, &err); break;
     case HANDS__JSON_GOALS: st = goals(text, len, &err); break;
     case HANDS__JSON_LIBRARY: st = library(text, len, &err); break;
+    case HANDS__JSON_RIG: st = rig(text, len, &err); break;
     case HANDS__JSON_READERS: break;
     }
     if (st != HANDS_OK)

@@ -16,6 +16,8 @@ typedef enum hands__json_reader {
     HANDS__JSON_GOALS,     /* hands_goal_base_parse onto the built-in goals */
     HANDS__JSON_LIBRARY,   /* the posture library file's reader (what hands_posture_library_open
                               reads from disk) */
+    HANDS__JSON_RIG,       /* hands_rig_parse (glTF binary or JSON, joint lists), then
+                              hands_rig_palm_frame on both sides */
     HANDS__JSON_READERS
 } hands__json_reader;
 
