@@ -6,9 +6,11 @@
 #include "rig_cli.h"
 
 static const char *const USAGE =
-    "hands model [--hand-length L] [--hand-breadth B] [--side left|right] [--model FILE]"
-    " [--from-rig FILE] [--save FILE] [--json]\n"
+    "hands model [--hand-length L] [--hand-breadth B] [--side left|right] [--preset anatomical|paper]"
+    " [--model FILE] [--from-rig FILE] [--save FILE] [--json]\n"
     "  lengths in metres (hand length 0.12 .. 0.25)\n"
+    "  --preset paper: the paper's hand (pads square to the flexion plane, a flat palm); the default\n"
+    "    anatomical hand turns the finger pads toward the thumb and arches the knuckles\n"
     "  --from-rig FILE: the hand of a rig's bind pose (a glTF .glb/.gltf with WebXR hand joint names,\n"
     "    or a joint list): its knuckles and bone lengths, the default joint axes and limits";
 

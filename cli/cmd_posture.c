@@ -5,7 +5,7 @@
 #include "posture_cli.h"
 
 static const char *const USAGE =
-    "hands posture [--library FILE] [--hand-length L] [--hand-breadth B] [--side left|right]"
+    "hands posture [--library FILE] [--hand-length L] [--hand-breadth B] [--side left|right] [--preset P]"
     " [--model FILE] [--json] COMMAND\n"
     "  list | show NAME | pinch TI|TM|TR|TL | spreads\n"
     "  save NAME (--from POSTURE | --angles q1 .. q21) [--overwrite] [--description TEXT]\n"

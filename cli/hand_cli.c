@@ -41,6 +41,12 @@ int hand_cli_option(hand_cli *h, int argc, char **argv, int *i, const char *usag
         h->side_given = 1;
         return 1;
     }
+    if (!strcmp(a, "--preset")) {
+        const char *s = cli_take_string(argc, argv, i);
+        if (hands_hand_preset_from_name(s, &h->params.preset, NULL) != HANDS_OK)
+            return cli_usage(usage, "--preset takes anatomical or paper, not '%s'", s ? s : ""), -1;
+        return 1;
+    }
     if (!strcmp(a, "--model")) {
         h->model_path = cli_take_string(argc, argv, i);
         if (!h->model_path)

@@ -149,10 +149,24 @@ typedef struct hands_hand_spec {
 } hands_hand_spec;
 
 /* Sizing of the default model. */
+/* Which default hand. Both have the paper's structure (4-DOF planar fingers with the DIP
+ * coupled, a 5-DOF thumb); they differ in the anatomy the paper leaves out. */
+typedef enum hands_hand_preset {
+    HANDS_PRESET_ANATOMICAL = 0, /* the default: finger pads turned toward the thumb by their rest
+                                    supination, the knuckles on half the rig's transverse arch */
+    HANDS_PRESET_PAPER           /* the paper's hand: pads square to the flexion plane (every
+                                    tip link's alpha 0), knuckles and metacarpals in the palm plane */
+} hands_hand_preset;
+
+/* "anatomical" / "paper" (NULL for a bad value), and back (HANDS_ERR_NOT_FOUND names it). */
+const char *hands_hand_preset_name(hands_hand_preset p);
+hands_status hands_hand_preset_from_name(const char *name, hands_hand_preset *out, hands_error *err);
+
 typedef struct hands_hand_params {
     double hand_length;  /* m, 0.12 .. 0.25 (child .. large adult); default 0.19 */
     double hand_breadth; /* m, 0.05 .. 0.13 and 0.3 .. 0.65 x hand_length; default 0.085 */
     hands_side side;     /* default HANDS_RIGHT */
+    hands_hand_preset preset; /* default HANDS_PRESET_ANATOMICAL */
 } hands_hand_params;
 
 hands_hand_params hands_hand_params_defaults(void);

@@ -86,8 +86,26 @@ const char *hands_joint_name(int j)
 
 hands_hand_params hands_hand_params_defaults(void)
 {
-    hands_hand_params p = {0.19, 0.085, HANDS_RIGHT};
+    hands_hand_params p = {0.19, 0.085, HANDS_RIGHT, HANDS_PRESET_ANATOMICAL};
     return p;
+}
+
+static const char *const preset_names[2] = {"anatomical", "paper"};
+
+const char *hands_hand_preset_name(hands_hand_preset p)
+{
+    return (unsigned)p < 2 ? preset_names[p] : NULL;
+}
+
+hands_status hands_hand_preset_from_name(const char *name, hands_hand_preset *out, hands_error *err)
+{
+    for (int i = 0; name && i < 2; i++)
+        if (!strcmp(name, preset_names[i])) {
+            *out = (hands_hand_preset)i;
+            return HANDS_OK;
+        }
+    return hands__fail(err, HANDS_ERR_NOT_FOUND, "unknown hand preset '%s' (expected anatomical or paper)",
+                       name ? name : "(null)");
 }
 
 /* ---- the default hand -------------------------------------------------------------------- */
@@ -129,18 +147,19 @@ static hands_transform yaw_frame(double yaw, v3 pos)
     return xform_make(quat_from_axis_angle(v3_make(0, 0, 1), yaw), pos);
 }
 
-static void default_finger(hands_digit_spec *d, int f, double L, double B)
+static void default_finger(hands_digit_spec *d, int f, double L, double B, int paper)
 {
     const finger_anthro *a = &anthro[f];
+    double pad = paper ? 0 : a->pad, mcp_z = paper ? 0 : a->arch[0] * L, cmc_z = paper ? 0 : a->arch[1] * L;
     double mid_x = L * (1.0 - anthro[HANDS_MIDDLE].seg[1] - anthro[HANDS_MIDDLE].seg[2] -
                         anthro[HANDS_MIDDLE].seg[3]) + WRIST_TO_CREASE * L;
     memset(d, 0, sizeof *d);
     d->dof = 4;
-    d->base = yaw_frame(a->yaw, v3_make(mid_x + a->mcp_dx * L, a->mcp_y * B, a->arch[0] * L));
+    d->base = yaw_frame(a->yaw, v3_make(mid_x + a->mcp_dx * L, a->mcp_y * B, mcp_z));
     d->link[0] = (hands_dh){0, -HANDS_PI / 2, 0, 0};
     d->link[1] = (hands_dh){a->seg[1] * L, 0, 0, 0};
     d->link[2] = (hands_dh){a->seg[2] * L, 0, 0, 0};
-    d->link[3] = (hands_dh){a->seg[3] * TIP_FRACTION_FINGER * L, a->pad, 0, 0};
+    d->link[3] = (hands_dh){a->seg[3] * TIP_FRACTION_FINGER * L, pad, 0, 0};
     double lo[4] = {a->abd[0], -0.35, 0.0, 0}, hi[4] = {a->abd[1], 1.57, 1.75, 0};
     for (int j = 0; j < 4; j++) {
         d->lower[j] = lo[j];
@@ -149,7 +168,7 @@ static void default_finger(hands_digit_spec *d, int f, double L, double B)
     d->radius[0] = 0;
     for (int j = 1; j < 4; j++)
         d->radius[j] = a->radius[j] * B;
-    d->metacarpal = v3_make((a->cmc[0] + WRIST_TO_CREASE) * L, a->cmc[1] * B, a->arch[1] * L);
+    d->metacarpal = v3_make((a->cmc[0] + WRIST_TO_CREASE) * L, a->cmc[1] * B, cmc_z);
     d->metacarpal_radius = a->radius[0] * B;
     d->coupling = hands_coupling_linear(2.0 / 3.0);
 }
@@ -213,6 +232,8 @@ hands_status hands_hand_spec_default(const hands_hand_params *params, hands_hand
                            "hand_breadth: %g m is %.2f x the hand length; expected 0.3 .. 0.65", p.hand_breadth, ratio);
     if (p.side != HANDS_RIGHT && p.side != HANDS_LEFT)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "side: unknown value %d", (int)p.side);
+    if (!hands_hand_preset_name(p.preset))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "preset: unknown value %d", (int)p.preset);
     memset(spec, 0, sizeof *spec);
     spec->side = p.side;
     spec->hand_length = p.hand_length;
@@ -220,7 +241,7 @@ hands_status hands_hand_spec_default(const hands_hand_params *params, hands_hand
     spec->palm_thickness = 0.3 * p.hand_breadth;
     default_thumb(&spec->digit[HANDS_THUMB], p.hand_length, p.hand_breadth);
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
-        default_finger(&spec->digit[f], f, p.hand_length, p.hand_breadth);
+        default_finger(&spec->digit[f], f, p.hand_length, p.hand_breadth, p.preset == HANDS_PRESET_PAPER);
     return HANDS_OK;
 }
 

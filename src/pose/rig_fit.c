@@ -435,7 +435,7 @@ static double project_size(double *L, double *B)
 static double size_cost(size_problem *sp, double L, double B)
 {
     double pen = project_size(&L, &B);
-    hands_hand_params hp = {L, B, HANDS_RIGHT};
+    hands_hand_params hp = {L, B, HANDS_RIGHT, HANDS_PRESET_ANATOMICAL};
     hands_hand_spec s;
     if (hands_hand_spec_default(&hp, &s, NULL) != HANDS_OK)
         return INFINITY;
@@ -533,7 +533,7 @@ hands_status hands_posture_fit_size(hands_side side, const hands_rig_joints *joi
         x[0] = 0.19, x[1] = 0.085;
     project_size(&x[0], &x[1]);
     /* angles at the first size from every start, then warm starts along the search */
-    hands_hand_params hp = {x[0], x[1], HANDS_RIGHT};
+    hands_hand_params hp = {x[0], x[1], HANDS_RIGHT, HANDS_PRESET_ANATOMICAL};
     hands_hand_spec s;
     if ((st = hands_hand_spec_default(&hp, &s, err)) != HANDS_OK)
         return st;

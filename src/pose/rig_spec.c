@@ -168,7 +168,7 @@ hands_status hands_hand_spec_from_rig(const hands_rig_joints *joints, hands_side
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
                            "rig: hand breadth %.4g m (from the index-to-pinky knuckle span) is outside 0.05 .. 0.13 m"
                            " or 0.3 .. 0.65 x the hand length %.4g m", B, L);
-    hands_hand_params hp = {L, B, side};
+    hands_hand_params hp = {L, B, side, HANDS_PRESET_ANATOMICAL};
     hands_hand_spec s;
     if ((st = hands_hand_spec_default(&hp, &s, err)) != HANDS_OK)
         return st;

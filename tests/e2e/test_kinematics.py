@@ -32,6 +32,12 @@ check(small['side'] == 'left' and abs(small['fingers']['index']['reach'] / m['fi
       'model scales with the hand length')
 rc, out, err = run('model')
 check(rc == 0 and 'index' in out and 'coupled' in out, 'model prints a readable table')
+# the presets: the paper's hand squares the finger pads (tip alpha 0) and flattens the palm; the
+# default turns the index pad 12 degrees toward the thumb
+paper = js('model', '--preset', 'paper')
+check(all(paper['fingers'][f]['dh'][3]['alpha'] == 0 and paper['fingers'][f]['base']['position'][2] == 0
+          for f in FINGERS[1:]), 'preset paper: pads square, knuckles in the palm plane')
+check(abs(m['fingers']['index']['dh'][3]['alpha'] - math.radians(12)) < 0.005, 'anatomical: index pad turned 12 deg')
 
 # --- fk -> ik round trips
 rnd = random.Random(3)
@@ -99,6 +105,7 @@ bad = [
     (['ik', '--finger', 'ring', '--target', 0.1, 0, 0, '--direction', 0, 0, 1], 'thumb only'),
     (['model', '--hand-length', 0.5], 'hand_length'),
     (['model', '--side', 'up'], '--side'),
+    (['model', '--preset', 'flat'], '--preset'),
     (['model', '--frobnicate'], 'frobnicate'),
 ]
 for args, needle in bad:

@@ -74,7 +74,8 @@ static void test_sizes_scale(void **state)
     double lengths[] = {0.12, 0.19, 0.25};
     double ref = 0;
     for (int i = 0; i < 3; i++) {
-        hands_hand_params p = {lengths[i], 0.085 * lengths[i] / 0.19, HANDS_RIGHT};
+        hands_hand_params p = hands_hand_params_defaults();
+        p.hand_length = lengths[i], p.hand_breadth = 0.085 * lengths[i] / 0.19;
         hands_hand_model *m = NULL;
         assert_int_equal(hands_hand_model_create(&p, &m, NULL), HANDS_OK);
         double r = hands_digit_reach(m, HANDS_MIDDLE) / lengths[i];
@@ -199,6 +200,42 @@ static void test_thumb_directions(void **state)
     }
 }
 
+/* The presets: the paper's hand has every finger pad square to its flexion plane (tip alpha 0)
+ * and the knuckles and metacarpals in the palm plane; the anatomical one turns the pads toward
+ * the thumb by the fingers' rest supination (index 12, middle 8, ring 4, little 9 degrees) and
+ * puts the index and little knuckles 0.02 L palmar; everything else is the same. */
+static void test_presets(void **state)
+{
+    (void)state;
+    const double deg = 3.14159265358979323846 / 180, supination[5] = {0, 12, 8, 4, 9};
+    hands_hand_params p = hands_hand_params_defaults();
+    assert_int_equal(p.preset, HANDS_PRESET_ANATOMICAL);
+    hands_hand_spec a, b;
+    assert_int_equal(hands_hand_spec_default(&p, &a, NULL), HANDS_OK);
+    p.preset = HANDS_PRESET_PAPER;
+    assert_int_equal(hands_hand_spec_default(&p, &b, NULL), HANDS_OK);
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+        assert_near(a.digit[f].link[3].alpha, supination[f] * deg, 0.005);
+        assert_near(b.digit[f].link[3].alpha, 0, 0);
+        assert_near(b.digit[f].base.pos.z, 0, 0);
+        assert_near(b.digit[f].metacarpal.z, 0, 0);
+        assert_near(a.digit[f].base.pos.x, b.digit[f].base.pos.x, 0);
+        assert_near(a.digit[f].link[1].a, b.digit[f].link[1].a, 0);
+    }
+    assert_near(a.digit[HANDS_INDEX].base.pos.z, -0.02 * p.hand_length, 1e-15);
+    assert_memory_equal(&a.digit[HANDS_THUMB], &b.digit[HANDS_THUMB], sizeof a.digit[HANDS_THUMB]);
+    hands_hand_preset q;
+    assert_int_equal(hands_hand_preset_from_name("paper", &q, NULL), HANDS_OK);
+    assert_int_equal(q, HANDS_PRESET_PAPER);
+    assert_string_equal(hands_hand_preset_name(HANDS_PRESET_ANATOMICAL), "anatomical");
+    hands_error e;
+    assert_int_equal(hands_hand_preset_from_name("flat", &q, &e), HANDS_ERR_NOT_FOUND);
+    assert_non_null(strstr(e.message, "flat"));
+    p.preset = (hands_hand_preset)7;
+    assert_int_equal(hands_hand_spec_default(&p, &a, &e), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(e.message, "preset"));
+}
+
 /* A user coupling plugs in without touching the IK: the model takes it, FK and IK follow it. */
 static double quadratic(double q3, double *slope, void *user)
 {
@@ -243,6 +280,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_names_and_offsets), cmocka_unit_test(test_proportions_match_webxr_rig),
         cmocka_unit_test(test_sizes_scale),       cmocka_unit_test(test_limits),
+        cmocka_unit_test(test_presets),
         cmocka_unit_test(test_callback_coupling), cmocka_unit_test(test_thumb_directions),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -60,7 +60,7 @@ static void test_lengths_and_knuckles_are_the_rigs(void **state)
         assert_near(test_dist(dp.frame[3].pos, dp.frame[2].pos), test_dist(p.position[2], p.position[3]), 1e-12);
         assert_near(test_dist(dp.frame[4].pos, dp.frame[3].pos), test_dist(p.position[3], p.position[4]), 1e-12);
         /* the thumb keeps the default's orientation and DH angles at this size */
-        hands_hand_params hp = {s.hand_length, s.hand_breadth, side};
+        hands_hand_params hp = {s.hand_length, s.hand_breadth, side, HANDS_PRESET_ANATOMICAL};
         hands_hand_spec def;
         assert_int_equal(hands_hand_spec_default(&hp, &def, NULL), HANDS_OK);
         assert_memory_equal(&s.digit[HANDS_THUMB].base.rot, &def.digit[HANDS_THUMB].base.rot, sizeof(hands_quat));
