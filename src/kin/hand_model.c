@@ -325,10 +325,10 @@ hands_status hands__hand_model_build(const hands_hand_spec *spec, hands_status c
         return st;
     }
     build_fast(m);
-    /* rest thumb: a little pronated, abducted and flexed from the rig's relaxed thumb, on the
-     * joint-space goal q1 = q3, q5 = 7/5 q4, clamped into the limits */
+    /* rest thumb: the rig's relaxed thumb a little extended at the CMC and flexed at the MCP and
+     * IP, on the joint-space goal q1 = q3, q5 = 7/5 q4, clamped into the limits */
     const hands_digit_spec *t = &m->spec.digit[HANDS_THUMB];
-    double rest[5] = {0.1, 0.1, 0.1, 0.15, 0.21};
+    double rest[5] = {0, -0.1, 0, 0.05, 0.07};
     for (int j = 0; j < 5; j++)
         m->thumb_rest[j] = fmin(fmax(rest[j], t->lower[j]), t->upper[j]);
     *out = m;

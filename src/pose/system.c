@@ -170,18 +170,17 @@ static void fist_finger(const hands_hand_model *m, hands_finger f, const double 
     hands_finger_apply_coupling(m, f, q);
 }
 
-/* Starts of the fist's thumb: rest, then the CMC more extended and abducted, which keeps the
- * metacarpal clear of the curled fingertips. */
+/* Starts of the fist's thumb: a little flexed and pronated, then the CMC more extended and
+ * abducted, which keeps the metacarpal clear of the curled fingertips. */
 static const double fist_starts[4][HANDS_THUMB_DOF] = {
-    {0}, {0.3, -0.3, 0.6, 0.5, 0.7}, {0.6, -0.35, 0.9, 0.6, 0.8}, {0.0, -0.35, 0.3, 0.8, 1.0}};
+    {0.1, 0.1, 0.1, 0.15, 0.21}, {0.3, -0.3, 0.6, 0.5, 0.7}, {0.6, -0.35, 0.9, 0.6, 0.8}, {0.0, -0.35, 0.3, 0.8, 1.0}};
 
 /* The fist's thumb over the fingers, as a fist closes: its pad on the outer face of finger f's
  * intermediate phalanx (which lies across the bottom of the fist) at fraction `at` from the PIP,
  * or for at < 0 of its proximal phalanx (across the front) at fraction -at back from the PIP,
- * touching within [1e-5, 1e-4] m by the pinch's touch search, from each start in turn (the first
- * is rest); 0 with q filled when no link of the thumb from `first` on then overlaps a finger. */
-static int fist_thumb_on(const hands_hand_model *m, hands_finger f, double at, const hands_hand_state *rest,
-                         const finger_caps *fc, int first, const double *qf, double *q, double *gap)
+ * touching within [1e-5, 1e-4] m by the pinch's touch search, from each start in turn; 0 with q
+ * filled when no link of the thumb from `first` on then overlaps a finger. */
+static int fist_thumb_on(const hands_hand_model *m, hands_finger f, double at, const finger_caps *fc, int first, const double *qf, double *q, double *gap)
 {
     pose_capsule c[HANDS_MAX_DOF];
     int n = hands__digit_capsules(m, f, qf, c);
@@ -198,7 +197,7 @@ static int fist_thumb_on(const hands_hand_model *m, hands_finger f, double at, c
                       1e-4, 40};
     for (int k = 0; k < 4; k++) {
         int steps;
-        memcpy(q, k == 0 ? rest->q : fist_starts[k], HANDS_THUMB_DOF * sizeof *q);
+        memcpy(q, fist_starts[k], HANDS_THUMB_DOF * sizeof *q);
         if (hands__thumb_touch(m, &t, q, gap, &steps) == 0 && thumb_gap(m, q, fc, first) >= 1e-5 - 1e-12)
             return 0;
     }
@@ -207,7 +206,7 @@ static int fist_thumb_on(const hands_hand_model *m, hands_finger f, double at, c
 
 /* The thumb placed over the index or middle finger (fist_thumb_on, the first target that
  * works), its links from `first` on clear of the fingers in *s; 0 with q filled. */
-static int fist_thumb(const hands_hand_model *m, const hands_hand_state *rest, const hands_hand_state *s, int first,
+static int fist_thumb(const hands_hand_model *m, const hands_hand_state *s, int first,
                       double *q, double *g)
 {
     static const double at[4] = {-0.1, -0.25, 0.25, 0.5};
@@ -215,15 +214,15 @@ static int fist_thumb(const hands_hand_model *m, const hands_hand_state *rest, c
     collect_fingers(m, s, &fc);
     for (int f = HANDS_INDEX; f <= HANDS_MIDDLE; f++)
         for (int k = 0; k < 4; k++)
-            if (fist_thumb_on(m, (hands_finger)f, at[k], rest, &fc, first, s->q + hands_finger_offset((hands_finger)f), q,
+            if (fist_thumb_on(m, (hands_finger)f, at[k], &fc, first, s->q + hands_finger_offset((hands_finger)f), q,
                               g) == 0)
                 return 0;
     return -1;
 }
 
-/* The fist: fingers fully flexed, but where a curled finger would reach into the relaxed thumb
- * (a short or broad hand's index into the thenar side) its PIP stops where it touches it; the
- * thumb over the index or middle finger, every link clear. Where that fails the
+/* The fist: fingers fully flexed, but where a curled finger would reach into the thumb at its
+ * first start (a short or broad hand's index into the thenar side) its PIP stops where it
+ * touches it; the thumb over the index or middle finger, every link clear. Where that fails the
  * thumb swings in joint space from its flat posture toward its closed one (q2..q5 at their
  * upper limits, q1 as at rest) until it first touches a finger (capsule gap in [1e-5, 1e-4] m):
  * march in 1/16 steps to the first sample in or below that band, then bisect. A thumb that
@@ -237,8 +236,8 @@ static double fist_posture(const hands_hand_model *m, const hands_hand_state *re
     double q[HANDS_THUMB_DOF], g;
     finger_caps fc;
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
-        fist_finger(m, (hands_finger)f, rest->q, s->q + hands_finger_offset((hands_finger)f));
-    if (fist_thumb(m, rest, s, 0, q, &g) == 0) {
+        fist_finger(m, (hands_finger)f, fist_starts[0], s->q + hands_finger_offset((hands_finger)f));
+    if (fist_thumb(m, s, 0, q, &g) == 0) {
         memcpy(s->q, q, sizeof q);
         collect_fingers(m, s, &fc);
         return thumb_gap(m, q, &fc, 0);

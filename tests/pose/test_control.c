@@ -161,7 +161,7 @@ static void test_close_every_group(void **state)
 /* The spread rule by hand, with the default hand's numbers (src/kin/hand_model.c): knuckles at
  * y = 0.25 B (index), 0 (middle), -0.23 B (ring), -0.44 B (little); q1 limits index +-0.35,
  * middle and ring +-0.30, little -0.45 .. 0.30; the thumb's q2 (CMC flexion) limits
- * -0.35 .. 1.00 and rest q2 = 0.1. */
+ * -0.35 .. 1.00 and rest q2 = -0.1. */
 static void test_spread_rule(void **state)
 {
     (void)state;
@@ -201,7 +201,7 @@ static void test_spread_rule(void **state)
                 for (int j = 1; j < 4; j++) /* only the first joint moves */
                     assert_near(s.q[o + j], start.q[o + j], 0);
             }
-            double rest2 = 0.1;
+            double rest2 = -0.1;
             double want2 = !(g & 1u) ? start.q[1] : rest2 + cases[c].amount * (-0.35 - rest2);
             assert_near(s.q[1], want2, 1e-12);
             for (int j = 0; j < 5; j++)
@@ -211,7 +211,7 @@ static void test_spread_rule(void **state)
         /* the thumb inward goes across the palm toward q2's upper limit */
         hands_hand_state s = start;
         assert_int_equal(hands_pose_spread(m, HANDS_FINGER_BIT_THUMB, -0.5, &s, NULL), HANDS_OK);
-        assert_near(s.q[1], 0.1 + 0.5 * (1.00 - 0.1), 1e-12);
+        assert_near(s.q[1], -0.1 + 0.5 * (1.00 + 0.1), 1e-12);
         assert_int_equal(hands_pose_spread(m, 0, 0.5, &s, NULL), HANDS_ERR_INVALID_ARGUMENT);
         assert_int_equal(hands_pose_spread(m, 3, -1.01, &s, NULL), HANDS_ERR_INVALID_ARGUMENT);
         hands_hand_model_destroy(m);
