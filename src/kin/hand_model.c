@@ -13,18 +13,17 @@
  *   Their distal segment ends at the end of the finger; our tip point is the pad centre, at
  *   0.65 (fingers) / 0.58 (thumb) of it, about one pad radius inside the skin, which is where the
  *   WebXR generic hand rig (MIT licence) puts its "-tip" joints.
- * - MCP and CMC positions: the middle MCP lies at x = L - (middle finger length to its end),
- *   the other knuckles on the usual arc behind it (index -0.015 L, ring -0.040 L, little -0.10 L;
- *   y = +0.25 B, -0.23 B, -0.44 B), CMC joints and the thumb CMC from the WebXR generic hand rig
+ * - MCP and CMC positions: the middle MCP lies at x = L - (middle finger length to its end)
+ *   + WRIST_TO_CREASE L, the other knuckles on the usual arc behind it (index -0.015 L, ring
+ *   -0.040 L, little -0.10 L; y = +0.25 B, -0.23 B, -0.44 B), half the rig's transverse arch in
+ *   z (the anatomical preset), CMC joints and the thumb CMC from the WebXR generic hand rig
  *   normalised by L and B.
  * - Joint ranges (active, adult): finger MCP flexion -20..90 deg, PIP 0..100 deg, DIP via the
- *   coupling (0..67 deg), MCP abduction about +-20 deg (little finger -26..17 deg); thumb CMC
- *   flexion -6..63 deg, axial rotation -20..52 deg, MCP -9..57 deg, IP -14..80 deg, after the
+ *   coupling (0..67 deg), MCP abduction about +-20 deg (little finger -26..17 deg), after the
  *   AAOS "Joint motion: method of measuring and recording" (1965) and Kapandji, "The physiology
- *   of the joints" vol. 1. The thumb's palmar abduction range is generous, q3 -0.6..1.1 (at the
- *   relaxed q2: the metacarpal from 23 deg behind to 44 deg in front of the palm plane): this
- *   simple 5-DOF chain needs it to bring the thumb tip in front of the ring and little
- *   fingertips. All contain the ranges the contract tests round trips in.
+ *   of the joints" vol. 1. Thumb (relative to the rig's relaxed thumb; docs/hand-model.md says
+ *   why each is what it is): q1 -0.60..1.20, q2 -0.35..1.00, q3 -0.40..1.20, MCP -0.15..1.00,
+ *   IP -0.25..1.40 (Barakat et al. 2013: MCP 60 / 8 deg, IP 88 / 12 deg).
  * - Capsule radii: half the segment breadths of adult hands, as fractions of B (Buchholz &
  *   Armstrong 1991 ellipsoid breadths, rounded). */
 #include <math.h>
