@@ -268,7 +268,9 @@ hands_status hands_hand_joint_poses(const hands_hand_model *model, const hands_h
                                     const hands_transform *palm_pose, hands_joint_pose *out,
                                     hands_error *err);
 
-/* Largest distance from digit f's frame-0 origin to its tip within the joint limits (m). */
+/* Largest distance from digit f's frame-0 origin to its tip within the joint limits (m).
+ * This and hands_hand_max_spread are computed once per model, on the first call to either
+ * (a few milliseconds; thread-safe), and read after that. */
 double hands_digit_reach(const hands_hand_model *model, hands_finger f);
 /* The paper's "spread" (section 4.4.1) of thumb and finger f (index .. little), as an aperture a
  * grasp can use: the largest distance between the pads' surfaces (tip to tip less both distal

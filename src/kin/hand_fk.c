@@ -125,26 +125,72 @@ static double grid(double lo, double hi, int i, int n)
 
 static double clampd(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
-double hands_digit_reach(const hands_hand_model *model, hands_finger f)
+/* Largest distance from digit f's frame-0 origin to its tip within the limits. A finger's
+ * depends on q3 only (its table has it). The thumb's: when its first three joints turn about
+ * axes through frame 0's origin (a spherical CMC: links 1 and 2 with a = d = 0, link 3 with
+ * d = 0), only q4 and q5 change it, searched on a grid; otherwise a grid over all five. */
+static double compute_reach(const hands_hand_model *model, hands_finger f)
 {
-    if (!model || hands_finger_dof(f) == 0)
-        return 0;
-    if (f != HANDS_THUMB) { /* the distance depends on q3 only: the table has it */
+    if (f != HANDS_THUMB) {
         const finger_table *t = &model->table[f];
         return t->decreasing ? t->dist[0] : t->dist[HANDS_FT_N - 1];
     }
     const hands_digit_spec *d = &model->spec.digit[f];
     const chain *c = &model->chain[f];
-    double best = 0, q[5];
-    enum { G = 7 };
-    for (int i = 0; i < G * G * G * G * G; i++) {
-        for (int j = 0, r = i; j < 5; j++, r /= G)
-            q[j] = grid(d->lower[j], d->upper[j], r % G, G);
-        best = fmax(best, v3_dist(chain_fk(c, q, NULL).p, c->base.p));
-    }
+    const hands_dh *l = d->link;
+    int spherical = l[0].a == 0 && l[0].d == 0 && l[1].a == 0 && l[1].d == 0 && l[2].d == 0;
+    double best = 0, q[5] = {0};
+    enum { G = 7, G2 = 65 };
+    if (spherical)
+        for (int i = 0; i < G2 * G2; i++) {
+            q[3] = grid(d->lower[3], d->upper[3], i % G2, G2);
+            q[4] = grid(d->lower[4], d->upper[4], i / G2, G2);
+            best = fmax(best, v3_dist(chain_fk(c, q, NULL).p, c->base.p));
+        }
+    else
+        for (int i = 0; i < G * G * G * G * G; i++) {
+            for (int j = 0, r = i; j < 5; j++, r /= G)
+                q[j] = grid(d->lower[j], d->upper[j], r % G, G);
+            best = fmax(best, v3_dist(chain_fk(c, q, NULL).p, c->base.p));
+        }
     for (int j = 0; j < 5; j++) /* the straight thumb, if the limits allow it */
         q[j] = clampd(0, d->lower[j], d->upper[j]);
     return fmax(best, v3_dist(chain_fk(c, q, NULL).p, c->base.p));
+}
+
+static double compute_spread(const hands_hand_model *model, hands_finger f);
+
+/* The derived figures, computed by the first caller while the others wait. */
+static const hands_hand_model *derived(const hands_hand_model *model)
+{
+    hands_hand_model *m = (hands_hand_model *)model; /* heap object: only the cache is written */
+    int expect = 0;
+    if (atomic_load_explicit(&m->derived, memory_order_acquire) == 2)
+        return model;
+    if (atomic_compare_exchange_strong(&m->derived, &expect, 1)) {
+        for (int f = 0; f < HANDS_FINGER_COUNT; f++) {
+            m->reach[f] = compute_reach(model, (hands_finger)f);
+            m->spread[f] = f == HANDS_THUMB ? 0 : compute_spread(model, (hands_finger)f);
+        }
+        atomic_store_explicit(&m->derived, 2, memory_order_release);
+    }
+    while (atomic_load_explicit(&m->derived, memory_order_acquire) != 2)
+        ; /* another thread is computing them: well under 10 ms */
+    return model;
+}
+
+double hands_digit_reach(const hands_hand_model *model, hands_finger f)
+{
+    if (!model || hands_finger_dof(f) == 0)
+        return 0;
+    return derived(model)->reach[f];
+}
+
+double hands_hand_max_spread(const hands_hand_model *model, hands_finger f)
+{
+    if (!model || f <= HANDS_THUMB || f >= HANDS_FINGER_COUNT)
+        return 0;
+    return derived(model)->spread[f];
 }
 
 /* Thumb-finger aperture between the pads' surfaces, when a grasp can use it: the thumb tip on
@@ -163,10 +209,8 @@ static double usable_aperture(v3 tt, v3 tp, double rt, v3 ft, v3 fp, double rf)
     return d - rt - rf;
 }
 
-double hands_hand_max_spread(const hands_hand_model *model, hands_finger f)
+static double compute_spread(const hands_hand_model *model, hands_finger f)
 {
-    if (!model || f <= HANDS_THUMB || f >= HANDS_FINGER_COUNT)
-        return 0;
     enum { G = 11 };
     const hands_digit_spec *dt = &model->spec.digit[HANDS_THUMB], *df = &model->spec.digit[f];
     double rt = dt->radius[HANDS_THUMB_DOF - 1], rf = df->radius[HANDS_FINGER_DOF - 1];

@@ -2,6 +2,8 @@
 #ifndef HANDS_SRC_KIN_HAND_INTERNAL_H
 #define HANDS_SRC_KIN_HAND_INTERNAL_H
 
+#include <stdatomic.h>
+
 #include "hands/hand.h"
 #include "kin/chain.h"
 
@@ -38,6 +40,11 @@ struct hands_hand_model {
     fast_link fast[HANDS_FINGER_COUNT][HANDS_MAX_DOF];
     finger_table table[HANDS_FINGER_COUNT]; /* index .. little */
     double thumb_rest[HANDS_THUMB_DOF];
+    /* Figures derived from the spec, computed once on first use (hands__hand_derived): the model
+     * stays read-only to its users and may be shared by threads. */
+    atomic_int derived;                 /* 0 not yet, 1 being computed, 2 ready */
+    double reach[HANDS_FINGER_COUNT];   /* hands_digit_reach */
+    double spread[HANDS_FINGER_COUNT];  /* hands_hand_max_spread (thumb: 0) */
 };
 
 /* Checks a spec (message names fields as the JSON does, "fingers.index.links[2].a: ...") and

@@ -330,6 +330,7 @@ hands_status hands__hand_model_build(const hands_hand_spec *spec, hands_status c
     double rest[5] = {0, -0.1, 0, 0.05, 0.07};
     for (int j = 0; j < 5; j++)
         m->thumb_rest[j] = fmin(fmax(rest[j], t->lower[j]), t->upper[j]);
+    atomic_init(&m->derived, 0);
     *out = m;
     return HANDS_OK;
 }

@@ -229,6 +229,15 @@ static void test_reach_and_spread(void **state)
         assert_true(best <= sp + 5e-3);
         assert_true(best >= sp - 5e-3);
     }
+    /* computed once per model: a second model asked in another order gives the same figures,
+     * and asking again reads them */
+    hands_hand_model *m2 = test_hand_model(HANDS_RIGHT);
+    for (int f = HANDS_FINGER_COUNT - 1; f >= HANDS_THUMB; f--) {
+        assert_true(hands_hand_max_spread(m2, (hands_finger)f) == hands_hand_max_spread(m, (hands_finger)f));
+        assert_true(hands_digit_reach(m2, (hands_finger)f) == hands_digit_reach(m, (hands_finger)f));
+        assert_true(hands_digit_reach(m2, (hands_finger)f) == hands_digit_reach(m2, (hands_finger)f));
+    }
+    hands_hand_model_destroy(m2);
     double t = hands_digit_reach(m, HANDS_THUMB);
     const hands_digit_spec *d = &s->digit[HANDS_THUMB];
     assert_near(t, d->link[2].a + d->link[3].a + d->link[4].a, 1e-12);
