@@ -16,6 +16,7 @@
 #include "hands/library.h"
 #include "hands/pose.h"
 #include "hands/rig.h"
+#include "hands/body.h"
 #include "hands/classify.h"
 #include "hands/environment.h"
 

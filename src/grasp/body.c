@@ -1,0 +1,283 @@
+/* The hand and arm as collision shapes (body.h): capsules from the joint positions, the palm
+ * box, and the plane and torus distances the support and the handles need. */
+#include <math.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "core/vecmath.h"
+#include "hands/body.h"
+
+/* The rotation taking +Z to unit d (the half-way quaternion; d = -Z: a half turn about X). */
+static quat z_to(v3 d)
+{
+    double w = 1 + d.z;
+    if (w < 1e-12)
+        return quat_make(0, 1, 0, 0);
+    return quat_normalize(quat_make(w, -d.y, d.x, 0));
+}
+
+/* A capsule part from p0 to p1 (world), its shape centred between them along local z. */
+static hands_body_part capsule_part(hands_body_kind kind, int digit, int link, v3 p0, v3 p1, double radius)
+{
+    hands_body_part b;
+    memset(&b, 0, sizeof b);
+    b.kind = kind, b.digit = digit, b.link = link;
+    b.capsule.p0 = p0, b.capsule.p1 = p1, b.capsule.radius = radius;
+    v3 d = v3_sub(p1, p0);
+    double len = v3_norm(d);
+    quat r = z_to(len > 0 ? v3_scale(d, 1 / len) : v3_make(0, 0, 1));
+    b.shape = hands_shape_capsule(radius, 0.5 * len, xform_make(r, v3_lerp(p0, p1, 0.5)));
+    return b;
+}
+
+/* The links of digit f that have a capsule (links[]), and in hands_hand_joint_positions' order
+ * the joint its first bone starts at: the thumb's CMC (joint 1, link 2), a finger's MCP (joint
+ * 5 f + 1, link 1); returns how many. */
+static int digit_bones(const hands_digit_spec *d, hands_finger f, int *first, int *links)
+{
+    int n = 0;
+    *first = f == HANDS_THUMB ? 1 : 5 * (int)f + 1;
+    if (f == HANDS_THUMB) { /* CMC -> MCP (link 2), MCP -> IP (3), IP -> tip (4) */
+        for (int i = 2; i < 5; i++)
+            if (d->radius[i] > 0)
+                links[n++] = i;
+    } else { /* MCP -> PIP (link 1), PIP -> DIP (2), DIP -> tip (3) */
+        for (int i = 1; i < 4; i++)
+            if (d->radius[i] > 0)
+                links[n++] = i;
+    }
+    return n;
+}
+
+hands_status hands_body_of_hand(const hands_hand_model *model, const hands_hand_state *state,
+                                const hands_transform *palm_pose, hands_body *out, hands_error *err)
+{
+    if (!model || !state || !out)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "hand body: NULL argument");
+    hands_vec3 j[HANDS_JOINT_COUNT];
+    hands_status st = hands_hand_joint_positions(model, state, palm_pose, j, err);
+    if (st != HANDS_OK)
+        return st;
+    const hands_hand_spec *sp = hands_hand_model_spec(model);
+    hands_body b;
+    b.count = 0;
+    for (int f = 0; f < HANDS_FINGER_COUNT; f++) {
+        const hands_digit_spec *d = &sp->digit[f];
+        int first, links[HANDS_MAX_DOF];
+        int n = digit_bones(d, (hands_finger)f, &first, links);
+        for (int i = 0; i < n; i++) {
+            int bone = first + links[i] - (f == HANDS_THUMB ? 2 : 1);
+            b.part[b.count++] = capsule_part(HANDS_BODY_LINK, f, links[i], j[bone], j[bone + 1], d->radius[links[i]]);
+        }
+    }
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+        const hands_digit_spec *d = &sp->digit[f];
+        if (d->metacarpal_radius > 0)
+            b.part[b.count++] = capsule_part(HANDS_BODY_METACARPAL, f, -1, j[5 * f], j[5 * f + 1], d->metacarpal_radius);
+    }
+    /* the palm: a box in the palm frame from the wrist to the nearest knuckle, across them */
+    double x1 = INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+        const hands_digit_spec *d = &sp->digit[f];
+        x1 = fmin(x1, d->base.pos.x);
+        y0 = fmin(y0, d->base.pos.y - d->radius[1]);
+        y1 = fmax(y1, d->base.pos.y + d->radius[1]);
+    }
+    if (sp->side == HANDS_LEFT) {
+        double t = y0;
+        y0 = -y1, y1 = -t;
+    }
+    hands_transform local = xform_make(quat_identity(), v3_make(0.5 * x1, 0.5 * (y0 + y1), 0));
+    hands_transform pose = palm_pose ? xform_mul(*palm_pose, local) : local;
+    hands_body_part palm;
+    memset(&palm, 0, sizeof palm);
+    palm.kind = HANDS_BODY_PALM, palm.digit = -1, palm.link = -1;
+    palm.shape = hands_shape_box(v3_make(0.5 * x1, 0.5 * (y1 - y0), 0.5 * sp->palm_thickness), pose);
+    b.part[b.count++] = palm;
+    *out = b;
+    return HANDS_OK;
+}
+
+hands_body_arm_options hands_body_arm_defaults(void)
+{
+    hands_body_arm_options o = {0.045, 0.035};
+    return o;
+}
+
+hands_status hands_body_add_arm(hands_body *body, const hands_arm_pose *arm, const hands_body_arm_options *opts,
+                                hands_error *err)
+{
+    hands_body_arm_options o = opts ? *opts : hands_body_arm_defaults();
+    if (!body || !arm)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "arm body: NULL argument");
+    if (!(o.upper_arm_radius >= 0 && o.forearm_radius >= 0 && isfinite(o.upper_arm_radius) && isfinite(o.forearm_radius)))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "arm body: radii %g, %g m must be finite and >= 0",
+                           o.upper_arm_radius, o.forearm_radius);
+    if (!v3_isfinite(arm->shoulder) || !v3_isfinite(arm->elbow) || !v3_isfinite(arm->wrist))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "arm body: the arm pose is not finite");
+    if (body->count + 2 > HANDS_BODY_MAX_PARTS)
+        return hands__fail(err, HANDS_ERR_LIMIT, "arm body: the body holds %d parts already", body->count);
+    body->part[body->count++] = capsule_part(HANDS_BODY_ARM, -1, 0, arm->shoulder, arm->elbow, o.upper_arm_radius);
+    body->part[body->count++] = capsule_part(HANDS_BODY_ARM, -1, 1, arm->elbow, arm->wrist, o.forearm_radius);
+    return HANDS_OK;
+}
+
+int hands_body_find(const hands_body *body, hands_body_kind kind, int digit, int link)
+{
+    for (int i = 0; body && i < body->count; i++)
+        if (body->part[i].kind == kind && body->part[i].digit == digit && body->part[i].link == link)
+            return i;
+    return -1;
+}
+
+/* ---- plane ------------------------------------------------------------------------------ */
+
+hands_status hands_shape_plane_distance(const hands_shape *s, hands_vec3 n, double offset, double *distance,
+                                        hands_vec3 *deepest, hands_error *err)
+{
+    if (!s || !distance || !v3_isfinite(n) || !isfinite(offset) || fabs(v3_norm(n) - 1) > 1e-9)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plane distance: NULL shape or a normal that is not unit");
+    v3 c = s->pose.pos, low = c;
+    v3 nl = quat_rotate(quat_conj(s->pose.rot), n); /* the normal in the shape's frame */
+    switch (s->type) {
+    case HANDS_SHAPE_SPHERE:
+        low = v3_madd(c, n, -s->radius);
+        break;
+    case HANDS_SHAPE_CAPSULE: {
+        v3 axis = quat_rotate(s->pose.rot, v3_make(0, 0, 1));
+        double k = v3_dot(axis, n) > 0 ? -s->half_height : s->half_height;
+        low = v3_madd(v3_madd(c, axis, k), n, -s->radius);
+        break;
+    }
+    case HANDS_SHAPE_BOX: {
+        v3 h = s->half_extents, corner = v3_make(nl.x > 0 ? -h.x : h.x, nl.y > 0 ? -h.y : h.y, nl.z > 0 ? -h.z : h.z);
+        low = xform_apply(s->pose, corner);
+        break;
+    }
+    case HANDS_SHAPE_HULL: {
+        if (s->point_count < 1 || !s->points)
+            return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plane distance: a hull without points");
+        double best = INFINITY;
+        for (int i = 0; i < s->point_count; i++) {
+            v3 p = v3_make(s->points[3 * i], s->points[3 * i + 1], s->points[3 * i + 2]);
+            if (v3_dot(p, nl) < best)
+                best = v3_dot(p, nl), low = xform_apply(s->pose, p);
+        }
+        break;
+    }
+    default:
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plane distance: shape type %d is not supported",
+                           (int)s->type);
+    }
+    if (!v3_isfinite(low))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plane distance: the shape is not finite");
+    *distance = v3_dot(low, n) - offset;
+    if (deepest)
+        *deepest = low;
+    return HANDS_OK;
+}
+
+hands_status hands_body_plane_distance(const hands_body *body, hands_vec3 normal, double offset, double *distance,
+                                       int *part, hands_error *err)
+{
+    if (!body || !distance)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plane distance: NULL body");
+    double best = INFINITY;
+    int at = -1;
+    for (int i = 0; i < body->count; i++) {
+        double d;
+        hands_status st = hands_shape_plane_distance(&body->part[i].shape, normal, offset, &d, NULL, err);
+        if (st != HANDS_OK)
+            return st;
+        if (d < best)
+            best = d, at = i;
+    }
+    *distance = best;
+    if (part)
+        *part = at;
+    return HANDS_OK;
+}
+
+/* ---- torus ------------------------------------------------------------------------------- */
+
+/* Distance from local point p to the core circle (radius R in the z = 0 plane), and the nearest
+ * circle point. */
+static double circle_distance(v3 p, double R, v3 *on)
+{
+    double rho = hypot(p.x, p.y);
+    v3 u = rho > 1e-300 ? v3_make(p.x / rho, p.y / rho, 0) : v3_make(1, 0, 0);
+    *on = v3_scale(u, R);
+    return hypot(rho - R, p.z);
+}
+
+static double along(v3 a, v3 b, double t, double R)
+{
+    v3 on;
+    return circle_distance(v3_lerp(a, b, t), R, &on);
+}
+
+/* Golden-section minimum of along() in [lo, hi]. */
+static double golden(v3 a, v3 b, double R, double lo, double hi)
+{
+    const double g = 0.5 * (sqrt(5.0) - 1);
+    double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+    double f1 = along(a, b, x1, R), f2 = along(a, b, x2, R);
+    while (hi - lo > 1e-12) {
+        if (f1 <= f2) {
+            hi = x2, x2 = x1, f2 = f1;
+            x1 = hi - g * (hi - lo), f1 = along(a, b, x1, R);
+        } else {
+            lo = x1, x1 = x2, f1 = f2;
+            x2 = lo + g * (hi - lo), f2 = along(a, b, x2, R);
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+hands_status hands_capsule_torus_distance(const hands_capsule *capsule, const hands_primitive *torus,
+                                          double *distance, hands_vec3 *capsule_point, hands_vec3 *torus_point,
+                                          hands_error *err)
+{
+    if (!capsule || !torus || !distance)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "capsule-torus distance: NULL argument");
+    if (torus->type != HANDS_PRIMITIVE_TORUS)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "capsule-torus distance: the primitive is a %s",
+                           hands_primitive_type_name(torus->type) ? hands_primitive_type_name(torus->type) : "?");
+    hands_status st = hands_primitive_validate(torus, err);
+    if (st != HANDS_OK)
+        return st;
+    if (!v3_isfinite(capsule->p0) || !v3_isfinite(capsule->p1) || !(capsule->radius >= 0) || !isfinite(capsule->radius))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "capsule-torus distance: bad capsule");
+    double R = torus->dims[0], r = torus->dims[1];
+    hands_transform inv = xform_inv(torus->pose);
+    v3 a = xform_apply(inv, capsule->p0), b = xform_apply(inv, capsule->p1);
+    enum { S = 64, KEEP = 3 };
+    double f[S + 1];
+    for (int i = 0; i <= S; i++)
+        f[i] = along(a, b, (double)i / S, R);
+    double best_t = 0, best = INFINITY;
+    for (int k = 0; k < KEEP; k++) { /* the KEEP lowest local minima of the samples */
+        int at = -1;
+        for (int i = 0; i <= S; i++)
+            if ((i == 0 || f[i] <= f[i - 1]) && (i == S || f[i] <= f[i + 1]) && (at < 0 || f[i] < f[at]))
+                at = i;
+        if (at < 0)
+            break;
+        double t = golden(a, b, R, fmax(0, (at - 1.0) / S), fmin(1, (at + 1.0) / S));
+        double d = along(a, b, t, R);
+        if (d < best)
+            best = d, best_t = t;
+        f[at] = INFINITY;
+    }
+    v3 p = v3_lerp(a, b, best_t), on;
+    double core = circle_distance(p, R, &on);
+    *distance = core - r - capsule->radius;
+    v3 dir = core > 1e-300 ? v3_scale(v3_sub(p, on), 1 / core) : v3_make(0, 0, 1);
+    v3 cp = core > r + capsule->radius ? v3_madd(p, dir, -capsule->radius) : p;
+    v3 tp = core > r + capsule->radius ? v3_madd(on, dir, r) : on;
+    if (capsule_point)
+        *capsule_point = xform_apply(torus->pose, cp);
+    if (torus_point)
+        *torus_point = xform_apply(torus->pose, tp);
+    return HANDS_OK;
+}

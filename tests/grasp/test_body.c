@@ -1,0 +1,304 @@
+/* The hand and arm as collision shapes: every link's capsule on the joints hands_hand_joint_
+ * positions gives, indexed by digit and link; the metacarpals; the palm box (checked with the
+ * convex query); placement in the world; the arm's capsules; shape-plane distances worked out
+ * by hand; capsule-torus distances by hand and against a dense brute-force search. */
+#include <math.h>
+#include <string.h>
+
+#include "testutil.h"
+
+#include "hands/body.h"
+#include "hands/pose.h"
+
+#define PI 3.14159265358979323846
+
+static hands_transform random_pose(test_rng *r)
+{
+    double a = test_rng_uniform(r, -3, 3);
+    hands_vec3 axis = {test_rng_uniform(r, -1, 1), test_rng_uniform(r, -1, 1), test_rng_uniform(r, -1, 1)};
+    double n = sqrt(axis.x * axis.x + axis.y * axis.y + axis.z * axis.z), s = sin(a / 2) / n;
+    hands_transform t = {{cos(a / 2), axis.x * s, axis.y * s, axis.z * s},
+                         {test_rng_uniform(r, -1, 1), test_rng_uniform(r, -1, 1), test_rng_uniform(r, -1, 1)}};
+    return t;
+}
+
+static hands_vec3 apply(const hands_transform *t, hands_vec3 p)
+{
+    /* v' = v + 2w (u x v) + 2 u x (u x v), u the quaternion's vector part */
+    double w = t->rot.w, ux = t->rot.x, uy = t->rot.y, uz = t->rot.z;
+    double cx = uy * p.z - uz * p.y, cy = uz * p.x - ux * p.z, cz = ux * p.y - uy * p.x;
+    double dx = uy * cz - uz * cy, dy = uz * cx - ux * cz, dz = ux * cy - uy * cx;
+    return (hands_vec3){p.x + 2 * (w * cx + dx) + t->pos.x, p.y + 2 * (w * cy + dy) + t->pos.y,
+                        p.z + 2 * (w * cz + dz) + t->pos.z};
+}
+
+/* Links on the joints, by digit and link; the metacarpals; 20 parts in all. */
+static void test_hand_parts(void **state)
+{
+    (void)state;
+    for (int side = 0; side < 2; side++) {
+        hands_hand_model *m = test_hand_model(side ? HANDS_LEFT : HANDS_RIGHT);
+        const hands_hand_spec *sp = hands_hand_model_spec(m);
+        hands_hand_state st;
+        hands_hand_state_rest(m, &st);
+        hands_vec3 j[HANDS_JOINT_COUNT];
+        hands_hand_joint_positions(m, &st, NULL, j, NULL);
+        hands_body b;
+        assert_int_equal(hands_body_of_hand(m, &st, NULL, &b, NULL), HANDS_OK);
+        assert_int_equal(b.count, 3 + 4 * 3 + 4 + 1);
+        /* thumb: links 2, 3, 4 = joints 1-2, 2-3, 3-4; finger f: links 1, 2, 3 = joints
+         * 5f+1 .. 5f+4; metacarpal 5f - 5f+1 */
+        for (int f = 0; f < HANDS_FINGER_COUNT; f++)
+            for (int k = 0; k < 3; k++) {
+                int link = f == 0 ? 2 + k : 1 + k, a = f == 0 ? 1 + k : 5 * f + 1 + k;
+                int i = hands_body_find(&b, HANDS_BODY_LINK, f, link);
+                assert_true(i >= 0);
+                assert_near(test_dist(b.part[i].capsule.p0, j[a]), 0, 1e-15);
+                assert_near(test_dist(b.part[i].capsule.p1, j[a + 1]), 0, 1e-15);
+                assert_near(b.part[i].capsule.radius, sp->digit[f].radius[link], 0);
+                assert_int_equal(b.part[i].shape.type, HANDS_SHAPE_CAPSULE);
+                assert_near(2 * b.part[i].shape.half_height, test_dist(j[a], j[a + 1]), 1e-15);
+            }
+        for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+            int i = hands_body_find(&b, HANDS_BODY_METACARPAL, f, -1);
+            assert_true(i >= 0);
+            assert_near(test_dist(b.part[i].capsule.p0, j[5 * f]), 0, 1e-15);
+            assert_near(test_dist(b.part[i].capsule.p1, j[5 * f + 1]), 0, 1e-15);
+            assert_near(b.part[i].capsule.radius, sp->digit[f].metacarpal_radius, 0);
+        }
+        assert_int_equal(hands_body_find(&b, HANDS_BODY_LINK, HANDS_INDEX, 0), -1); /* abduction link */
+        assert_int_equal(hands_body_find(&b, HANDS_BODY_ARM, -1, 0), -1);
+        hands_hand_model_destroy(m);
+    }
+}
+
+/* The palm box: from the wrist to the nearest knuckle, across the knuckles, palm_thickness
+ * thick; a small sphere just above its back is 1 mm away. */
+static void test_palm(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    const hands_hand_spec *sp = hands_hand_model_spec(m);
+    hands_hand_state st;
+    hands_hand_state_rest(m, &st);
+    hands_body b;
+    assert_int_equal(hands_body_of_hand(m, &st, NULL, &b, NULL), HANDS_OK);
+    int i = hands_body_find(&b, HANDS_BODY_PALM, -1, -1);
+    assert_int_equal(i, b.count - 1);
+    const hands_shape *palm = &b.part[i].shape;
+    double x1 = fmin(fmin(sp->digit[1].base.pos.x, sp->digit[2].base.pos.x), fmin(sp->digit[3].base.pos.x, sp->digit[4].base.pos.x));
+    double y1 = sp->digit[1].base.pos.y + sp->digit[1].radius[1], y0 = sp->digit[4].base.pos.y - sp->digit[4].radius[1];
+    assert_near(palm->half_extents.x, 0.5 * x1, 1e-15);
+    assert_near(palm->half_extents.y, 0.5 * (y1 - y0), 1e-15);
+    assert_near(palm->half_extents.z, 0.5 * sp->palm_thickness, 1e-15);
+    hands_shape probe = hands_shape_sphere(0.002, (hands_transform){{1, 0, 0, 0}, {0.5 * x1, 0, 0.5 * sp->palm_thickness + 0.003}});
+    hands_convex_result r;
+    assert_int_equal(hands_convex_query(palm, &probe, NULL, &r, NULL), HANDS_OK);
+    assert_near(r.distance, 0.001, 1e-9);
+    hands_hand_model_destroy(m);
+}
+
+/* Placed in the world, every capsule is the palm-frame one moved by the palm pose. */
+static void test_world_pose(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    hands_hand_state st;
+    hands_hand_state_rest(m, &st);
+    test_rng rng;
+    test_rng_seed(&rng, 5);
+    hands_body local, world;
+    assert_int_equal(hands_body_of_hand(m, &st, NULL, &local, NULL), HANDS_OK);
+    for (int k = 0; k < 20; k++) {
+        hands_transform pose = random_pose(&rng);
+        assert_int_equal(hands_body_of_hand(m, &st, &pose, &world, NULL), HANDS_OK);
+        for (int i = 0; i < local.count; i++) {
+            assert_near(test_dist(world.part[i].shape.pose.pos, apply(&pose, local.part[i].shape.pose.pos)), 0, 1e-12);
+            if (local.part[i].kind != HANDS_BODY_PALM)
+                assert_near(test_dist(world.part[i].capsule.p1, apply(&pose, local.part[i].capsule.p1)), 0, 1e-12);
+        }
+    }
+    hands_hand_model_destroy(m);
+}
+
+/* The arm: upper arm shoulder -> elbow, forearm elbow -> wrist, with the default radii. */
+static void test_arm(void **state)
+{
+    (void)state;
+    hands_arm_params p = hands_arm_params_defaults();
+    hands_arm_model *arm = NULL;
+    assert_int_equal(hands_arm_model_create(&p, &arm, NULL), HANDS_OK);
+    double q[HANDS_ARM_JOINTS];
+    hands_arm_default_rest(q);
+    hands_arm_pose pose;
+    assert_int_equal(hands_arm_fk(arm, q, &pose, NULL), HANDS_OK);
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    hands_hand_state st;
+    hands_hand_state_rest(m, &st);
+    hands_body b;
+    assert_int_equal(hands_body_of_hand(m, &st, &pose.palm, &b, NULL), HANDS_OK);
+    int n = b.count;
+    assert_int_equal(hands_body_add_arm(&b, &pose, NULL, NULL), HANDS_OK);
+    assert_int_equal(b.count, n + 2);
+    int u = hands_body_find(&b, HANDS_BODY_ARM, -1, 0), f = hands_body_find(&b, HANDS_BODY_ARM, -1, 1);
+    assert_near(test_dist(b.part[u].capsule.p0, pose.shoulder), 0, 0);
+    assert_near(test_dist(b.part[u].capsule.p1, pose.elbow), 0, 0);
+    assert_near(test_dist(b.part[f].capsule.p1, pose.wrist), 0, 0);
+    assert_near(b.part[u].capsule.radius, 0.045, 0);
+    assert_near(b.part[f].capsule.radius, 0.035, 0);
+    hands_body_arm_options bad = {-1, 0.03};
+    assert_int_equal(hands_body_add_arm(&b, &pose, &bad, NULL), HANDS_ERR_INVALID_ARGUMENT);
+    hands_hand_model_destroy(m);
+    hands_arm_model_destroy(arm);
+}
+
+/* Shape-plane distances by hand. */
+static void test_plane(void **state)
+{
+    (void)state;
+    const hands_vec3 up = {0, 0, 1};
+    hands_transform id = {{1, 0, 0, 0}, {0, 0, 0}};
+    double d;
+    hands_vec3 low;
+    /* a capsule from (0,0,0.1) to (0,0.1,0.05), radius 0.01: lowest point (0, 0.1, 0.04) */
+    hands_capsule c = {{0, 0, 0.1}, {0, 0.1, 0.05}, 0.01};
+    double len = sqrt(0.1 * 0.1 + 0.05 * 0.05), ang = atan2(0.1, -0.05); /* +Z to (0, 0.1, -0.05) about -X */
+    hands_transform cp = {{cos(-ang / 2), sin(-ang / 2), 0, 0}, {0, 0.05, 0.075}};
+    hands_shape cs = hands_shape_capsule(0.01, 0.5 * len, cp);
+    assert_int_equal(hands_shape_plane_distance(&cs, up, 0, &d, &low, NULL), HANDS_OK);
+    assert_near(d, 0.04, 1e-12);
+    assert_near(low.y, c.p1.y, 1e-12);
+    /* a cube of half edge 0.1 turned 45 degrees about X, centred at z = 0.5: its lowest edge
+     * at 0.5 - 0.1 sqrt(2); against z = 0.2 */
+    hands_transform turned = {{cos(PI / 8), sin(PI / 8), 0, 0}, {0, 0, 0.5}};
+    hands_shape box = hands_shape_box((hands_vec3){0.1, 0.1, 0.1}, turned);
+    assert_int_equal(hands_shape_plane_distance(&box, up, 0.2, &d, NULL, NULL), HANDS_OK);
+    assert_near(d, 0.3 - 0.1 * sqrt(2.0), 1e-12);
+    /* a sphere under the plane: negative, its depth */
+    hands_shape ball = hands_shape_sphere(0.05, (hands_transform){{1, 0, 0, 0}, {1, 2, 0.02}});
+    assert_int_equal(hands_shape_plane_distance(&ball, up, 0, &d, NULL, NULL), HANDS_OK);
+    assert_near(d, -0.03, 1e-15);
+    /* a hull: its lowest point along a tilted normal */
+    double pts[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    hands_shape hull = hands_shape_hull(4, pts, id);
+    hands_vec3 n = {1 / sqrt(3.0), 1 / sqrt(3.0), 1 / sqrt(3.0)};
+    assert_int_equal(hands_shape_plane_distance(&hull, n, -1, &d, NULL, NULL), HANDS_OK);
+    assert_near(d, 1, 1e-15);
+    hands_shape cyl = hands_shape_cylinder(0.1, 0.1, id);
+    assert_int_equal(hands_shape_plane_distance(&cyl, up, 0, &d, NULL, NULL), HANDS_ERR_INVALID_ARGUMENT);
+    assert_int_equal(hands_shape_plane_distance(&ball, (hands_vec3){0, 0, 2}, 0, &d, NULL, NULL), HANDS_ERR_INVALID_ARGUMENT);
+    (void)c;
+}
+
+/* The body's least plane distance is the least over its parts' lowest points (brute force over
+ * the capsules' end spheres; the palm box's corners). */
+static void test_body_plane(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    hands_system_postures sys;
+    hands_system_postures_compute(m, &sys, NULL);
+    hands_transform pose = {{cos(0.3), sin(0.3), 0, 0}, {0, 0, 0.1}};
+    hands_body b;
+    assert_int_equal(hands_body_of_hand(m, &sys.posture[HANDS_POSTURE_FIST], &pose, &b, NULL), HANDS_OK);
+    double best = INFINITY;
+    for (int i = 0; i < b.count; i++) {
+        const hands_body_part *p = &b.part[i];
+        if (p->kind == HANDS_BODY_PALM) {
+            for (int k = 0; k < 8; k++) {
+                hands_vec3 h = p->shape.half_extents, c = {k & 1 ? h.x : -h.x, k & 2 ? h.y : -h.y, k & 4 ? h.z : -h.z};
+                best = fmin(best, apply(&p->shape.pose, c).z);
+            }
+        } else
+            best = fmin(best, fmin(p->capsule.p0.z, p->capsule.p1.z) - p->capsule.radius);
+    }
+    double d;
+    int at;
+    assert_int_equal(hands_body_plane_distance(&b, (hands_vec3){0, 0, 1}, 0, &d, &at, NULL), HANDS_OK);
+    assert_near(d, best, 1e-12);
+    assert_true(at >= 0 && at < b.count);
+    hands_hand_model_destroy(m);
+}
+
+/* Brute force: the capsule core's least distance to the torus' core circle, 20001 samples on
+ * the segment, each against the exact nearest circle point. */
+static double torus_brute(hands_vec3 a, hands_vec3 b, double R)
+{
+    double best = INFINITY;
+    for (int i = 0; i <= 20000; i++) {
+        double t = i / 20000.0;
+        hands_vec3 p = {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)};
+        best = fmin(best, hypot(hypot(p.x, p.y) - R, p.z));
+    }
+    return best;
+}
+
+static void test_torus(void **state)
+{
+    (void)state;
+    hands_primitive torus = {HANDS_PRIMITIVE_TORUS, {0.04, 0.01, 0}, {{1, 0, 0, 0}, {0, 0, 0}}};
+    double d;
+    hands_vec3 cp, tp;
+    /* along the axis through the hole: R - r - radius */
+    hands_capsule axis = {{0, 0, -0.1}, {0, 0, 0.1}, 0.005};
+    assert_int_equal(hands_capsule_torus_distance(&axis, &torus, &d, &cp, &tp, NULL), HANDS_OK);
+    assert_near(d, 0.04 - 0.01 - 0.005, 1e-12);
+    assert_near(test_dist(cp, tp), d, 1e-12);
+    /* over the ring at height z0: z0 - r - radius */
+    hands_capsule over = {{-0.1, 0, 0.03}, {0.1, 0, 0.03}, 0.002};
+    assert_int_equal(hands_capsule_torus_distance(&over, &torus, &d, NULL, NULL, NULL), HANDS_OK);
+    assert_near(d, 0.03 - 0.01 - 0.002, 1e-12);
+    /* a finger poked through the ring, pressing the tube's inside: overlapping by 1 mm */
+    hands_capsule hook = {{0.025, 0, -0.05}, {0.025, 0, 0.05}, 0.006};
+    assert_int_equal(hands_capsule_torus_distance(&hook, &torus, &d, NULL, NULL, NULL), HANDS_OK);
+    assert_near(d, (0.04 - 0.025) - 0.01 - 0.006, 1e-12);
+    /* random capsules around a placed torus against brute force */
+    test_rng rng;
+    test_rng_seed(&rng, 11);
+    for (int k = 0; k < 200; k++) {
+        hands_primitive t = torus;
+        t.pose = random_pose(&rng);
+        hands_vec3 lo = {-0.1, -0.1, -0.1}, hi = {0.1, 0.1, 0.1};
+        hands_vec3 a = test_rng_point(&rng, lo, hi, 0), b = test_rng_point(&rng, lo, hi, 0);
+        hands_capsule c = {apply(&t.pose, a), apply(&t.pose, b), 0.004};
+        assert_int_equal(hands_capsule_torus_distance(&c, &t, &d, NULL, NULL, NULL), HANDS_OK);
+        double want = torus_brute(a, b, 0.04) - 0.01 - 0.004;
+        assert_true(d <= want + 1e-9);
+        assert_true(d >= want - 2e-6); /* the brute force's sampling error */
+    }
+    hands_primitive block = {HANDS_PRIMITIVE_BLOCK, {0.1, 0.1, 0.1}, {{1, 0, 0, 0}, {0, 0, 0}}};
+    hands_error e;
+    assert_int_equal(hands_capsule_torus_distance(&axis, &block, &d, NULL, NULL, &e), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(e.message, "block"));
+    hands_primitive thin = {HANDS_PRIMITIVE_TORUS, {0.01, 0.02, 0}, {{1, 0, 0, 0}, {0, 0, 0}}};
+    assert_int_equal(hands_capsule_torus_distance(&axis, &thin, &d, NULL, NULL, NULL), HANDS_ERR_INVALID_ARGUMENT);
+}
+
+/* Building a body and the plane and torus queries allocate nothing. */
+static void test_no_allocation(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    hands_hand_state st;
+    hands_hand_state_rest(m, &st);
+    hands_body b;
+    hands_primitive torus = {HANDS_PRIMITIVE_TORUS, {0.04, 0.01, 0}, {{1, 0, 0, 0}, {0, 0, 0}}};
+    hands_capsule c = {{0, 0, -0.1}, {0, 0, 0.1}, 0.005};
+    double d;
+    assert_no_allocation({
+        assert_int_equal(hands_body_of_hand(m, &st, NULL, &b, NULL), HANDS_OK);
+        assert_int_equal(hands_body_plane_distance(&b, (hands_vec3){0, 0, 1}, -0.1, &d, NULL, NULL), HANDS_OK);
+        assert_int_equal(hands_capsule_torus_distance(&c, &torus, &d, NULL, NULL, NULL), HANDS_OK);
+    });
+    hands_hand_model_destroy(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_hand_parts), cmocka_unit_test(test_palm),  cmocka_unit_test(test_world_pose),
+        cmocka_unit_test(test_arm),        cmocka_unit_test(test_plane), cmocka_unit_test(test_body_plane),
+        cmocka_unit_test(test_torus),      cmocka_unit_test(test_no_allocation),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
