@@ -17,6 +17,7 @@
 #include "hands/pose.h"
 #include "hands/rig.h"
 #include "hands/body.h"
+#include "hands/plan.h"
 #include "hands/classify.h"
 #include "hands/environment.h"
 
