@@ -101,6 +101,17 @@ hands_status hands_capsule_torus_distance(const hands_capsule *capsule, const ha
                                           double *distance, hands_vec3 *capsule_point, hands_vec3 *torus_point,
                                           hands_error *err);
 
+/* Signed distance between a body part and a primitive (primitive.h): through hands_convex_query
+ * for a block (box), sphere, cylinder or cone, through hands_capsule_torus_distance for a torus
+ * (the palm against a torus: its box's corners and edges are not handled, the palm's inscribed
+ * capsule is used). > 0 apart, < 0 the overlap depth. No allocation. Errors as those. */
+hands_status hands_body_part_primitive_distance(const hands_body_part *part, const hands_primitive *p, double *distance,
+                                                hands_error *err);
+
+/* The least of those over a body (*part: the index, may be NULL); +infinity for an empty body. */
+hands_status hands_body_primitive_distance(const hands_body *body, const hands_primitive *p, double *distance,
+                                           int *part, hands_error *err);
+
 #ifdef __cplusplus
 }
 #endif

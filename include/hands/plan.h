@@ -22,6 +22,8 @@
 
 #include "hands/environment.h"
 #include "hands/hand.h"
+#include "hands/pose.h"
+#include "hands/structure.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -77,6 +79,57 @@ typedef struct hands_candidate_options {
  * NULL arguments or a reach or spread that is not a positive number. */
 hands_status hands_plan_candidates(const hands_environment *env, const hands_candidate_options *opts,
                                    hands_candidate *out, int *count, hands_error *err);
+
+/* ---- hand structure (4.4.3) ---------------------------------------------------------------- */
+
+typedef struct hands_structure_choice {
+    hands_structure structure; /* the choice (or the forced one) */
+    unsigned valid;            /* bit 1u << s for each structure s valid for this grasp */
+    int max_fingers;           /* fingers (besides the thumb) the surface's free length allows */
+    unsigned spread_ok;        /* HANDS_FINGER_BIT_* of the fingers whose maximum spread covers
+                                  the distance between the contact surfaces */
+} hands_structure_choice;
+
+/* The hand structure for a grasp whose finger-side surface has `free_length` (m) across the
+ * fingers and whose contact surfaces are `gap` (m) apart, by the paper's rules: at most
+ * floor(free_length / w) fingers, w the mean breadth of the four fingers (twice the capsule
+ * radius of their intermediate phalanges), at least one; only fingers whose maximum spread
+ * (hands_hand_max_spread) covers gap; the most fingers, then the fingers closest to the thumb
+ * (the least sum of finger numbers: TIM before TMR). forced (not HANDS_STRUCTURE_AUTO) is taken
+ * when valid. HANDS_ERR_UNREACHABLE when no structure is valid; HANDS_ERR_INVALID_ARGUMENT for a
+ * forced structure that is not valid here (the message lists the valid ones) or bad input. */
+hands_status hands_plan_structure(const hands_hand_model *model, double free_length, double gap, hands_structure forced,
+                                  hands_structure_choice *out, hands_error *err);
+
+/* ---- preshape (4.4.4) ------------------------------------------------------------------------- */
+
+typedef struct hands_preshape {
+    hands_hand_state state;      /* the preshaped hand (palm frame angles) */
+    hands_finger pinch_finger;   /* the structure's finger closest to the thumb */
+    hands_vec3 thumb_tip;        /* palm frame of the model's side, m */
+    hands_vec3 finger_tip;       /* the pinch finger's tip, same frame */
+    double aperture;             /* m between the two pads' surfaces (tip distance less both
+                                    distal radii) */
+    double t;                    /* where on the path: -1 flat, 0 rest, 1 the relaxed pinch */
+} hands_preshape;
+
+/* The preshape of a structure opened to `aperture` (m: the contact surfaces' distance plus a
+ * clearance): the thumb and the pinch finger move together along flat -> rest -> relaxed pinch
+ * (sys: hands_system_postures_compute; the paper interpolates rest -> pinch, the flat part
+ * opens wider than rest), found by bisection to 1e-6 m of aperture; the other fingers of the
+ * structure stay at rest (hands_plan_close_fingers moves them onto the object once the hand is
+ * placed), the fingers outside it curl to the fist. HANDS_ERR_UNREACHABLE when the aperture is
+ * wider than the flat hand opens; HANDS_ERR_INVALID_ARGUMENT for bad input. No allocation. */
+hands_status hands_plan_preshape(const hands_hand_model *model, const hands_system_postures *sys, hands_structure s,
+                                 double aperture, hands_preshape *out, hands_error *err);
+
+/* The palm pose (palm frame -> world) that puts the preshape's pinch line through `center` with
+ * its midpoint there, along `pinch` (unit, world: thumb toward finger), and the palm on the side
+ * `palm_side` (unit, world, across the pinch line: from the object toward the palm): in a
+ * palmar or power grasp the palm faces the object (its -Z toward -palm_side), in a lateral grasp
+ * it is turned a quarter about the pinch line, the thumb side leading. No allocation. */
+hands_status hands_plan_place(const hands_hand_model *model, const hands_preshape *pre, hands_vec3 center, hands_vec3 pinch,
+                              hands_vec3 palm_side, hands_grasp_mode mode, hands_transform *palm_pose, hands_error *err);
 
 #ifdef __cplusplus
 }

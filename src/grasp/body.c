@@ -281,3 +281,66 @@ hands_status hands_capsule_torus_distance(const hands_capsule *capsule, const ha
         *torus_point = xform_apply(torus->pose, tp);
     return HANDS_OK;
 }
+
+/* ---- primitives ---------------------------------------------------------------------------- */
+
+/* A convex primitive as a shape (the torus is not convex: -1). */
+static int primitive_shape(const hands_primitive *p, hands_shape *s)
+{
+    const double *d = p->dims;
+    switch (p->type) {
+    case HANDS_PRIMITIVE_BLOCK: *s = hands_shape_box(v3_make(0.5 * d[0], 0.5 * d[1], 0.5 * d[2]), p->pose); return 0;
+    case HANDS_PRIMITIVE_SPHERE: *s = hands_shape_sphere(d[0], p->pose); return 0;
+    case HANDS_PRIMITIVE_CYLINDER: *s = hands_shape_cylinder(d[0], 0.5 * d[1], p->pose); return 0;
+    case HANDS_PRIMITIVE_CONE: *s = hands_shape_cone(d[0], 0.5 * d[1], p->pose); return 0;
+    default: return -1;
+    }
+}
+
+hands_status hands_body_part_primitive_distance(const hands_body_part *part, const hands_primitive *p, double *distance,
+                                                hands_error *err)
+{
+    if (!part || !p || !distance)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "body-primitive distance: NULL argument");
+    hands_status st = hands_primitive_validate(p, err);
+    if (st != HANDS_OK)
+        return st;
+    hands_shape s;
+    if (primitive_shape(p, &s) == 0) {
+        hands_convex_result r;
+        st = hands_convex_query(&part->shape, &s, NULL, &r, err);
+        if (st == HANDS_OK)
+            *distance = r.distance;
+        return st;
+    }
+    hands_capsule c = part->capsule;
+    if (part->kind == HANDS_BODY_PALM) { /* the box's inscribed capsule along its longest axis */
+        const hands_shape *b = &part->shape;
+        v3 h = b->half_extents;
+        double r = fmin(h.z, fmin(h.x, h.y));
+        v3 ax = h.x >= h.y ? v3_make(h.x - r, 0, 0) : v3_make(0, h.y - r, 0);
+        c.p0 = xform_apply(b->pose, v3_neg(ax)), c.p1 = xform_apply(b->pose, ax), c.radius = r;
+    }
+    return hands_capsule_torus_distance(&c, p, distance, NULL, NULL, err);
+}
+
+hands_status hands_body_primitive_distance(const hands_body *body, const hands_primitive *p, double *distance,
+                                           int *part, hands_error *err)
+{
+    if (!body || !distance)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "body-primitive distance: NULL body");
+    double best = INFINITY;
+    int at = -1;
+    for (int i = 0; i < body->count; i++) {
+        double d;
+        hands_status st = hands_body_part_primitive_distance(&body->part[i], p, &d, err);
+        if (st != HANDS_OK)
+            return st;
+        if (d < best)
+            best = d, at = i;
+    }
+    *distance = best;
+    if (part)
+        *part = at;
+    return HANDS_OK;
+}

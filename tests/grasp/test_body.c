@@ -274,6 +274,41 @@ static void test_torus(void **state)
     assert_int_equal(hands_capsule_torus_distance(&axis, &thin, &d, NULL, NULL, NULL), HANDS_ERR_INVALID_ARGUMENT);
 }
 
+/* A part against primitives: a capsule 1 cm over a block's top, 2 cm from a sphere, poked
+ * through a torus; a body's least distance is its nearest part's. */
+static void test_primitive_distance(void **state)
+{
+    (void)state;
+    hands_body_part part;
+    memset(&part, 0, sizeof part);
+    part.kind = HANDS_BODY_LINK;
+    part.capsule = (hands_capsule){{-0.05, 0, 0.065}, {0.05, 0, 0.065}, 0.005};
+    part.shape = hands_shape_capsule(0.005, 0.05, (hands_transform){{cos(PI / 4), 0, sin(PI / 4), 0}, {0, 0, 0.065}});
+    hands_primitive block = {HANDS_PRIMITIVE_BLOCK, {0.1, 0.1, 0.1}, {{1, 0, 0, 0}, {0, 0, 0}}};
+    double d;
+    assert_int_equal(hands_body_part_primitive_distance(&part, &block, &d, NULL), HANDS_OK);
+    assert_near(d, 0.065 - 0.05 - 0.005, 1e-9);
+    hands_primitive ball = {HANDS_PRIMITIVE_SPHERE, {0.03, 0, 0}, {{1, 0, 0, 0}, {0, 0.055, 0.065}}};
+    assert_int_equal(hands_body_part_primitive_distance(&part, &ball, &d, NULL), HANDS_OK);
+    assert_near(d, 0.055 - 0.03 - 0.005, 1e-9);
+    hands_primitive torus = {HANDS_PRIMITIVE_TORUS, {0.04, 0.01, 0}, {{cos(PI / 4), sin(PI / 4), 0, 0}, {0.025, 0, 0.065}}};
+    /* the torus turned a quarter about x, its hole's axis along -y: the same as the direct query */
+    assert_int_equal(hands_body_part_primitive_distance(&part, &torus, &d, NULL), HANDS_OK);
+    double want;
+    assert_int_equal(hands_capsule_torus_distance(&part.capsule, &torus, &want, NULL, NULL, NULL), HANDS_OK);
+    assert_near(d, want, 0);
+    hands_body b;
+    b.count = 2;
+    b.part[0] = part;
+    b.part[1] = part;
+    b.part[1].capsule.p0.z = b.part[1].capsule.p1.z = 0.08;
+    b.part[1].shape.pose.pos.z = 0.08;
+    int at;
+    assert_int_equal(hands_body_primitive_distance(&b, &block, &d, &at, NULL), HANDS_OK);
+    assert_int_equal(at, 0);
+    assert_near(d, 0.01, 1e-9);
+}
+
 /* Building a body and the plane and torus queries allocate nothing. */
 static void test_no_allocation(void **state)
 {
@@ -298,7 +333,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hand_parts), cmocka_unit_test(test_palm),  cmocka_unit_test(test_world_pose),
         cmocka_unit_test(test_arm),        cmocka_unit_test(test_plane), cmocka_unit_test(test_body_plane),
-        cmocka_unit_test(test_torus),      cmocka_unit_test(test_no_allocation),
+        cmocka_unit_test(test_torus),      cmocka_unit_test(test_primitive_distance),
+        cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,154 @@
+/* Hand structure, preshape and placement (paper 4.4.3, 4.4.4). Expected values worked out here
+ * from the model's own numbers: the finger breadths (twice the intermediate phalanx radii) and
+ * the maximum spreads give the structures of 2, 5 and 8 cm finger-side faces; the preshape's
+ * aperture is met; the placed pinch line runs through the centre along the face normal, the
+ * palm on its side; a preshaped hand does not penetrate the block it is placed on. */
+#include <math.h>
+#include <string.h>
+
+#include "testutil.h"
+
+#include "core/vecmath.h"
+#include "hands/body.h"
+#include "hands/plan.h"
+
+static double finger_breadth(const hands_hand_model *m)
+{
+    const hands_hand_spec *sp = hands_hand_model_spec(m);
+    double w = 0;
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
+        w += 0.5 * sp->digit[f].radius[2];
+    return w;
+}
+
+/* 2, 5 and 8 cm faces, a 4 cm gap (every finger's spread covers it): 1, 3 and 4 fingers fit
+ * (the default hand's fingers are ~1.5 cm broad), so pinch-TI, four-TIMR, five-TIMRL (the
+ * names count the thumb). */
+static void test_structure_by_face_length(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    double w = finger_breadth(m);
+    assert_true(w > 0.0125 && w < 0.0167); /* so that the counts below follow */
+    const double lengths[3] = {0.02, 0.05, 0.08};
+    const hands_structure want[3] = {HANDS_STRUCTURE_PINCH_TI, HANDS_STRUCTURE_FOUR_TIMR, HANDS_STRUCTURE_FIVE_TIMRL};
+    for (int k = 0; k < 3; k++) {
+        hands_structure_choice c;
+        assert_int_equal(hands_plan_structure(m, lengths[k], 0.04, HANDS_STRUCTURE_AUTO, &c, NULL), HANDS_OK);
+        assert_int_equal(c.max_fingers, (int)fmin(4, floor(lengths[k] / w)));
+        assert_int_equal(c.structure, want[k]);
+        assert_int_equal(c.spread_ok, 0x1eu);
+    }
+    hands_hand_model_destroy(m);
+}
+
+/* A gap only the widest spreads cover: the fingers whose spread falls short drop out. */
+static void test_structure_by_spread(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    double sp[HANDS_FINGER_COUNT], lo = INFINITY, hi = 0;
+    hands_hand_spreads(m, sp);
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
+        lo = fmin(lo, sp[f]), hi = fmax(hi, sp[f]);
+    double gap = 0.5 * (lo + hi);
+    unsigned ok = 0;
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
+        if (sp[f] >= gap)
+            ok |= 1u << f;
+    hands_structure_choice c;
+    assert_int_equal(hands_plan_structure(m, 0.08, gap, HANDS_STRUCTURE_AUTO, &c, NULL), HANDS_OK);
+    assert_int_equal(c.spread_ok, ok);
+    assert_int_equal(hands_structure_fingers(c.structure) & ~HANDS_FINGER_BIT_THUMB & ~ok, 0u);
+    /* wider than every spread: none */
+    hands_error e;
+    assert_int_equal(hands_plan_structure(m, 0.08, hi + 0.01, HANDS_STRUCTURE_AUTO, &c, &e), HANDS_ERR_UNREACHABLE);
+    /* a forced structure that does not fit names the valid ones */
+    assert_int_equal(hands_plan_structure(m, 0.02, 0.04, HANDS_STRUCTURE_FIVE_TIMRL, &c, &e), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(e.message, "five-TIMRL"));
+    assert_non_null(strstr(e.message, "pinch-TI"));
+    assert_int_equal(hands_plan_structure(m, 0.02, 0.04, HANDS_STRUCTURE_PINCH_TM, &c, NULL), HANDS_OK);
+    assert_int_equal(c.structure, HANDS_STRUCTURE_PINCH_TM);
+    hands_hand_model_destroy(m);
+}
+
+/* The preshape meets the aperture (between the pads' surfaces), keeps the fingers outside the
+ * structure curled, and is out of reach beyond the flat hand. */
+static void test_preshape_aperture(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    hands_system_postures sys;
+    assert_int_equal(hands_system_postures_compute(m, &sys, NULL), HANDS_OK);
+    const hands_hand_spec *sp = hands_hand_model_spec(m);
+    for (int k = 0; k < 5; k++) {
+        double a = 0.01 + 0.015 * k;
+        hands_preshape p;
+        assert_int_equal(hands_plan_preshape(m, &sys, HANDS_STRUCTURE_THREE_TIM, a, &p, NULL), HANDS_OK);
+        assert_int_equal(p.pinch_finger, HANDS_INDEX);
+        double got = test_dist(p.thumb_tip, p.finger_tip) - sp->digit[0].radius[4] - sp->digit[1].radius[3];
+        assert_near(got, a, 2e-6);
+        assert_near(p.aperture, got, 1e-12);
+        for (int j = 0; j < HANDS_FINGER_DOF; j++) /* the ring and little fingers: fist */
+            assert_near(p.state.q[13 + j], sys.posture[HANDS_POSTURE_FIST].q[13 + j], 0);
+        for (int j = 0; j < HANDS_FINGER_DOF; j++) /* the middle finger: rest until it closes */
+            assert_near(p.state.q[9 + j], sys.posture[HANDS_POSTURE_REST].q[9 + j], 0);
+    }
+    hands_preshape p;
+    assert_int_equal(hands_plan_preshape(m, &sys, HANDS_STRUCTURE_PINCH_TI, 0.5, &p, NULL), HANDS_ERR_UNREACHABLE);
+    hands_hand_model_destroy(m);
+}
+
+/* Placed on a 4 cm block's x faces, the palm on its +y side: the pinch line passes within 1 mm of
+ * the centre and within 2 degrees of the face normal, the palm faces the block, and opened
+ * 1.5 cm wider than the block no part of the preshaped hand is inside it. */
+static void test_place_on_block(void **state)
+{
+    (void)state;
+    for (int side = 0; side < 2; side++) {
+        hands_hand_model *m = test_hand_model(side ? HANDS_LEFT : HANDS_RIGHT);
+        hands_system_postures sys;
+        assert_int_equal(hands_system_postures_compute(m, &sys, NULL), HANDS_OK);
+        hands_primitive block = {HANDS_PRIMITIVE_BLOCK, {0.04, 0.05, 0.06}, xform_make(quat_identity(), v3_make(0.4, 0.1, 0.2))};
+        hands_preshape p;
+        assert_int_equal(hands_plan_preshape(m, &sys, HANDS_STRUCTURE_PINCH_TI, 0.04 + 0.015, &p, NULL), HANDS_OK);
+        v3 pinch = v3_make(1, 0, 0), up = v3_make(0, 1, 0);
+        hands_transform palm;
+        assert_int_equal(hands_plan_place(m, &p, block.pose.pos, pinch, up, HANDS_GRASP_MODE_PALMAR, &palm, NULL), HANDS_OK);
+        v3 t = xform_apply(palm, p.thumb_tip), f = xform_apply(palm, p.finger_tip);
+        v3 d = v3_normalize_or(v3_sub(f, t), v3_make(0, 0, 0));
+        /* distance from the centre to the line t-f */
+        v3 c = v3_sub(block.pose.pos, t);
+        double off = v3_norm(v3_sub(c, v3_scale(d, v3_dot(c, d))));
+        assert_true(off < 1e-3);
+        assert_true(acos(fmin(1, v3_dot(d, pinch))) < 2 * 3.14159265358979 / 180);
+        assert_near(test_dist(v3_lerp(t, f, 0.5), block.pose.pos), 0, 1e-9);
+        v3 facing = quat_rotate(palm.rot, v3_make(0, 0, -1));
+        assert_true(facing.y < -0.7); /* the palm faces the block, from +y */
+        hands_body b;
+        assert_int_equal(hands_body_of_hand(m, &p.state, &palm, &b, NULL), HANDS_OK);
+        double dist;
+        int at;
+        assert_int_equal(hands_body_primitive_distance(&b, &block, &dist, &at, NULL), HANDS_OK);
+        if (!(dist > 0))
+            print_error("part %d (kind %d digit %d link %d) %.4f m inside\n", at, b.part[at].kind, b.part[at].digit,
+                        b.part[at].link, -dist);
+        assert_true(dist > 0);
+        /* lateral: the palm turned a quarter about the pinch line */
+        assert_int_equal(hands_plan_place(m, &p, block.pose.pos, pinch, up, HANDS_GRASP_MODE_LATERAL, &palm, NULL), HANDS_OK);
+        facing = quat_rotate(palm.rot, v3_make(0, 0, -1));
+        assert_near(facing.y, 0, 1e-9);
+        hands_hand_model_destroy(m);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_structure_by_face_length),
+        cmocka_unit_test(test_structure_by_spread),
+        cmocka_unit_test(test_preshape_aperture),
+        cmocka_unit_test(test_place_on_block),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
