@@ -20,6 +20,7 @@
 #ifndef HANDS_PLAN_H
 #define HANDS_PLAN_H
 
+#include "hands/arm.h"
 #include "hands/environment.h"
 #include "hands/hand.h"
 #include "hands/pose.h"
@@ -35,10 +36,12 @@ typedef enum hands_plan_test {
     HANDS_TEST_SPREAD,   /* 2: hand spread */
     HANDS_TEST_FREE,     /* 3: surfaces free */
     HANDS_TEST_GOAL,     /* 4: goal */
+    HANDS_TEST_WRIST,    /* 5: wrist reachable (hands_plan_make) */
+    HANDS_TEST_CLEAR,    /* 6: hand clear of the support and the obstacles (hands_plan_make) */
     HANDS_TEST_COUNT
 } hands_plan_test;
 
-/* "none", "reach", "spread", "free", "goal" (NULL for a bad value). */
+/* "none", "reach", "spread", "free", "goal", "wrist", "clear" (NULL for a bad value). */
 const char *hands_plan_test_name(hands_plan_test t);
 
 typedef enum hands_candidate_status { HANDS_CANDIDATE_FEASIBLE = 0, HANDS_CANDIDATE_REJECTED } hands_candidate_status;
@@ -62,7 +65,16 @@ typedef struct hands_candidate {
                                                    reach  {thumb distance, finger distance, reach}
                                                    spread {surface distance, max spread, 0}
                                                    free   {thumb blocked fraction, finger's, 0}
-                                                   goal   {thumb allowed, finger allowed, 0} */
+                                                   goal   {thumb allowed, finger allowed, 0}
+                                                   wrist  {shoulder-wrist distance, arm length,
+                                                           arm IK position error}
+                                                   clear  {least distance to the support, to
+                                                           an obstacle, to the target} */
+    /* filled by hands_plan_make for the candidates that pass tests 1-4 */
+    hands_structure structure;  /* the hand structure (4.4.3) */
+    double cost;                /* weighted wrist translation + rotation from the start (4.4.2);
+                                   +infinity when rejected */
+    hands_transform wrist;      /* the palm frame in the world at the preshape (wrist = pos) */
 } hands_candidate;
 
 #define HANDS_CANDIDATE_MAX 64
@@ -79,6 +91,64 @@ typedef struct hands_candidate_options {
  * NULL arguments or a reach or spread that is not a positive number. */
 hands_status hands_plan_candidates(const hands_environment *env, const hands_candidate_options *opts,
                                    hands_candidate *out, int *count, hands_error *err);
+
+/* ---- the plan ---------------------------------------------------------------------------------- */
+
+/* What a plan is made from. The environment is gathered for the target (hands_environment_gather
+ * with the same support and obstacles, hands_environment_apply_goal with the goal). */
+typedef struct hands_plan_input {
+    const hands_hand_model *hand;
+    const hands_arm_model *arm;             /* carries the hand: its palm frame is the hand's */
+    const hands_primitive *target;          /* the object's primitive (world) */
+    hands_vec3 center;                      /* world: the object's centre of mass */
+    const hands_environment *env;
+    const hands_scene_support *support;     /* NULL: none */
+    const hands_environment_body *obstacles; /* [obstacle_count] */
+    int obstacle_count;
+    const double *arm_start;                /* 7 angles: where the arm starts (NULL: its rest) */
+} hands_plan_input;
+
+typedef struct hands_plan_options {
+    double reach;              /* m: test 1's limit; <= 0: the arm length plus the hand length */
+    double clearance;          /* m: the preshape opens this much wider than the surfaces are
+                                  apart (default 0.015), then 2 and 3 times it when the hand
+                                  would touch the object */
+    double weight_translation; /* per m of wrist travel (default 1) */
+    double weight_rotation;    /* m per rad of wrist rotation (default 0.1: 0.1 rad counts as
+                                  1 cm) */
+    hands_grasp_mode mode;     /* AUTO (default): palmar */
+    hands_structure structure; /* AUTO (default) or forced */
+    int pick;                  /* -1 (default): the cheapest; else that candidate's index, which
+                                  must be feasible */
+} hands_plan_options;
+
+hands_plan_options hands_plan_options_defaults(void);
+
+typedef struct hands_plan {
+    int count;
+    hands_candidate candidates[HANDS_CANDIDATE_MAX];
+    int chosen;                  /* index into candidates */
+    hands_grasp_mode mode;
+    hands_structure structure;
+    hands_finger pinch_finger;
+    hands_hand_state preshape;   /* the chosen candidate's preshaped hand */
+    double arm[7];               /* the arm at the chosen preshape (hands_arm_ik_solve) */
+    int rejected[HANDS_TEST_COUNT]; /* how many candidates each test rejected */
+} hands_plan;
+
+/* The target approach (4.4-4.4.4): candidates, tests 1-4 (hands_plan_candidates), then for each
+ * candidate still feasible its structure, preshape and palm pose, test 5 (the shoulder-wrist
+ * distance within the arm length, hands_arm_length, and the arm IK reaching the palm pose
+ * inside its limits) and test 6 (the preshaped hand and the arm clear of the support, the
+ * obstacles and the target itself), and its cost. The palm's side is taken give or take a roll
+ * about the pinch line of up to 45 degrees (0, +-15, +-30, +-45 tried in turn, with the
+ * preshape opened by 1, 2 and 3 clearances): the first pose that passes both tests is the
+ * candidate's; the cheapest (ties: the lower index) or the
+ * picked one is chosen. ws: the arm IK's scratch. HANDS_ERR_UNREACHABLE when no candidate is
+ * feasible (the message counts the rejections by test) or the picked one is rejected (the
+ * message names its test); HANDS_ERR_INVALID_ARGUMENT for bad input. No allocation. */
+hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_options *opts, hands_arm_ik_workspace *ws,
+                             hands_plan *out, hands_error *err);
 
 /* ---- hand structure (4.4.3) ---------------------------------------------------------------- */
 
@@ -117,8 +187,8 @@ typedef struct hands_preshape {
  * clearance): the thumb and the pinch finger move together along flat -> rest -> relaxed pinch
  * (sys: hands_system_postures_compute; the paper interpolates rest -> pinch, the flat part
  * opens wider than rest), found by bisection to 1e-6 m of aperture; the other fingers of the
- * structure stay at rest (hands_plan_close_fingers moves them onto the object once the hand is
- * placed), the fingers outside it curl to the fist. HANDS_ERR_UNREACHABLE when the aperture is
+ * structure go as far along their own flat -> rest -> relaxed pinch paths, the fingers outside
+ * it curl to the fist. HANDS_ERR_UNREACHABLE when the aperture is
  * wider than the flat hand opens; HANDS_ERR_INVALID_ARGUMENT for bad input. No allocation. */
 hands_status hands_plan_preshape(const hands_hand_model *model, const hands_system_postures *sys, hands_structure s,
                                  double aperture, hands_preshape *out, hands_error *err);

@@ -7,7 +7,7 @@
 #include "core/vecmath.h"
 #include "hands/plan.h"
 
-static const char *const test_names[HANDS_TEST_COUNT] = {"none", "reach", "spread", "free", "goal"};
+static const char *const test_names[HANDS_TEST_COUNT] = {"none", "reach", "spread", "free", "goal", "wrist", "clear"};
 
 const char *hands_plan_test_name(hands_plan_test t)
 {
@@ -64,6 +64,9 @@ hands_status hands_plan_candidates(const hands_environment *env, const hands_can
             c->pinch = v3_neg(t->normal);
             c->palm = sides[k];
             c->palm_side = k;
+            c->structure = HANDS_STRUCTURE_AUTO;
+            c->cost = INFINITY;
+            c->wrist = xform_make(quat_identity(), v3_make(0, 0, 0));
             run_tests(env, opts, c);
         }
     }

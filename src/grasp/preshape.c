@@ -126,6 +126,11 @@ hands_status hands_plan_preshape(const hands_hand_model *model, const hands_syst
             hi = mid;
     }
     p.t = 0.5 * (lo + hi);
+    /* the other grasp fingers open as far along their own paths (their thumbs' angles are
+     * the pinch finger's: set last) */
+    for (int f = HANDS_FINGER_COUNT - 1; f >= HANDS_INDEX; f--)
+        if ((bits & (1u << f)) && f != (int)pf)
+            along_path(sys, (hands_finger)f, p.t, &p.state);
     along_path(sys, pf, p.t, &p.state);
     p.aperture = aperture_of(model, pf, &p.state, &p.thumb_tip, &p.finger_tip);
     *out = p;

@@ -91,8 +91,12 @@ static void test_preshape_aperture(void **state)
         assert_near(p.aperture, got, 1e-12);
         for (int j = 0; j < HANDS_FINGER_DOF; j++) /* the ring and little fingers: fist */
             assert_near(p.state.q[13 + j], sys.posture[HANDS_POSTURE_FIST].q[13 + j], 0);
-        for (int j = 0; j < HANDS_FINGER_DOF; j++) /* the middle finger: rest until it closes */
-            assert_near(p.state.q[9 + j], sys.posture[HANDS_POSTURE_REST].q[9 + j], 0);
+        /* the middle finger as far along its flat -> rest -> pinch-TM path */
+        const hands_hand_state *to = p.t < 0 ? &sys.posture[HANDS_POSTURE_FLAT] : &sys.posture[HANDS_POSTURE_PINCH_TM];
+        for (int j = 0; j < HANDS_FINGER_DOF; j++) {
+            double r = sys.posture[HANDS_POSTURE_REST].q[9 + j];
+            assert_near(p.state.q[9 + j], r + fabs(p.t) * (to->q[9 + j] - r), 1e-12);
+        }
     }
     hands_preshape p;
     assert_int_equal(hands_plan_preshape(m, &sys, HANDS_STRUCTURE_PINCH_TI, 0.5, &p, NULL), HANDS_ERR_UNREACHABLE);

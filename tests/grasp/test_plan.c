@@ -1,0 +1,183 @@
+/* The target approach end to end on a block on the table with the default arm: a feasible
+ * choice that is the cheapest by costs recomputed here from the wrist poses and the arm's start
+ * (4.4.2: wrist travel + 0.1 m/rad x rotation); its pinch line along the face normal, through
+ * the centre or, where the fingers would cut the far edge, moved toward the palm across the
+ * face; the preshaped hand and the arm clear of the table and not inside the block; the
+ * bottom face's pair rejected as blocked; beyond reach every candidate rejected with the count
+ * in the message; a picked rejected candidate names its test; a forced structure that does not
+ * fit lists the valid ones. */
+#include <math.h>
+#include <string.h>
+
+#include "testutil.h"
+
+#include "core/vecmath.h"
+#include "hands/body.h"
+#include "hands/plan.h"
+
+typedef struct world {
+    hands_hand_model *hand;
+    hands_arm_model *arm;
+    hands_arm_ik_workspace *ws;
+    hands_primitive block;
+    hands_scene_support table;
+    hands_environment env;
+    hands_plan_input in;
+} world;
+
+static void make_world(world *w, hands_vec3 at, hands_vec3 dims)
+{
+    memset(w, 0, sizeof *w);
+    w->hand = test_hand_model(HANDS_RIGHT);
+    hands_arm_params ap = hands_arm_params_defaults();
+    assert_int_equal(hands_arm_model_create(&ap, &w->arm, NULL), HANDS_OK);
+    assert_int_equal(hands_arm_ik_workspace_create(&w->ws, NULL), HANDS_OK);
+    w->block = (hands_primitive){HANDS_PRIMITIVE_BLOCK, {dims.x, dims.y, dims.z}, xform_make(quat_identity(), at)};
+    w->table = (hands_scene_support){HANDS_SUPPORT_PLANE, 0.0, {HANDS_PRIMITIVE_BLOCK, {1, 1, 1}, {{1, 0, 0, 0}, {0, 0, 0}}}};
+    hands_arm_pose start;
+    double q[HANDS_ARM_JOINTS];
+    hands_arm_default_rest(q);
+    assert_int_equal(hands_arm_fk(w->arm, q, &start, NULL), HANDS_OK);
+    assert_int_equal(hands_environment_gather(&w->block, &w->table, NULL, 0, start.shoulder, NULL, &w->env, NULL), HANDS_OK);
+    w->in = (hands_plan_input){w->hand, w->arm, &w->block, at, &w->env, &w->table, NULL, 0, NULL};
+}
+
+static void free_world(world *w)
+{
+    hands_arm_ik_workspace_destroy(w->ws);
+    hands_arm_model_destroy(w->arm);
+    hands_hand_model_destroy(w->hand);
+}
+
+static double quat_angle(hands_quat a, hands_quat b)
+{
+    double d = fabs(a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z);
+    return 2 * acos(fmin(1, d));
+}
+
+static void test_block_on_table(void **state)
+{
+    (void)state;
+    world w;
+    /* a 4 x 4 x 6 cm block in front of the right shoulder */
+    make_world(&w, v3_make(0.1, -0.2, 0.03), v3_make(0.04, 0.04, 0.06));
+    hands_plan p;
+    hands_error e;
+    hands_status st = hands_plan_make(&w.in, NULL, w.ws, &p, &e);
+    if (st != HANDS_OK)
+        print_error("%s\n", e.message);
+    assert_int_equal(st, HANDS_OK);
+    assert_int_equal(p.count, 24);
+    const hands_candidate *c = &p.candidates[p.chosen];
+    assert_int_equal(c->status, HANDS_CANDIDATE_FEASIBLE);
+    /* the bottom face's pair is blocked by the table: 8 candidates */
+    assert_int_equal(p.rejected[HANDS_TEST_FREE], 8);
+    /* the ranking: costs recomputed from the wrist poses and the start */
+    double q[HANDS_ARM_JOINTS];
+    hands_arm_default_rest(q);
+    hands_arm_pose start;
+    hands_arm_fk(w.arm, q, &start, NULL);
+    int checked = 0;
+    for (int i = 0; i < p.count; i++) {
+        const hands_candidate *k = &p.candidates[i];
+        if (k->status != HANDS_CANDIDATE_FEASIBLE)
+            continue;
+        double cost = test_dist(k->wrist.pos, start.palm.pos) + 0.1 * quat_angle(k->wrist.rot, start.palm.rot);
+        assert_near(k->cost, cost, 1e-9);
+        assert_true(c->cost <= k->cost);
+        checked++;
+    }
+    assert_true(checked >= 3);
+    /* the chosen preshape: the pinch line through the centre along the thumb face's normal */
+    hands_digit_pose tp, fp;
+    hands_digit_fk(w.hand, HANDS_THUMB, p.preshape.q, &c->wrist, &tp, NULL);
+    hands_digit_fk(w.hand, p.pinch_finger, p.preshape.q + hands_finger_offset(p.pinch_finger), &c->wrist, &fp, NULL);
+    hands_vec3 d = {fp.tip.x - tp.tip.x, fp.tip.y - tp.tip.y, fp.tip.z - tp.tip.z};
+    double n = sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+    d.x /= n, d.y /= n, d.z /= n;
+    hands_vec3 rel = {0.1 - tp.tip.x, -0.2 - tp.tip.y, 0.03 - tp.tip.z};
+    double along = rel.x * d.x + rel.y * d.y + rel.z * d.z;
+    hands_vec3 off = {rel.x - along * d.x, rel.y - along * d.y, rel.z - along * d.z};
+    /* within 1 mm of the centre, or of its shift toward the palm: off is along the palm side */
+    hands_vec3 side = c->palm;
+    double o_along = off.x * side.x + off.y * side.y + off.z * side.z;
+    hands_vec3 o_rest = {off.x - o_along * side.x, off.y - o_along * side.y, off.z - o_along * side.z};
+    assert_true(sqrt(o_rest.x * o_rest.x + o_rest.y * o_rest.y + o_rest.z * o_rest.z) < 1e-3);
+    assert_true(o_along <= 1e-3 && o_along >= -0.03); /* the line lies on the palm's side of the centre */
+    hands_vec3 normal = w.env.surfaces[c->thumb_surface].normal;
+    assert_true(acos(fmin(1, -(d.x * normal.x + d.y * normal.y + d.z * normal.z))) < 2 * 3.14159265358979 / 180);
+    /* nothing inside the block or the table */
+    hands_body b;
+    hands_body_of_hand(w.hand, &p.preshape, &c->wrist, &b, NULL);
+    double dist;
+    hands_body_primitive_distance(&b, &w.block, &dist, NULL, NULL);
+    assert_true(dist >= 0);
+    hands_body_plane_distance(&b, v3_make(0, 0, 1), 0, &dist, NULL, NULL);
+    assert_true(dist >= 0);
+    /* the arm angles reach the wrist pose */
+    hands_arm_pose reached;
+    hands_arm_fk(w.arm, p.arm, &reached, NULL);
+    assert_near(test_dist(reached.palm.pos, c->wrist.pos), 0, 1e-5);
+    /* picking another feasible candidate chooses it */
+    for (int i = 0; i < p.count; i++)
+        if (i != p.chosen && p.candidates[i].status == HANDS_CANDIDATE_FEASIBLE) {
+            hands_plan_options o = hands_plan_options_defaults();
+            o.pick = i;
+            hands_plan q2;
+            assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &q2, NULL), HANDS_OK);
+            assert_int_equal(q2.chosen, i);
+            break;
+        }
+    /* picking a rejected one names the test that rejected it */
+    for (int i = 0; i < p.count; i++)
+        if (p.candidates[i].rejected_by == HANDS_TEST_FREE) {
+            hands_plan_options o = hands_plan_options_defaults();
+            o.pick = i;
+            hands_plan q2;
+            assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &q2, &e), HANDS_ERR_UNREACHABLE);
+            assert_non_null(strstr(e.message, "free"));
+            break;
+        }
+    free_world(&w);
+}
+
+/* Beyond reach: every candidate rejected by test 1, and the message counts them. */
+static void test_beyond_reach(void **state)
+{
+    (void)state;
+    world w;
+    make_world(&w, v3_make(1.5, 0, 0.03), v3_make(0.05, 0.05, 0.06));
+    hands_plan p;
+    hands_error e;
+    assert_int_equal(hands_plan_make(&w.in, NULL, w.ws, &p, &e), HANDS_ERR_UNREACHABLE);
+    assert_int_equal(p.rejected[HANDS_TEST_REACH], 24);
+    assert_non_null(strstr(e.message, "24 of 24 rejected by reach"));
+    free_world(&w);
+}
+
+/* A forced structure that does not fit the chosen grasp lists the valid ones. */
+static void test_forced_structure(void **state)
+{
+    (void)state;
+    world w;
+    make_world(&w, v3_make(0.1, -0.2, 0.03), v3_make(0.02, 0.02, 0.06));
+    hands_plan_options o = hands_plan_options_defaults();
+    o.structure = HANDS_STRUCTURE_FIVE_TIMRL;
+    hands_plan p;
+    hands_error e;
+    hands_status st = hands_plan_make(&w.in, &o, w.ws, &p, &e);
+    assert_int_equal(st, HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(e.message, "valid:"));
+    assert_non_null(strstr(e.message, "pinch-TI"));
+    free_world(&w);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_block_on_table),
+        cmocka_unit_test(test_beyond_reach),
+        cmocka_unit_test(test_forced_structure),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
