@@ -106,6 +106,8 @@ typedef struct hands_plan_input {
     const hands_environment_body *obstacles; /* [obstacle_count] */
     int obstacle_count;
     const double *arm_start;                /* 7 angles: where the arm starts (NULL: its rest) */
+    const hands_system_postures *postures;  /* the hand's (hands_system_postures_compute), to
+                                               reuse across plans; NULL: computed here */
 } hands_plan_input;
 
 typedef struct hands_plan_options {
@@ -143,7 +145,8 @@ typedef struct hands_plan {
  * obstacles and the target itself), and its cost. The palm's side is taken give or take a roll
  * about the pinch line of up to 45 degrees (0, +-15, +-30, +-45 tried in turn, with the
  * preshape opened by 1, 2 and 3 clearances): the first pose that passes both tests is the
- * candidate's; the cheapest (ties: the lower index) or the
+ * candidate's. Test 5's IK is a screening solve (15 iterations, 12 swivel samples): a pose it
+ * does not reach to the IK's tolerance counts as out of reach; the cheapest (ties: the lower index) or the
  * picked one is chosen. ws: the arm IK's scratch. HANDS_ERR_UNREACHABLE when no candidate is
  * feasible (the message counts the rejections by test) or the picked one is rejected (the
  * message names its test); HANDS_ERR_INVALID_ARGUMENT for bad input. No allocation. */

@@ -60,6 +60,7 @@ static void reject(hands_candidate *c, hands_plan_test t, double a, double b, do
  * shifts of the pinch line toward the palm, as fractions of how far the thumb's face reaches
  * that way. */
 #define ROLLS 7
+static const int IK_ITERATIONS = 15, IK_SWIVELS = 12; /* a screening solve: a pose it misses is taken as out of reach */
 #define SHIFTS 4
 static const double rolls[ROLLS] = {0, 0.2618, -0.2618, 0.5236, -0.5236, 0.7854, -0.7854};
 static const double shifts[SHIFTS] = {0, 0.3, 0.6, 0.9};
@@ -71,7 +72,10 @@ static int try_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, cons
                     hands_status *st, hands_error *err)
 {
     hands_arm_ik_result ik;
-    if ((*st = hands_arm_ik_solve(in->arm, ws, palm, NULL, &ik, err)) != HANDS_OK)
+    hands_arm_ik_options io = hands_arm_ik_options_defaults();
+    io.max_iterations = IK_ITERATIONS;
+    io.swivel_samples = IK_SWIVELS;
+    if ((*st = hands_arm_ik_solve(in->arm, ws, palm, &io, &ik, err)) != HANDS_OK)
         return 0;
     *ik_error = fmin(*ik_error, ik.position_error);
     if (ik.status != HANDS_ARM_IK_REACHED)
@@ -173,9 +177,12 @@ hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_option
     hands_status st = hands_plan_candidates(in->env, &co, out->candidates, &out->count, err);
     if (st != HANDS_OK)
         return st;
-    hands_system_postures sys;
-    if ((st = hands_system_postures_compute(in->hand, &sys, err)) != HANDS_OK)
+    hands_system_postures own;
+    const hands_system_postures *sys = in->postures;
+    if (!sys && (st = hands_system_postures_compute(in->hand, &own, err)) != HANDS_OK)
         return st;
+    if (!sys)
+        sys = &own;
     double q0[HANDS_ARM_JOINTS];
     if (in->arm_start)
         memcpy(q0, in->arm_start, sizeof q0);
@@ -190,7 +197,7 @@ hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_option
         hands_preshape pre;
         double q[HANDS_ARM_JOINTS];
         if (c->status == HANDS_CANDIDATE_FEASIBLE &&
-            (st = evaluate(in, &o, mode, ws, &sys, &start, c, &pre, q, err)) != HANDS_OK)
+            (st = evaluate(in, &o, mode, ws, sys, &start, c, &pre, q, err)) != HANDS_OK)
             return st;
         out->rejected[c->rejected_by]++;
         int wanted = o.pick >= 0 ? i == o.pick : best < 0 || c->cost < out->candidates[best].cost;

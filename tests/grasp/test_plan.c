@@ -39,7 +39,7 @@ static void make_world(world *w, hands_vec3 at, hands_vec3 dims)
     hands_arm_default_rest(q);
     assert_int_equal(hands_arm_fk(w->arm, q, &start, NULL), HANDS_OK);
     assert_int_equal(hands_environment_gather(&w->block, &w->table, NULL, 0, start.shoulder, NULL, &w->env, NULL), HANDS_OK);
-    w->in = (hands_plan_input){w->hand, w->arm, &w->block, at, &w->env, &w->table, NULL, 0, NULL};
+    w->in = (hands_plan_input){w->hand, w->arm, &w->block, at, &w->env, &w->table, NULL, 0, NULL, NULL};
 }
 
 static void free_world(world *w)
