@@ -26,7 +26,8 @@ static void print_text(const hands_arm_model *m, const hands_arm_ik_result *r)
     printf("palm position: %.6f %.6f %.6f m\n", r->palm.pos.x, r->palm.pos.y, r->palm.pos.z);
     printf("palm orientation: %.6f %.6f %.6f %.6f (w x y z)\n", r->palm.rot.w, r->palm.rot.x, r->palm.rot.y,
            r->palm.rot.z);
-    printf("arm length %.4f m, hand length %.4f m\n", hands_arm_length(m), hands_arm_hand_length(m));
+    printf("arm length %.4f m (shoulder to wrist), hand length %.4f m, reach to the fingertips %.4f m\n",
+           hands_arm_length(m), hands_arm_hand_length(m), hands_arm_fingertip_reach(m));
 }
 
 static void print_json(const hands_arm_model *m, const hands_arm_ik_result *r)
@@ -45,6 +46,8 @@ static void print_json(const hands_arm_model *m, const hands_arm_ik_result *r)
     cJSON_AddNumberToObject(o, "iterations", r->iterations);
     cJSON_AddStringToObject(o, "side", hands_arm_model_params(m)->side == HANDS_ARM_LEFT ? "left" : "right");
     cJSON_AddNumberToObject(o, "arm_length", hands_arm_length(m));
+    cJSON_AddNumberToObject(o, "hand_length", hands_arm_hand_length(m));
+    cJSON_AddNumberToObject(o, "fingertip_reach", hands_arm_fingertip_reach(m));
     cli_print_json(o);
 }
 

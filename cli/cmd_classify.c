@@ -289,99 +289,44 @@ static int fail_named(const char *name, const hands_error *err)
     return CLI_EXIT_FAIL;
 }
 
-/* ---- the scene's bodies ---- */
-
-/* Obstacles as primitives: mesh obstacles are classified (their circumscribing best fit). */
-static hands_status scene_bodies(const hands_scene *s, hands_environment_body *b, hands_error *err)
-{
-    for (int i = 0; i < s->obstacle_count; i++) {
-        const hands_scene_object *o = &s->obstacles[i];
-        snprintf(b[i].name, sizeof b[i].name, "%s", o->name);
-        if (!o->is_mesh) {
-            b[i].primitive = o->primitive;
-            continue;
-        }
-        hands_mesh *m = NULL;
-        hands_classify_options co = hands_classify_options_defaults();
-        co.segment = false;
-        hands_classification c;
-        hands_status st = hands_scene_object_load_mesh(o, false, 0, &m, err);
-        if (st == HANDS_OK)
-            st = hands_classify(m, &co, &c, err);
-        hands_mesh_destroy(m);
-        if (st != HANDS_OK)
-            return st;
-        b[i].primitive = c.primitive;
-    }
-    return HANDS_OK;
-}
-
-static hands_vec3 shoulder_of(const args *a, const hands_scene *s)
-{
-    if (a->have_shoulder)
-        return (hands_vec3){a->shoulder[0], a->shoulder[1], a->shoulder[2]};
-    if (s && s->arm.has_shoulder)
-        return s->arm.shoulder.pos;
-    return hands_arm_default_shoulder(s && s->hand.left ? HANDS_ARM_LEFT : HANDS_ARM_RIGHT).pos;
-}
-
-/* The target's mesh in the world: its file, or a fine triangulation of its primitive (whose
- * classification then reports that primitive itself unless the scene forces another). */
-static hands_status target_mesh(const hands_scene *s, hands_scene_classify *k, hands_mesh **m, hands_error *err)
-{
-    const hands_scene_object *t = &s->target;
-    double ground = s->support.kind == HANDS_SUPPORT_PLANE ? s->support.height : 0;
-    if (s->support.kind == HANDS_SUPPORT_BOX)
-        ground = s->support.box.pose.pos.z + 0.5 * s->support.box.dims[2];
-    if (t->is_mesh)
-        return hands_scene_object_load_mesh(t, true, ground, m, err);
-    if (!k->force_type && !k->force_pose) {
-        k->force_type = k->force_dims = k->force_pose = true;
-        k->type = t->primitive.type;
-        memcpy(k->dims, t->primitive.dims, sizeof k->dims);
-        k->pose = t->primitive.pose;
-    }
-    return hands_primitive_mesh(&t->primitive, 64, m, err);
-}
-
+/* The scene's world (target, support, obstacles, arm at the shoulder, goal) is built by the
+ * library (hands_scene_world_create); --shoulder moves the scene's shoulder first. */
 static int run_scene(const args *a, hands_error *err)
 {
     static hands_scene s; /* large: not on the stack */
     hands_status st = hands_scene_load(a->scene, &s, err);
     if (st != HANDS_OK)
         return cli_fail(err);
-    hands_classify_options o = a->opts;
-    o.override = s.classify;
-    hands_mesh *m = NULL;
-    if ((st = target_mesh(&s, &o.override, &m, err)) != HANDS_OK)
+    if (a->have_shoulder) {
+        s.arm.shoulder.pos = (hands_vec3){a->shoulder[0], a->shoulder[1], a->shoulder[2]};
+        if (!s.arm.has_shoulder) /* the default shoulder's orientation, at the given place */
+            s.arm.shoulder.rot = hands_arm_default_shoulder(s.hand.left ? HANDS_ARM_LEFT : HANDS_ARM_RIGHT).rot;
+        s.arm.has_shoulder = true;
+    }
+    hands_scene_world *w = NULL;
+    if ((st = hands_scene_world_create(&s, NULL, &w, err)) != HANDS_OK)
         return fail_named(a->scene, err);
+    hands_classify_options o = a->opts;
+    o.override = w->classify;
     merge_force(a, &o);
     hands_classification c;
     double t0 = now_ms();
-    st = hands_classify(m, &o, &c, err);
+    st = hands_classify(w->target, &o, &c, err);
     double ms = now_ms() - t0;
-    hands_mesh_destroy(m);
-    if (st != HANDS_OK)
-        return fail_named(a->scene, err);
-    hands_environment_body bodies[HANDS_SCENE_MAX_OBSTACLES];
     hands_environment env;
-    hands_goal_base goals;
-    if ((st = scene_bodies(&s, bodies, err)) != HANDS_OK ||
-        (st = hands_environment_gather(&c.primitive, &s.support, bodies, s.obstacle_count, shoulder_of(a, &s), NULL,
-                                       &env, err)) != HANDS_OK ||
-        (st = hands_goal_base_builtin(&goals, err)) != HANDS_OK ||
-        (s.task.goals_path[0] && (st = hands_goal_base_load(&goals, s.task.goals_path, err)) != HANDS_OK))
+    if (st == HANDS_OK)
+        st = hands_environment_gather(&c.primitive, &w->support, w->obstacles, w->obstacle_count, w->shoulder, NULL,
+                                      &env, err);
+    if (st != HANDS_OK) {
+        hands_scene_world_destroy(w);
         return fail_named(a->scene, err);
-    const hands_goal *goal = hands_goal_find(&goals, s.task.goal);
-    if (!goal) {
-        fprintf(stderr, "hands: %s: task.goal: no goal named '%s'\n", a->scene, s.task.goal);
-        return CLI_EXIT_FAIL;
     }
-    hands_environment_apply_goal(&env, goal);
+    hands_environment_apply_goal(&env, &w->goal);
     if (a->json)
-        print_json(a->scene, &c, &env, goal->name, ms);
+        print_json(a->scene, &c, &env, w->goal.name, ms);
     else
-        print_text(a->scene, &c, &env, goal->name, ms);
+        print_text(a->scene, &c, &env, w->goal.name, ms);
+    hands_scene_world_destroy(w);
     return CLI_EXIT_OK;
 }
 

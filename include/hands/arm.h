@@ -60,9 +60,9 @@ typedef enum hands_arm_side {
 #define HANDS_ARM_FOREARM_RATIO 0.146
 #define HANDS_ARM_HAND_RATIO 0.108
 
-/* Default stature (m) and hand length (m, the default hand model's wrist-to-middle-tip length). */
+/* Default stature (m). (The default hand length is the default hand model's,
+ * hands_hand_params_defaults().hand_length, not a number of the arm's own.) */
 #define HANDS_ARM_DEFAULT_STATURE 1.75
-#define HANDS_ARM_DEFAULT_HAND_LENGTH 0.19
 
 /* Parameters of an arm model. Get them from hands_arm_params_defaults(), change what you need,
  * pass them to hands_arm_model_create (which copies them). */
@@ -71,8 +71,11 @@ typedef struct hands_arm_params {
     double stature;             /* body height H (m), default 1.75; scales zero lengths below */
     double upper_arm_length;    /* shoulder to elbow centre (m); <= 0: 0.186 H (default 0) */
     double forearm_length;      /* elbow to wrist centre (m); <= 0: 0.146 H (default 0) */
-    double hand_length;         /* wrist centre to middle fingertip (m), used for reach tests only;
-                                 * <= 0: 0.108 H; default 0.19 (set it to your hand model's) */
+    double hand_length;         /* wrist centre to middle fingertip (m), used for the reach
+                                 * figures only; <= 0: 0.108 H. Default: the default hand
+                                 * model's length (hands_hand_params_defaults, 0.19 m). It must be
+                                 * the length of the hand the arm carries: a scene's arm takes it
+                                 * from the scene's hand (hands_scene_arm_params, hands/scene.h) */
     hands_transform shoulder;   /* shoulder frame S in the world (see top of file); default
                                  * hands_arm_default_shoulder(side) */
     double lower[HANDS_ARM_JOINTS]; /* joint limits (rad), lower[j] < upper[j]; default */
@@ -90,8 +93,8 @@ hands_arm_params hands_arm_params_defaults(void);
  * shoulder centre at (-0.30, -0.15, +0.30) m: 0.30 m behind the object, 0.15 m to its right and
  * 0.30 m above the table top (seated shoulder height ~0.59 m over a 0.45 m seat, less a 0.73 m
  * table and the acromion-to-joint drop). The object is 0.45 m from the shoulder, within the
- * paper's reach tests (4.4.1: <= arm length 0.581 m; 4.4.2: the wrist within arm - hand =
- * 0.391 m, i.e. 6 cm or more short of the object's centre). The left shoulder mirrors it:
+ * paper's reach tests (4.4.1: contact surfaces within the fingertip reach, 0.771 m; 4.4.2: the
+ * wrist within the arm length, 0.581 m). The left shoulder mirrors it:
  * (-0.30, +0.15, +0.30). */
 hands_transform hands_arm_default_shoulder(hands_arm_side side);
 
@@ -111,12 +114,20 @@ hands_transform hands_arm_default_shoulder(hands_arm_side side);
  * approximate the coupled shoulder range. lower, upper: arrays of HANDS_ARM_JOINTS. */
 void hands_arm_default_limits(double *lower, double *upper);
 
-/* Default natural posture (rad): the relaxed arm a little forward and out, elbow bent, the
- * forearm partly pronated, the wrist slightly extended and ulnar deviated (the "functional
- * position"): flexion 20, abduction 15, internal rotation 15, elbow 80, pronation 30,
- * wrist -10 (extension), deviation -5 (ulnar) degrees. With the default shoulder the elbow is
- * at table height and the hand rests 3 cm over the table, 0.18 m right of the object, back of
- * the hand up and out. q: HANDS_ARM_JOINTS entries. */
+/* Clearance (m) of the default start over the table top z = 0: with the default shoulder, the
+ * arm at hands_arm_default_rest and the default hand (hands_hand_model_create(NULL)) at rest
+ * (hands_hand_state_rest) in its palm frame, every one of the hand's 26 joint centres
+ * (hands_hand_joint_positions) and the elbow centre lie at least this high. */
+#define HANDS_ARM_REST_CLEARANCE 0.03
+
+/* Default natural posture (rad): the relaxed arm forward and out, elbow bent, the forearm
+ * partly pronated, the wrist slightly extended (the "functional position"): flexion 30,
+ * abduction 20, internal rotation 15, elbow 70, pronation 25, wrist -10 (extension),
+ * deviation 0 degrees. It is the IK's natural posture and a scene's default start (hands/scene.h).
+ * With the default shoulder and hand it holds the hand just over the table, right of the object
+ * (wrist at about (0.11, -0.23, 0.06) m, the fingers pointing forward, back of the hand up and
+ * out, the little fingertip lowest at about 3.5 cm) and the elbow about 3.5 cm over the table,
+ * both at least HANDS_ARM_REST_CLEARANCE above it. q: HANDS_ARM_JOINTS entries. */
 void hands_arm_default_rest(double *q);
 
 /* Stable joint name ("shoulder-flexion", "shoulder-abduction", "shoulder-rotation",
@@ -140,13 +151,26 @@ void hands_arm_model_destroy(hands_arm_model *m);
 /* The model's parameters, with derived lengths filled in (never <= 0). Owned by m. */
 const hands_arm_params *hands_arm_model_params(const hands_arm_model *m);
 
-/* Arm length (m): shoulder centre to wrist centre at full extension (upper arm + forearm). */
+/* The arm's lengths (m). Two of them: the arm itself ends at the wrist; its reach to the
+ * fingertips adds the hand. With the defaults (H = 1.75 m, hand 0.19 m): upper arm 0.186 H =
+ * 0.3255, forearm 0.146 H = 0.2555, arm length 0.581, fingertip reach 0.771.
+ *
+ * Arm length: shoulder centre to wrist centre at full extension, upper arm + forearm (without
+ * the hand). */
 double hands_arm_length(const hands_arm_model *m);
 
-/* Hand length (m): wrist centre to middle fingertip, as given or derived. */
+/* Hand length: wrist centre to middle fingertip, as given or derived (hands_arm_params). */
 double hands_arm_hand_length(const hands_arm_model *m);
 
-/* The paper's wrist reach (m, section 4.4.2): arm length - hand length. */
+/* Reach to the fingertips: shoulder centre to middle fingertip with the arm and hand stretched
+ * out, arm length + hand length. This is the paper's "length of the arm" of test 1 (4.4.1: a
+ * contact surface farther from the shoulder than this is out of reach). */
+double hands_arm_fingertip_reach(const hands_arm_model *m);
+
+/* The paper's wrist reach (4.4.2, test 5: the wrist at a grasp position must lie within the
+ * "length of the arm minus the length of the hand" of the shoulder). The paper's arm length
+ * includes the hand (test 1), so this is the fingertip reach less the hand: the arm length
+ * shoulder to wrist, hands_arm_length. */
 double hands_arm_wrist_reach(const hands_arm_model *m);
 
 /* The chain of the RIGHT arm in the shoulder frame: dh[HANDS_ARM_JOINTS] receives the DH table

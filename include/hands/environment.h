@@ -61,11 +61,8 @@ typedef struct hands_surface {
  * for the torus), or 0 for an invalid primitive. */
 int hands_primitive_surfaces(const hands_primitive *p, hands_vec3 reference, hands_surface *out);
 
-/* A body near the target: an obstacle as a primitive (world frame). */
-typedef struct hands_environment_body {
-    char name[HANDS_SCENE_NAME_MAX];
-    hands_primitive primitive;
-} hands_environment_body;
+/* hands_environment_body (a body near the target: an obstacle as a primitive in the world) is
+ * declared in hands/scene.h, whose world (hands_scene_world) holds the scene's obstacles so. */
 
 typedef struct hands_environment_options {
     double contact_tolerance; /* metres: a point this close to a body counts as covered by it;

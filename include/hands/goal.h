@@ -21,11 +21,19 @@ extern "C" {
 #define HANDS_GOAL_TEXT_MAX 160
 #define HANDS_GOAL_MAX 64
 
+/* Grasp modes (paper 4.4.3, fig. 14): lateral and palmar are the paper's two; power is the
+ * grasp it names for heavy objects and forceful use ("if an object is very heavy, a power grasp
+ * is needed"): the object held against the palm by the flexed fingers, the thumb over them. */
 typedef enum hands_grasp_mode {
     HANDS_GRASP_MODE_AUTO = 0, /* decided from the goal */
-    HANDS_GRASP_MODE_LATERAL,
-    HANDS_GRASP_MODE_PALMAR
+    HANDS_GRASP_MODE_LATERAL,  /* "lateral" */
+    HANDS_GRASP_MODE_PALMAR,   /* "palmar" */
+    HANDS_GRASP_MODE_POWER,    /* "power" */
+    HANDS_GRASP_MODE_COUNT     /* number of values, AUTO included */
 } hands_grasp_mode;
+
+/* A goal lists each real mode (all but AUTO) at most once. */
+#define HANDS_GOAL_MAX_MODES (HANDS_GRASP_MODE_COUNT - 1)
 
 /* Bit set of surface tags. */
 typedef enum hands_surface_tag {
@@ -45,12 +53,15 @@ typedef enum hands_axis_region {
 typedef struct hands_goal {
     char name[HANDS_GOAL_NAME_MAX];
     char description[HANDS_GOAL_TEXT_MAX];
-    int mode_count;
-    hands_grasp_mode modes[2]; /* allowed modes, most preferred first */
+    int mode_count;            /* 1 .. HANDS_GOAL_MAX_MODES */
+    hands_grasp_mode modes[HANDS_GOAL_MAX_MODES]; /* allowed modes, most preferred first, no
+                                                   * repeats, never AUTO */
     unsigned keep_free;        /* hands_surface_tag bits that must not be touched */
     unsigned touch;            /* if not 0: contacts only on these surfaces */
     hands_axis_region along_axis;
-    bool power;                /* a power grasp is wanted (heavy use of the object) */
+    bool power;                /* a power grasp is wanted (heavy use of the object): true
+                                * exactly when HANDS_GRASP_MODE_POWER is among the modes (the
+                                * reader derives it; a file's optional "power" must agree) */
 } hands_goal;
 
 /* A read-only set of goals. */
@@ -76,7 +87,9 @@ const hands_goal *hands_goal_find(const hands_goal_base *base, const char *name)
 /* Whether a goal allows a grasp mode. */
 bool hands_goal_allows_mode(const hands_goal *goal, hands_grasp_mode mode);
 
-/* "auto", "lateral", "palmar"; parse returns false on anything else. */
+/* "auto", "lateral", "palmar", "power" ("unknown" for a value out of range); parse returns
+ * false (and leaves *mode) on anything else. The scene reader (task.grasp_mode) and the goal
+ * reader (goals[i].modes) both read modes with hands_grasp_mode_parse. */
 const char *hands_grasp_mode_name(hands_grasp_mode mode);
 bool hands_grasp_mode_parse(const char *name, hands_grasp_mode *mode);
 

@@ -4,9 +4,12 @@
  *
  * Default placement (a scene made from flags alone, `hands ... mug.obj --units cm --up y`):
  * the object rests on a table top (the plane z = 0): its bounding box is centred on the world
- * origin in x and y and its lowest point touches z = 0. The person stands at -X facing +X; the
- * right shoulder is where the arm model's defaults put it (hands_arm_params_defaults). The hand
- * starts at rest, the goal is "pick", and the planner chooses mode, structure and candidate.
+ * origin in x and y and its lowest point touches z = 0. In a scene file every object without a
+ * pose (target or obstacle, mesh or primitive) rests so on the support's top. The person stands
+ * at -X facing +X; the right shoulder is where the arm model's defaults put it
+ * (hands_arm_params_defaults). The arm starts at its rest posture and the hand at rest, every
+ * hand joint and the elbow HANDS_ARM_REST_CLEARANCE (3 cm) or more over the table; the goal is
+ * "pick", and the planner chooses mode, structure and candidate.
  *
  * File format: JSON, "schema": "hands.scene", "version": 1; see docs/scene.md. */
 #ifndef HANDS_SCENE_H
@@ -14,8 +17,10 @@
 
 #include <stdbool.h>
 
+#include "hands/arm.h"
 #include "hands/core.h"
 #include "hands/goal.h"
+#include "hands/hand.h"
 #include "hands/mesh.h"
 #include "hands/primitive.h"
 #include "hands/structure.h"
@@ -37,9 +42,12 @@ typedef struct hands_scene_object {
     hands_length_unit units;             /* of the mesh file (hands/mesh.h) */
     double scale;                         /* applied after units */
     bool y_up;                            /* the file is Y up: convert to Z up */
-    hands_primitive primitive;            /* when !is_mesh: shape and pose (local -> world) */
-    bool has_pose;                        /* mesh pose given; else the default placement */
-    hands_transform pose;                 /* mesh frame (after unit / up conversion) -> world */
+    hands_primitive primitive;            /* when !is_mesh: shape and, when has_pose, pose (local ->
+                                           * world); without a pose it rests on the support: use
+                                           * hands_scene_object_primitive for its world placement */
+    bool has_pose;                        /* a pose was given; else the default placement (resting
+                                           * on the support, centred on x = y = 0) */
+    hands_transform pose;                 /* object frame (a mesh's after unit / up conversion) -> world */
     double mass;                          /* kg; 0: from density */
     double density;                       /* kg/m^3 */
     double friction;                      /* Coulomb coefficient against skin */
@@ -71,10 +79,15 @@ typedef struct hands_scene_arm {
     double stature;                /* metres; segment lengths scale with it */
     bool has_shoulder;             /* else the arm model's default shoulder */
     hands_transform shoulder;      /* shoulder frame in the world */
-    bool has_start;                /* else the arm model's rest posture */
+    bool has_start;                /* else the arm model's rest posture (hands_arm_default_rest) */
     double start[HANDS_SCENE_ARM_DOF]; /* radians, the arm model's joint order */
 } hands_scene_arm;
 
+/* The hand: the one source of its size and side for the hand model and the arm (see
+ * hands_scene_hand_model_create, hands_scene_arm_params). The reader accepts the sizes the hand
+ * model accepts (hands_hand_spec_default); with a model file it sets length, breadth and left
+ * from the file (and refuses a scene whose own values disagree with it). Defaults: the default
+ * hand model's size (hands_hand_params_defaults), right. */
 typedef struct hands_scene_hand {
     double length;               /* metres, wrist crease to middle fingertip */
     double breadth;              /* metres, across the MCP joints */
@@ -102,6 +115,12 @@ typedef struct hands_scene {
     hands_scene_task task;
 } hands_scene;
 
+/* A body near the target: an obstacle as a primitive (world frame); see hands/environment.h. */
+typedef struct hands_environment_body {
+    char name[HANDS_SCENE_NAME_MAX];
+    hands_primitive primitive;
+} hands_environment_body;
+
 /* The default scene (see the header comment), with no target set. */
 void hands_scene_defaults(hands_scene *scene);
 
@@ -123,6 +142,95 @@ hands_status hands_scene_save(const hands_scene *scene, const char *path, hands_
 
 /* Serializes a scene to a new JSON text (free with free()). */
 char *hands_scene_to_json(const hands_scene *scene);
+
+/* ---- the world of a scene ---- */
+
+/* Height (world z, metres) of the support's top, on which objects without a pose rest: a
+ * plane's height; a box's highest point (its top face when the box is not tilted); 0 (the
+ * default table top) when there is no support. NULL: 0. */
+double hands_scene_support_top(const hands_scene_support *support);
+
+/* A primitive object (target or obstacle) in the world: at its pose when it has one, else
+ * upright (identity orientation), centred on x = y = 0 with its lowest point on the support's
+ * top (hands_scene_support_top): a block dz / 2 above it, a sphere r, a cylinder or cone h / 2,
+ * a torus (lying flat) its tube radius r. support may be NULL (top z = 0). Fails
+ * (HANDS_ERR_INVALID_ARGUMENT, naming the object) for a mesh object or invalid attributes.
+ * (Mesh objects without a pose rest on the support the same way, by their bounding box:
+ * hands_scene_object_load_mesh in hands/environment.h.) */
+hands_status hands_scene_object_primitive(const hands_scene_support *support, const hands_scene_object *obj,
+                                          hands_primitive *out, hands_error *err);
+
+/* The hand and the arm of a scene. The scene's hand (hands_scene_hand: length, breadth, side,
+ * or a model file whose size and side the reader copied into those fields) is the one source
+ * of the hand's size and side: the hand model is built from it and the arm takes its hand
+ * length and side from it, so that the two cannot disagree. */
+
+/* The scene's hand model: the model file when the scene names one (it must still agree with
+ * the scene's length, breadth and side: HANDS_ERR_INVALID_ARGUMENT naming "hand.length" etc.
+ * otherwise), else the default hand sized by length and breadth, of the scene's side. Errors
+ * name the JSON path ("hand.model: ...", "hand: hand_length: ..."). *out: free with
+ * hands_hand_model_destroy. */
+hands_status hands_scene_hand_model_create(const hands_scene *scene, hands_hand_model **out, hands_error *err);
+
+/* The scene's arm parameters: hands_arm_params_defaults() with the side of the scene's hand,
+ * its stature, its shoulder pose (else the default shoulder of that side) and hand_length =
+ * scene->hand.length (m). Pass them to hands_arm_model_create, which validates them. NULL:
+ * the defaults. */
+hands_arm_params hands_scene_arm_params(const hands_scene *scene);
+
+/* ---- the assembled world ---- */
+
+typedef struct hands_scene_world_options {
+    int primitive_segments;  /* segments per full circle when a primitive target is triangulated
+                              * (hands_primitive_mesh), 3..4096; default 64 */
+    int obstacle_grid_cells; /* voxel cells along the longest side when a mesh obstacle is
+                              * classified (hands_classify), 8..512; default 64 */
+} hands_scene_world_options;
+
+hands_scene_world_options hands_scene_world_options_defaults(void);
+
+/* Everything a scene puts in the world, built once for every command and embedder that works
+ * on it (hands classify --scene, the planner). World frame, metres, Z up. Read-only after
+ * creation; it owns its mesh and models (freed by hands_scene_world_destroy). */
+typedef struct hands_scene_world {
+    /* the target */
+    hands_mesh *target;              /* its mesh in the world: the file placed by its pose or
+                                      * resting on the support (hands_scene_object_load_mesh), or
+                                      * its primitive triangulated */
+    bool target_is_primitive;        /* the scene gave a primitive ... */
+    hands_primitive target_primitive; /* ... placed in the world (hands_scene_object_primitive) */
+    hands_scene_classify classify;   /* the override to classify `target` with (hands/classify.h):
+                                      * the scene's classify section, or, for a primitive target
+                                      * that section leaves open, its exact primitive */
+    /* what stands around it */
+    hands_scene_support support;     /* as in the scene */
+    double support_top;              /* hands_scene_support_top(&support), m */
+    int obstacle_count;
+    hands_environment_body obstacles[HANDS_SCENE_MAX_OBSTACLES]; /* in scene order, in the world:
+                                      * a primitive as placed, a mesh as its best circumscribing
+                                      * primitive (hands_classify, no parts) */
+    /* who grasps it */
+    hands_hand_model *hand;          /* hands_scene_hand_model_create */
+    hands_arm_model *arm;            /* from hands_scene_arm_params: the hand's side and length */
+    hands_vec3 shoulder;             /* the shoulder centre, m (the arm's shoulder frame origin) */
+    hands_arm_state arm_start;       /* arm.start, else the arm's rest posture (rad) */
+    hands_arm_pose arm_start_pose;   /* its forward kinematics: elbow, wrist, palm frame */
+    hands_hand_state hand_start;     /* hand.start: a system posture (rest, fist, flat, pinch-T*) */
+    /* what for */
+    hands_goal goal;                 /* task.goal from the built-in goals and task.goals */
+} hands_scene_world;
+
+/* Builds the world of a scene (opts NULL: the defaults). Fails, naming the scene's part at
+ * fault (the target's mesh file, "target: ...", "obstacles[0] (name): ...", "hand.model: ...",
+ * "arm.start[6]: ...", "hand.start: ...", "task.goal: ...") on a file that does not import, an invalid primitive, a hand or arm the models
+ * refuse, a start outside the arm's joint limits or an unknown start posture or goal. A scene
+ * from hands_scene_load has passed the reader's checks, so then only files, the models and the
+ * start can fail. *out: free with hands_scene_world_destroy; NULL on failure. */
+hands_status hands_scene_world_create(const hands_scene *scene, const hands_scene_world_options *opts,
+                                      hands_scene_world **out, hands_error *err);
+
+/* Frees the world, its mesh and models. NULL is a no-op. */
+void hands_scene_world_destroy(hands_scene_world *world);
 
 #ifdef __cplusplus
 }

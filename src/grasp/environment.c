@@ -287,8 +287,9 @@ hands_status hands_environment_gather(const hands_primitive *target, const hands
     if (support && support->kind == HANDS_SUPPORT_BOX)
         bodies[0] = grown(&support->box, o->contact_tolerance);
     for (int i = 0; i < n; i++) {
-        if ((st = hands_primitive_validate(&obstacles[i].primitive, err)) != HANDS_OK)
-            return hands__fail(err, st, "environment: obstacle %s: %s", obstacles[i].name, err ? err->message : "invalid");
+        hands_error why; /* not err itself: its message is formatted into err */
+        if ((st = hands_primitive_validate(&obstacles[i].primitive, &why)) != HANDS_OK)
+            return hands__fail(err, st, "environment: obstacle %s: %s", obstacles[i].name, why.message);
         bodies[1 + i] = grown(&obstacles[i].primitive, o->contact_tolerance);
     }
     face faces[HANDS_SURFACE_MAX];

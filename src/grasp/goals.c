@@ -8,13 +8,14 @@
 extern const unsigned char hands__goals_json[];
 extern const size_t hands__goals_json_size;
 
-static const char *const mode_names[] = {"auto", "lateral", "palmar", NULL};
+/* In the order of hands_grasp_mode. */
+static const char *const mode_names[HANDS_GRASP_MODE_COUNT + 1] = {"auto", "lateral", "palmar", "power", NULL};
 static const char *const tag_names[] = {"top", "bottom", "side", "ends", NULL};
 static const char *const region_names[] = {"any", "middle", "end", NULL};
 
 const char *hands_grasp_mode_name(hands_grasp_mode mode)
 {
-    return (int)mode >= 0 && mode <= HANDS_GRASP_MODE_PALMAR ? mode_names[mode] : "unknown";
+    return (int)mode >= 0 && mode < HANDS_GRASP_MODE_COUNT ? mode_names[mode] : "unknown";
 }
 
 bool hands_grasp_mode_parse(const char *name, hands_grasp_mode *mode)
@@ -67,8 +68,9 @@ static int read_modes(jr_ctx *c, const cJSON *g, const char *path, hands_goal *g
     if (jr_array(c, g, path, "modes", true, &arr) < 0)
         return -1;
     int n = cJSON_GetArraySize(arr);
-    if (n < 1 || n > 2)
-        return jr_fail(c, HANDS_ERR_SCHEMA, path, "modes", "expected one or two of: lateral, palmar");
+    if (n < 1 || n > HANDS_GOAL_MAX_MODES)
+        return jr_fail(c, HANDS_ERR_SCHEMA, path, "modes", "expected one to %d of: lateral, palmar, power",
+                       HANDS_GOAL_MAX_MODES);
     char here[128];
     jr_path_key(here, sizeof here, path, "modes");
     for (int i = 0; i < n; i++) {
@@ -77,7 +79,10 @@ static int read_modes(jr_ctx *c, const cJSON *g, const char *path, hands_goal *g
         char at[160];
         jr_path_index(at, sizeof at, here, i);
         if (!cJSON_IsString(it) || !hands_grasp_mode_parse(it->valuestring, &m) || m == HANDS_GRASP_MODE_AUTO)
-            return jr_fail(c, HANDS_ERR_SCHEMA, at, NULL, "expected lateral or palmar");
+            return jr_fail(c, HANDS_ERR_SCHEMA, at, NULL, "expected lateral, palmar or power");
+        for (int k = 0; k < i; k++)
+            if (goal->modes[k] == m)
+                return jr_fail(c, HANDS_ERR_SCHEMA, at, NULL, "'%s' is listed twice", it->valuestring);
         goal->modes[i] = m;
     }
     goal->mode_count = n;
@@ -102,7 +107,13 @@ static int read_goal(jr_ctx *c, const cJSON *g, const char *path, hands_goal *go
     int region = 0;
     jr_enum(c, g, path, "along_axis", false, region_names, &region);
     goal->along_axis = (hands_axis_region)region;
-    jr_bool(c, g, path, "power", false, &goal->power);
+    /* power: derived from the modes; an explicit "power" must say the same */
+    bool power = false;
+    int has_power = jr_bool(c, g, path, "power", false, &power);
+    goal->power = jr_ok(c) && hands_goal_allows_mode(goal, HANDS_GRASP_MODE_POWER);
+    if (has_power > 0 && power != goal->power)
+        return jr_fail(c, HANDS_ERR_SCHEMA, path, "power", "%s, but \"power\" is %samong the modes", power ? "true" : "false",
+                       goal->power ? "" : "not ");
     if (jr_ok(c) && (goal->keep_free & goal->touch))
         return jr_fail(c, HANDS_ERR_SCHEMA, path, "touch", "names a surface that keep_free forbids");
     return jr_ok(c) ? 1 : -1;

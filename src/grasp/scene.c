@@ -8,6 +8,7 @@
 #include "core/json_read.h"
 #include "core/vecmath.h"
 #include "grasp/scene_internal.h"
+#include "hands/hand.h"
 #include "hands/scene.h"
 
 /* In the order of hands_length_unit. */
@@ -32,10 +33,11 @@ void hands_scene_defaults(hands_scene *s)
     s->classify.pose = hands_transform_identity();
     s->support.kind = HANDS_SUPPORT_PLANE;
     s->support.box.pose = hands_transform_identity();
-    s->arm.stature = 1.75;
+    s->arm.stature = HANDS_ARM_DEFAULT_STATURE;
     s->arm.shoulder = hands_transform_identity();
-    s->hand.length = 0.19;
-    s->hand.breadth = 0.085;
+    hands_hand_params hand = hands_hand_params_defaults(); /* the hand model's default size */
+    s->hand.length = hand.hand_length;
+    s->hand.breadth = hand.hand_breadth;
     strcpy(s->hand.start_posture, "rest");
     strcpy(s->task.goal, "pick");
     s->task.mode = HANDS_GRASP_MODE_AUTO;
@@ -211,6 +213,52 @@ static int read_arm(jr_ctx *c, const cJSON *root, hands_scene_arm *a)
     return jr_ok(c) ? 1 : -1;
 }
 
+/* The sized default hand: the hand model's own rule (hands_hand_spec_default) decides which
+ * sizes are valid; its message gets the JSON path of the value at fault. The length is tried
+ * first with the default hand's breadth-to-length ratio, so that a bad length is not blamed on
+ * the breadth. */
+static int check_hand_size(jr_ctx *c, const hands_scene_hand *h)
+{
+    hands_hand_params p = hands_hand_params_defaults();
+    double ratio = p.hand_breadth / p.hand_length;
+    p.side = h->left ? HANDS_LEFT : HANDS_RIGHT;
+    p.hand_length = h->length;
+    p.hand_breadth = ratio * h->length;
+    hands_hand_spec spec;
+    hands_error e;
+    const char *key = "length", *model_field = "hand_length: ";
+    if (hands_hand_spec_default(&p, &spec, &e) == HANDS_OK) {
+        p.hand_breadth = h->breadth;
+        key = "breadth", model_field = "hand_breadth: ";
+        if (hands_hand_spec_default(&p, &spec, &e) == HANDS_OK)
+            return 1;
+    }
+    const char *why = e.message; /* "hand_length: 0.28 m is outside ..." -> "0.28 m is outside ..." */
+    if (!strncmp(why, model_field, strlen(model_field)))
+        why += strlen(model_field);
+    return jr_fail(c, HANDS_ERR_SCHEMA, "hand", key, "%s", why);
+}
+
+/* A hand model file: the file is the source of the hand's size and side; the scene's own
+ * length, breadth and side, when given, must agree with it, and are then set from it. */
+static int adopt_hand_model(jr_ctx *c, hands_scene_hand *h, unsigned given)
+{
+    hands_hand_model *m = NULL;
+    hands_error e;
+    if (hands_hand_model_load(h->model_path, &m, &e) != HANDS_OK)
+        return jr_fail(c, e.code, "hand", "model", "%s", e.message);
+    char why[HANDS_ERROR_MESSAGE_MAX];
+    const char *key = scene__hand_mismatch(h, hands_hand_model_spec(m), given, why, sizeof why);
+    if (!key) {
+        const hands_hand_spec *spec = hands_hand_model_spec(m);
+        h->length = spec->hand_length;
+        h->breadth = spec->hand_breadth;
+        h->left = spec->side == HANDS_LEFT;
+    }
+    hands_hand_model_destroy(m);
+    return key ? jr_fail(c, HANDS_ERR_SCHEMA, "hand", key, "%s", why) : 1;
+}
+
 static int read_hand(jr_ctx *c, const cJSON *root, const char *base_dir, hands_scene_hand *h)
 {
     const cJSON *o;
@@ -220,16 +268,22 @@ static int read_hand(jr_ctx *c, const cJSON *root, const char *base_dir, hands_s
     static const char *const keys[] = {"length", "breadth", "side", "model", "start", NULL};
     static const char *const sides[] = {"right", "left", NULL};
     jr_known_keys(c, o, "hand", keys);
-    jr_number_in(c, o, "hand", "length", false, 0.10, 0.30, &h->length);
-    jr_number_in(c, o, "hand", "breadth", false, 0.04, 0.15, &h->breadth);
+    unsigned given = 0;
+    if (jr_number(c, o, "hand", "length", false, &h->length) > 0)
+        given |= SCENE_HAND_LENGTH;
+    if (jr_number(c, o, "hand", "breadth", false, &h->breadth) > 0)
+        given |= SCENE_HAND_BREADTH;
     int side = h->left;
-    jr_enum(c, o, "hand", "side", false, sides, &side);
+    if (jr_enum(c, o, "hand", "side", false, sides, &side) > 0)
+        given |= SCENE_HAND_SIDE;
     h->left = side == 1;
     char model[HANDS_SCENE_PATH_MAX];
     if (jr_string(c, o, "hand", "model", false, model, sizeof model) > 0)
         scene__resolve_path(c, "hand", "model", base_dir, model, h->model_path);
     jr_string(c, o, "hand", "start", false, h->start_posture, sizeof h->start_posture);
-    return jr_ok(c) ? 1 : -1;
+    if (!jr_ok(c))
+        return -1;
+    return h->model_path[0] ? adopt_hand_model(c, h, given) : check_hand_size(c, h);
 }
 
 static int read_task(jr_ctx *c, const cJSON *root, const char *base_dir, hands_scene_task *t)
@@ -239,15 +293,19 @@ static int read_task(jr_ctx *c, const cJSON *root, const char *base_dir, hands_s
     if (r <= 0)
         return r;
     static const char *const keys[] = {"goal", "goals", "grasp_mode", "hand_structure", "candidate", NULL};
-    static const char *const modes[] = {"auto", "lateral", "palmar", NULL};
     jr_known_keys(c, o, "task", keys);
     jr_string(c, o, "task", "goal", false, t->goal, sizeof t->goal);
     char goals[HANDS_SCENE_PATH_MAX];
     if (jr_string(c, o, "task", "goals", false, goals, sizeof goals) > 0)
         scene__resolve_path(c, "task", "goals", base_dir, goals, t->goals_path);
-    int mode = t->mode;
-    jr_enum(c, o, "task", "grasp_mode", false, modes, &mode);
-    t->mode = (hands_grasp_mode)mode;
+    char mode[64];
+    if (jr_string(c, o, "task", "grasp_mode", false, mode, sizeof mode) > 0 && !hands_grasp_mode_parse(mode, &t->mode)) {
+        char names[96] = "";
+        for (int m = 0; m < HANDS_GRASP_MODE_COUNT; m++)
+            snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s", m ? ", " : "",
+                     hands_grasp_mode_name((hands_grasp_mode)m));
+        jr_fail(c, HANDS_ERR_SCHEMA, "task", "grasp_mode", "'%s' is not one of: %s", mode, names);
+    }
     char sname[32];
     if (jr_string(c, o, "task", "hand_structure", false, sname, sizeof sname) > 0 &&
         !hands_structure_parse(sname, &t->structure))

@@ -5,6 +5,7 @@
 #include <cjson/cJSON.h>
 
 #include "core/json_read.h"
+#include "hands/hand.h"
 #include "hands/scene.h"
 
 /* The folder part of path ("." when it has none). */
@@ -18,5 +19,16 @@ int scene__resolve_path(jr_ctx *c, const char *path, const char *key, const char
 int scene__read_pose(jr_ctx *c, const cJSON *obj, const char *path, const char *key, hands_transform *out);
 int scene__read_attributes(jr_ctx *c, const cJSON *obj, const char *path, hands_primitive_type type,
                            bool required, double *dims);
+
+/* What a scene file gave of its hand (bits of `given` below). */
+#define SCENE_HAND_LENGTH 1u
+#define SCENE_HAND_BREADTH 2u
+#define SCENE_HAND_SIDE 4u
+
+/* Compares the scene's hand (the fields named by `given`) with a hand model's spec: NULL when
+ * they agree (lengths to 1e-9 m), else the key at fault ("length", "breadth", "side") with the
+ * reason in why[cap]. */
+const char *scene__hand_mismatch(const hands_scene_hand *h, const hands_hand_spec *spec, unsigned given, char *why,
+                                 size_t cap);
 
 #endif

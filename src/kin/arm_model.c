@@ -2,6 +2,7 @@
 #include <stdlib.h>
 
 #include "core/error.h"
+#include "hands/hand.h"
 #include "kin/arm_model.h"
 
 #define DEG (HANDS_PI / 180.0)
@@ -28,7 +29,8 @@ void hands_arm_default_limits(double *lower, double *upper)
 
 void hands_arm_default_rest(double *q)
 {
-    static const double rest[HANDS_ARM_JOINTS] = {20, 15, 15, 80, 30, -10, -5};
+    /* degrees; hands/arm.h gives the clearance over the table these leave */
+    static const double rest[HANDS_ARM_JOINTS] = {30, 20, 15, 70, 25, -10, 0};
     for (int j = 0; j < HANDS_ARM_JOINTS; j++)
         q[j] = rest[j] * DEG;
 }
@@ -46,7 +48,7 @@ hands_arm_params hands_arm_params_defaults(void)
     p.stature = HANDS_ARM_DEFAULT_STATURE;
     p.upper_arm_length = 0;
     p.forearm_length = 0;
-    p.hand_length = HANDS_ARM_DEFAULT_HAND_LENGTH;
+    p.hand_length = hands_hand_params_defaults().hand_length; /* the default hand's, not a copy */
     p.shoulder = hands_arm_default_shoulder(HANDS_ARM_RIGHT);
     hands_arm_default_limits(p.lower, p.upper);
     hands_arm_default_rest(p.rest);
@@ -152,7 +154,9 @@ void hands_arm_model_destroy(hands_arm_model *m) { free(m); }
 const hands_arm_params *hands_arm_model_params(const hands_arm_model *m) { return &m->p; }
 double hands_arm_length(const hands_arm_model *m) { return m->upper_arm + m->forearm; }
 double hands_arm_hand_length(const hands_arm_model *m) { return m->p.hand_length; }
-double hands_arm_wrist_reach(const hands_arm_model *m) { return hands_arm_length(m) - m->p.hand_length; }
+double hands_arm_fingertip_reach(const hands_arm_model *m) { return hands_arm_length(m) + m->p.hand_length; }
+/* the paper's (arm with hand) - hand = the arm to the wrist: the hand is subtracted once */
+double hands_arm_wrist_reach(const hands_arm_model *m) { return hands_arm_length(m); }
 
 void hands_arm_model_dh(const hands_arm_model *m, hands_dh *dh, hands_transform *base)
 {

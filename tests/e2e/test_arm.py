@@ -72,6 +72,14 @@ check(far.get('status') == 'clamped', 'far target clamped')
 check(far.get('position_error', 0) > 1.0 and all(math.isfinite(v) for v in far.get('angles', [math.nan])),
       'far target: finite nearest pose')
 
+# the lengths: the arm ends at the wrist, the reach to the fingertips adds the hand (0.19 m by default)
+ik = js('arm-ik', '--position', 0.0, -0.15, 0.05, '--orientation', 1, 0, 0, 0)
+check(abs(ik['arm_length'] - ARM) < 1e-12, f'arm length shoulder to wrist {ik["arm_length"]}')
+check(abs(ik['hand_length'] - 0.19) < 1e-12, f'hand length {ik["hand_length"]}')
+check(abs(ik['fingertip_reach'] - (ARM + 0.19)) < 1e-12, f'fingertip reach = arm + hand {ik["fingertip_reach"]}')
+ik = js('arm-ik', '--position', 0.0, -0.15, 0.05, '--orientation', 1, 0, 0, 0, '--stature', 1.6)
+check(abs(ik['arm_length'] - (0.186 + 0.146) * 1.6) < 1e-12, f'arm length follows stature {ik["arm_length"]}')
+
 # readable text without --json
 rc, out, err = run('arm-ik', '--position', 0.0, -0.15, 0.05, '--orientation', 1, 0, 0, 0)
 check(rc == 0 and 'status: reached' in out and 'elbow-flexion' in out, f'text output: {out[:200]}')

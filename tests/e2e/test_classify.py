@@ -113,6 +113,53 @@ check(s.get('-y', {}).get('blocked_by') == 'crate' and not s.get('+y', {}).get('
       f'mesh obstacle blocks the -y face: {s.get("-y")}')
 check(r.get('goal') == 'pick' and all(x['touch_allowed'] for x in s.values()), 'pick allows every surface')
 
+# ---- a primitive without a pose rests on the support: a 6 x 6 x 10 cm block stands on the table ----
+standing = write('standing.json', json.dumps({
+    'schema': 'hands.scene', 'version': 1,
+    'target': {'name': 'block', 'primitive': {'type': 'block', 'attributes': {'dx': 0.06, 'dy': 0.06, 'dz': 0.1}}}}))
+r = js('classify', standing)
+check(r['pose']['position'] == [0, 0, 0.05], f'pose-less block centred 5 cm above the table: {r["pose"]["position"]}')
+s = {x['name']: x for x in r.get('surfaces', [])}
+check(all(not s[n]['blocked'] for n in ('+x', '-x', '+y', '-y', '+z')),
+      f'its sides and top are free: {[(n, s[n]["blocked_by"]) for n in s]}')
+check(s['-z']['blocked'] and s['-z']['blocked_by'] == 'support', 'only its bottom is blocked, by the support')
+# --shoulder moves the scene's shoulder: the top face's centre (0, 0, 0.1) is 0.9 m from (0, 0, 1)
+r = js('classify', standing, '--shoulder', '0', '0', '1')
+s = {x['name']: x for x in r.get('surfaces', [])}
+check(r['shoulder'] == [0, 0, 1] and abs(s['+z']['distance_from_shoulder'] - 0.9) < 1e-12,
+      f'--shoulder with a scene: {r["shoulder"]}, {s["+z"]["distance_from_shoulder"]}')
+# a mesh obstacle without a pose rests on the table at the origin too (the file has the crate
+# at (0.2, -0.1)): there its +x face touches the -x face of a brick placed at x = 0.11
+restscene = write('restscene.json', json.dumps({
+    'schema': 'hands.scene', 'version': 1,
+    'target': {'name': 'brick', 'primitive': {'type': 'block', 'attributes': {'dx': 0.1, 'dy': 0.06, 'dz': 0.04}},
+               'pose': {'position': [0.11, 0, 0.02]}},
+    'obstacles': [{'name': 'crate', 'mesh': box}]}))
+r = js('classify', restscene)
+s = {x['name']: x for x in r.get('surfaces', [])}
+check(s['-x']['blocked_by'] == 'crate' and not s['+x']['blocked'], f'the pose-less crate rests at the origin: {s["-x"]}')
+# on a plane 0.1 m high
+raised = write('raised.json', json.dumps({
+    'schema': 'hands.scene', 'version': 1,
+    'target': {'name': 'block', 'primitive': {'type': 'block', 'attributes': {'dx': 0.06, 'dy': 0.06, 'dz': 0.1}}},
+    'support': {'type': 'plane', 'height': 0.1}}))
+r = js('classify', raised)
+check(abs(r['pose']['position'][2] - 0.15) < 1e-12, f'on a plane at 0.1 m the centre is at 0.15 m: {r["pose"]["position"]}')
+
+# the power grasp mode is read from a scene (with the hammer's goal, which prefers it)
+power = write('power.json', json.dumps({
+    'schema': 'hands.scene', 'version': 1,
+    'target': {'name': 'handle', 'primitive': {'type': 'cylinder', 'attributes': {'r': 0.015, 'h': 0.3}},
+               'pose': {'position': [0, 0, 0.015], 'orientation': [math.sqrt(0.5), 0, math.sqrt(0.5), 0]}},
+    'task': {'goal': 'pound', 'grasp_mode': 'power'}}))
+rc, out, err = run('classify', power, '--json')
+check(rc == 0 and json.loads(out).get('goal') == 'pound', f'grasp_mode power accepted ({rc}, {err.strip()})')
+bad_mode = write('bad_mode.json', json.dumps({
+    'schema': 'hands.scene', 'version': 1, 'target': {'primitive': {'type': 'sphere', 'attributes': {'r': 0.04}}},
+    'task': {'grasp_mode': 'hook'}}))
+rc, out, err = run('classify', bad_mode)
+check(rc == 1 and 'task.grasp_mode' in err and 'power' in err, f'a bad grasp mode names the key and the modes ({err.strip()})')
+
 # ---- a scene with the mug on the table (default placement) ----
 if os.path.exists(MUG):
     mugscene = write('mug.json', json.dumps({
@@ -141,6 +188,13 @@ for bad in (['--primitive', 'pyramid'], ['--attributes', '0.1'], ['--primitive',
     check(rc == 2 and err.startswith('hands: '), f'bad usage {bad}: exit 2 ({rc}, {err.strip()[:80]})')
 rc, out, err = run('classify')
 check(rc == 2, 'no FILE: exit 2')
+# a hand the hand model refuses (length 0.12 .. 0.25 m): the scene refuses it too, naming the JSON path
+bighand = write('bighand.json', json.dumps({
+    'schema': 'hands.scene', 'version': 1, 'target': {'primitive': {'type': 'sphere', 'attributes': {'r': 0.04}}},
+    'hand': {'length': 0.28}}))
+rc, out, err = run('classify', bighand)
+check(rc == 1 and 'bighand.json: hand.length: 0.28 m' in err and '0.25' in err,
+      f'hand length 0.28 m: exit 1 naming hand.length ({rc}, {err.strip()})')
 badscene = write('bad.json', '{"schema": "hands.scene", "version": 1, "target": {"mesh": "x.obj", "units": "furlong"}}')
 rc, out, err = run('classify', '--scene', badscene)
 check(rc == 1 and 'bad.json' in err and 'units' in err, f'bad scene names the file and key ({err.strip()})')

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hands/hand.h"
 #include "hands/scene.h"
 
 static hands_status parse(const char *text, hands_scene *s, hands_error *e)
@@ -92,7 +93,14 @@ static void test_bad_scenes(void **state)
         {HEAD "\"target\": {}}", "target: give exactly one of", HANDS_ERR_SCHEMA},
         {HEAD "\"target\": {\"mesh\": \"m.obj\", \"units\": \"furlong\"}}", "target.units: 'furlong' is not one of: m, cm, mm, in",
          HANDS_ERR_SCHEMA},
-        {HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"hand\": {\"length\": 2}}", "hand.length: 2 is outside", HANDS_ERR_SCHEMA},
+        {HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"hand\": {\"length\": 2}}", "scene.json: hand.length: 2 m is outside",
+         HANDS_ERR_SCHEMA},
+        {HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"hand\": {\"length\": \"long\"}}", "hand.length: expected a number",
+         HANDS_ERR_SCHEMA},
+        {HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"task\": {\"grasp_mode\": \"sideways\"}}",
+         "task.grasp_mode: 'sideways' is not one of: auto, lateral, palmar, power", HANDS_ERR_SCHEMA},
+        {HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"task\": {\"grasp_mode\": 1}}", "task.grasp_mode: expected a string",
+         HANDS_ERR_SCHEMA},
         {HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"task\": {\"goal\": \"juggle\"}}",
          "task.goal: 'juggle' is not a goal", HANDS_ERR_SCHEMA},
         {HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"task\": {\"hand_structure\": \"pinch-IM\"}}",
@@ -125,6 +133,136 @@ static void test_bad_scenes(void **state)
         hands_scene_defaults(&defaults);
         assert_memory_equal(&s, &defaults, sizeof s);
     }
+}
+
+/* Every grasp mode name reads, power included, and saves back. */
+static void test_grasp_modes(void **state)
+{
+    (void)state;
+    const char *names[] = {"auto", "lateral", "palmar", "power"};
+    const hands_grasp_mode want[] = {HANDS_GRASP_MODE_AUTO, HANDS_GRASP_MODE_LATERAL, HANDS_GRASP_MODE_PALMAR,
+                                     HANDS_GRASP_MODE_POWER};
+    for (int i = 0; i < 4; i++) {
+        char text[256];
+        snprintf(text, sizeof text, HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"task\": {\"goal\": \"pound\", \"grasp_mode\": \"%s\"}}",
+                 names[i]);
+        hands_scene s, back;
+        hands_error e;
+        if (parse(text, &s, &e) != HANDS_OK)
+            fail_msg("%s: %s", names[i], e.message);
+        assert_int_equal(s.task.mode, want[i]);
+        char *json = hands_scene_to_json(&s);
+        assert_non_null(strstr(json, names[i]));
+        assert_int_equal(hands_scene_parse(json, strlen(json), "saved.json", NULL, &back, &e), HANDS_OK);
+        assert_int_equal(back.task.mode, want[i]);
+        free(json);
+    }
+}
+
+/* Writes text as dir/name and loads it as a scene. */
+static hands_status load_text(const char *dir, const char *name, const char *text, hands_scene *s, hands_error *e)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    assert_int_equal(hands_file_write_atomic(path, text, strlen(text), NULL), HANDS_OK);
+    hands_status st = hands_scene_load(path, s, e);
+    remove(path);
+    return st;
+}
+
+/* The scene accepts exactly the hand sizes the hand model accepts (hand.h: length 0.12 .. 0.25
+ * m, breadth 0.05 .. 0.13 m and 0.3 .. 0.65 x the length), and the error names the JSON path. */
+static void test_hand_size_follows_the_hand_model(void **state)
+{
+    (void)state;
+    hands_scene s;
+    hands_error e;
+    /* a scene file with a 28 cm hand: the scene used to take it (0.10 .. 0.30), the model not */
+    assert_int_equal(load_text(test_temp_dir(), "big-hand.json", HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"hand\": {\"length\": 0.28}}", &s, &e),
+                     HANDS_ERR_SCHEMA);
+    assert_non_null(strstr(e.message, "big-hand.json: hand.length: 0.28 m"));
+    assert_non_null(strstr(e.message, "0.25"));
+    assert_null(strstr(e.message, "hand_length")); /* the model's field name is replaced by the path */
+    hands_scene defaults;
+    hands_scene_defaults(&defaults);
+    assert_memory_equal(&s, &defaults, sizeof s);
+    struct {
+        double length, breadth;
+        const char *expect; /* NULL: valid */
+    } cases[] = {
+        {0.11, 0.05, "hand.length: 0.11 m"},    /* under 0.12 */
+        {0.255, 0.11, "hand.length: 0.255 m"},  /* over 0.25 */
+        {0.12, 0.05, NULL},                     /* both at their lower ends, ratio 0.42 */
+        {0.25, 0.13, NULL},                     /* both at their upper ends, ratio 0.52 */
+        {0.20, 0.135, "hand.breadth: 0.135 m"}, /* over 0.13 */
+        {0.20, 0.055, "hand.breadth: 0.055 m"}, /* ratio 0.275 < 0.3 */
+        {0.13, 0.086, "hand.breadth: 0.086 m"}, /* ratio 0.66 > 0.65 */
+        {0.30, 0.20, "hand.length: 0.3 m"},     /* both wrong: the length is named */
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char text[256];
+        snprintf(text, sizeof text, HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"hand\": {\"length\": %g, \"breadth\": %g}}",
+                 cases[i].length, cases[i].breadth);
+        hands_status st = parse(text, &s, &e);
+        if (!cases[i].expect) {
+            if (st != HANDS_OK)
+                fail_msg("case %zu: %s", i, e.message);
+            assert_near(s.hand.length, cases[i].length, 0);
+            assert_near(s.hand.breadth, cases[i].breadth, 0);
+            /* and the model builds at that size */
+            hands_hand_model *m = NULL;
+            assert_int_equal(hands_scene_hand_model_create(&s, &m, NULL), HANDS_OK);
+            hands_hand_model_destroy(m);
+        } else if (st != HANDS_ERR_SCHEMA || !strstr(e.message, cases[i].expect)) {
+            fail_msg("case %zu: got %s '%s', want '%s'", i, hands_status_name(st), e.message, cases[i].expect);
+        }
+    }
+}
+
+/* A hand model file is the source of the hand's size and side: the scene takes them from it,
+ * and a length, breadth or side of its own that disagrees is an error naming that key. */
+static void test_hand_model_file_is_the_source(void **state)
+{
+    (void)state;
+    const char *dir = test_temp_dir();
+    char model[600], text[1600];
+    snprintf(model, sizeof model, "%s/hand-21.json", dir);
+    hands_hand_params hp = hands_hand_params_defaults();
+    hp.hand_length = 0.21, hp.hand_breadth = 0.09, hp.side = HANDS_LEFT;
+    hands_hand_model *m = NULL;
+    assert_int_equal(hands_hand_model_create(&hp, &m, NULL), HANDS_OK);
+    assert_int_equal(hands_hand_model_save(m, model, NULL), HANDS_OK);
+    hands_hand_model_destroy(m);
+    hands_scene s;
+    hands_error e;
+    snprintf(text, sizeof text, HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"hand\": {\"model\": \"hand-21.json\"}}");
+    if (load_text(dir, "s.json", text, &s, &e) != HANDS_OK)
+        fail_msg("%s", e.message);
+    assert_near(s.hand.length, 0.21, 0);
+    assert_near(s.hand.breadth, 0.09, 0);
+    assert_true(s.hand.left);
+    /* agreeing values are fine */
+    snprintf(text, sizeof text, HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"hand\": {\"model\": \"hand-21.json\", \"length\": 0.21, \"side\": \"left\"}}");
+    assert_int_equal(load_text(dir, "s.json", text, &s, &e), HANDS_OK);
+    struct {
+        const char *extra, *expect;
+    } bad[] = {
+        {"\"length\": 0.19", "s.json: hand.length: 0.19 m, but the hand model"},
+        {"\"breadth\": 0.085", "s.json: hand.breadth: 0.085 m, but the hand model"},
+        {"\"side\": \"right\"", "s.json: hand.side: right, but the hand model"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        snprintf(text, sizeof text, HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"hand\": {\"model\": \"hand-21.json\", %s}}", bad[i].extra);
+        if (load_text(dir, "s.json", text, &s, &e) != HANDS_ERR_SCHEMA || !strstr(e.message, bad[i].expect))
+            fail_msg("case %zu: '%s', want '%s'", i, e.message, bad[i].expect);
+        assert_non_null(strstr(e.message, "hand-21.json"));
+    }
+    /* a missing model file: named, with the path of the key */
+    snprintf(text, sizeof text, HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"hand\": {\"model\": \"nowhere.json\"}}");
+    assert_int_equal(load_text(dir, "s.json", text, &s, &e), HANDS_ERR_IO);
+    assert_non_null(strstr(e.message, "s.json: hand.model: "));
+    assert_non_null(strstr(e.message, "nowhere.json"));
+    remove(model);
 }
 
 static void test_too_many_obstacles(void **state)
@@ -212,6 +350,9 @@ int main(void)
         cmocka_unit_test(test_minimal_scene_gets_defaults),
         cmocka_unit_test(test_full_scene),
         cmocka_unit_test(test_bad_scenes),
+        cmocka_unit_test(test_grasp_modes),
+        cmocka_unit_test(test_hand_size_follows_the_hand_model),
+        cmocka_unit_test(test_hand_model_file_is_the_source),
         cmocka_unit_test(test_too_many_obstacles),
         cmocka_unit_test(test_save_load_round_trip),
         cmocka_unit_test(test_load_resolves_relative_paths_and_missing_file),

@@ -110,9 +110,17 @@ static void test_defaults_and_lengths(void **state)
     const hands_arm_params *p = hands_arm_model_params(m);
     assert_near(p->upper_arm_length, 0.186 * 1.75, 1e-15); /* 0.3255 */
     assert_near(p->forearm_length, 0.146 * 1.75, 1e-15);   /* 0.2555 */
-    assert_near(hands_arm_length(m), 0.581, 1e-12);
+    /* Drillis & Contini: upper arm 0.186 H, forearm 0.146 H; H = 1.75 m, the hand 0.19 m */
+    assert_near(hands_arm_length(m), 0.186 * 1.75 + 0.146 * 1.75, 1e-15); /* 0.581: shoulder to wrist */
     assert_near(hands_arm_hand_length(m), 0.19, 1e-15);
-    assert_near(hands_arm_wrist_reach(m), 0.391, 1e-12);
+    /* and that is the default hand model's own length, not a number of the arm's */
+    hands_hand_model *hand = test_hand_model(HANDS_RIGHT);
+    assert_near(hands_arm_hand_length(m), hands_hand_model_spec(hand)->hand_length, 0);
+    hands_hand_model_destroy(hand);
+    /* paper 4.4.1: the arm length with the hand, to the fingertips */
+    assert_near(hands_arm_fingertip_reach(m), 0.186 * 1.75 + 0.146 * 1.75 + 0.19, 1e-15); /* 0.771 */
+    /* paper 4.4.2: (arm with hand) - hand = shoulder to wrist, the hand subtracted once */
+    assert_near(hands_arm_wrist_reach(m), 0.186 * 1.75 + 0.146 * 1.75, 1e-15);
     assert_int_equal(p->side, HANDS_ARM_RIGHT);
     assert_vec(p->shoulder.pos, -0.30, -0.15, 0.30, 0);
     assert_near(p->lower[HANDS_ARM_ELBOW_FLEXION], 0, 0);
@@ -131,7 +139,73 @@ static void test_defaults_and_lengths(void **state)
     m = make(&q);
     assert_near(hands_arm_length(m), 0.30 + 0.146 * 1.60, 1e-15);
     assert_near(hands_arm_hand_length(m), 0.108 * 1.60, 1e-15);
+    assert_near(hands_arm_fingertip_reach(m), 0.30 + 0.146 * 1.60 + 0.108 * 1.60, 1e-15);
+    assert_near(hands_arm_wrist_reach(m), 0.30 + 0.146 * 1.60, 1e-15);
     hands_arm_model_destroy(m);
+}
+
+/* The reach figures are distances the stretched arm really spans: with every joint at 0 the
+ * arm hangs straight, the wrist hands_arm_wrist_reach below the shoulder, and a fingertip one
+ * hand length further along the palm's distal axis (+X) hands_arm_fingertip_reach from it. */
+static void test_reach_is_the_stretched_arm(void **state)
+{
+    (void)state;
+    hands_arm_params p = hands_arm_params_defaults();
+    p.stature = 1.62, p.hand_length = 0.17;
+    hands_arm_model *m = make(&p);
+    double q[HANDS_ARM_JOINTS] = {0};
+    hands_arm_pose ps;
+    assert_int_equal(hands_arm_fk(m, q, &ps, NULL), HANDS_OK);
+    assert_near(test_dist(ps.wrist, ps.shoulder), (0.186 + 0.146) * 1.62, 1e-12);
+    assert_near(test_dist(ps.wrist, ps.shoulder), hands_arm_wrist_reach(m), 1e-12);
+    hands_vec3 x = quat_rotate(ps.palm.rot, v3_make(1, 0, 0));
+    hands_vec3 tip = v3_madd(ps.wrist, x, 0.17);
+    assert_near(test_dist(tip, ps.shoulder), (0.186 + 0.146) * 1.62 + 0.17, 1e-12);
+    assert_near(test_dist(tip, ps.shoulder), hands_arm_fingertip_reach(m), 1e-12);
+    hands_arm_model_destroy(m);
+}
+
+/* The default start (the rest posture at the default shoulder, the default hand at rest) holds
+ * the whole hand and the elbow clear of the table: all 26 joints and the elbow at least
+ * HANDS_ARM_REST_CLEARANCE (3 cm) above z = 0, for either side. The elbow's height also by hand:
+ * the upper arm hangs along -Z_S, flexion turns it about -Y_S, abduction (applied first to the
+ * hanging arm) about -X_S, so it points along (cos a sin f, -sin a, -cos a cos f). */
+static void test_default_rest_clears_the_table(void **state)
+{
+    (void)state;
+    for (int side = 0; side < 2; side++) {
+        hands_arm_params p = hands_arm_params_defaults();
+        p.side = side ? HANDS_ARM_LEFT : HANDS_ARM_RIGHT;
+        p.shoulder = hands_arm_default_shoulder(p.side);
+        hands_arm_model *m = make(&p);
+        hands_hand_model *hand = test_hand_model(side ? HANDS_LEFT : HANDS_RIGHT);
+        hands_hand_state hs;
+        hands_hand_state_rest(hand, &hs);
+        hands_arm_pose ps;
+        assert_int_equal(hands_arm_fk(m, p.rest, &ps, NULL), HANDS_OK);
+        double f = p.rest[HANDS_ARM_SHOULDER_FLEXION], a = p.rest[HANDS_ARM_SHOULDER_ABDUCTION];
+        double lu = 0.186 * 1.75;
+        assert_near(ps.elbow.z, 0.30 - lu * cos(a) * cos(f), 1e-12);
+        assert_near(ps.elbow.x, -0.30 + lu * cos(a) * sin(f), 1e-12);
+        assert_near(ps.elbow.y, (side ? 0.15 : -0.15) + (side ? 1 : -1) * lu * sin(a), 1e-12);
+        assert_true(ps.elbow.z >= HANDS_ARM_REST_CLEARANCE);
+        hands_vec3 joints[HANDS_JOINT_COUNT];
+        assert_int_equal(hands_hand_joint_positions(hand, &hs, &ps.palm, joints, NULL), HANDS_OK);
+        double lowest = INFINITY;
+        int at = -1;
+        for (int j = 0; j < HANDS_JOINT_COUNT; j++)
+            if (joints[j].z < lowest)
+                lowest = joints[j].z, at = j;
+        print_message("%s: elbow %.4f m, lowest joint %s %.4f m over the table\n", side ? "left" : "right", ps.elbow.z,
+                      hands_joint_name(at), lowest);
+        if (lowest < HANDS_ARM_REST_CLEARANCE)
+            fail_msg("%s at z = %.4f m, under the %.3f m clearance", hands_joint_name(at), lowest, HANDS_ARM_REST_CLEARANCE);
+        /* the hand is beside the object at the origin, not on it: the wrist right of it (left for
+         * a left arm) by more than a hand breadth */
+        assert_true((side ? 1 : -1) * ps.wrist.y > 0.085);
+        hands_hand_model_destroy(hand);
+        hands_arm_model_destroy(m);
+    }
 }
 
 static void expect_bad(const hands_arm_params *p, const char *needle)
@@ -328,7 +402,10 @@ static void test_limits_rest_and_bad_fk(void **state)
     (void)state;
     hands_arm_model *m = make_default();
     hands_arm_state s = hands_arm_state_rest(m);
-    assert_near(s.q[HANDS_ARM_ELBOW_FLEXION], 80 * DEG, 1e-15);
+    /* the documented rest (hands/arm.h), degrees */
+    const double rest[HANDS_ARM_JOINTS] = {30, 20, 15, 70, 25, -10, 0};
+    for (int j = 0; j < HANDS_ARM_JOINTS; j++)
+        assert_near(s.q[j], rest[j] * DEG, 1e-15);
     assert_true(hands_arm_within_limits(m, s.q));
     s.q[HANDS_ARM_WRIST_DEVIATION] = 21 * DEG;
     assert_false(hands_arm_within_limits(m, s.q));
@@ -372,6 +449,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults_and_lengths),
+        cmocka_unit_test(test_reach_is_the_stretched_arm),
+        cmocka_unit_test(test_default_rest_clears_the_table),
         cmocka_unit_test(test_bad_params_are_named),
         cmocka_unit_test(test_fk_known_postures),
         cmocka_unit_test(test_fk_matches_product_of_exponentials),
