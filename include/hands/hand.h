@@ -275,9 +275,8 @@ double hands_digit_reach(const hands_hand_model *model, hands_finger f);
 /* The paper's "spread" (section 4.4.1) of thumb and finger f (index .. little), as an aperture a
  * grasp can use: the largest distance between the pads' surfaces (tip to tip less both distal
  * radii) with the finger flat (q2 = q3 = 0, q1 free in its limits) and the thumb straight
- * (q4 = q5 = 0, q1..q3 free in their limits), its tip on the palm side (z < 0), the two pads
- * within 0.7 rad of facing each other and each within 0.7 rad of the line between the tips
- * (along which a pinch presses). Grid search (11 steps per joint), m; 0 for the
+ * (q4 = q5 = 0, q1..q3 free in their limits), its tip on the palm side (z < 0) and the two
+ * pads within 0.7 rad of facing each other. Grid search (11 steps per joint), m; 0 for the
  * thumb itself, a bad value, or when no such posture exists. */
 double hands_hand_max_spread(const hands_hand_model *model, hands_finger f);
 

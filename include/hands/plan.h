@@ -111,7 +111,7 @@ typedef struct hands_plan_input {
 } hands_plan_input;
 
 typedef struct hands_plan_options {
-    double reach;              /* m: test 1's limit; <= 0: the arm length plus the hand length */
+    double reach;              /* m: test 1's limit; <= 0: hands_arm_fingertip_reach */
     double clearance;          /* m: the preshape opens this much wider than the surfaces are
                                   apart (default 0.015), then 2 and 3 times it when the hand
                                   would touch the object */

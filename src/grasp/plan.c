@@ -171,7 +171,7 @@ hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_option
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plan: clearance %g m must be > 0 and weights >= 0", o.clearance);
     hands_grasp_mode mode = o.mode == HANDS_GRASP_MODE_AUTO ? HANDS_GRASP_MODE_PALMAR : o.mode;
     double spreads[HANDS_FINGER_COUNT];
-    hands_candidate_options co = {o.reach > 0 ? o.reach : hands_arm_length(in->arm) + hands_hand_model_spec(in->hand)->hand_length,
+    hands_candidate_options co = {o.reach > 0 ? o.reach : hands_arm_fingertip_reach(in->arm),
                                   hands_hand_spreads(in->hand, spreads)};
     memset(out, 0, sizeof *out);
     hands_status st = hands_plan_candidates(in->env, &co, out->candidates, &out->count, err);

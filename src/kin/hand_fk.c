@@ -194,19 +194,14 @@ double hands_hand_max_spread(const hands_hand_model *model, hands_finger f)
 }
 
 /* Thumb-finger aperture between the pads' surfaces, when a grasp can use it: the thumb tip on
- * the palm side, the pads within SPREAD_FACING of facing each other and each within it of the
- * line between the tips (the pinch line the forces run along); -1 otherwise. Right-hand palm
- * frame. */
+ * the palm side and the pads within SPREAD_FACING of facing each other; -1 otherwise.
+ * Right-hand palm frame. */
 #define SPREAD_FACING 0.7
 static double usable_aperture(v3 tt, v3 tp, double rt, v3 ft, v3 fp, double rf)
 {
-    double d = v3_dist(tt, ft), c = cos(SPREAD_FACING);
-    if (!(tt.z < 0) || !(d > 0))
+    if (!(tt.z < 0) || -v3_dot(tp, fp) < cos(SPREAD_FACING))
         return -1;
-    v3 u = v3_scale(v3_sub(ft, tt), 1 / d);
-    if (v3_dot(tp, u) < c || -v3_dot(fp, u) < c || -v3_dot(tp, fp) < c)
-        return -1;
-    return d - rt - rf;
+    return v3_dist(tt, ft) - rt - rf;
 }
 
 static double compute_spread(const hands_hand_model *model, hands_finger f)

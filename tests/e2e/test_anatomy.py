@@ -113,9 +113,9 @@ for size in ([], ['--hand-length', 0.15, '--hand-breadth', 0.067], ['--hand-leng
             check(r['pad_angle'] <= limit and 0 <= r['tip_gap'] <= 1e-4,
                   f'pinch-{p} {size} {side}: pad angle {r["pad_angle"]:.3f} (<= {limit}), tip gap {r["tip_gap"]}')
 
-# the maximum spreads are apertures a grasp can use: about 0.1 m between the pads of an adult hand
+# the maximum spreads are apertures a grasp can use: 0.1 - 0.17 m between the pads of an adult hand
 sp = js('posture', 'spreads')['max_spread']
-check(all(0.06 < v < 0.13 for v in sp.values()), f'spreads {sp}')
+check(all(0.08 < v < 0.18 for v in sp.values()), f'spreads {sp}')
 
 # a rig's pose on the default hand, both sides
 for side in ('right', 'left'):

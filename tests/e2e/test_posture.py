@@ -173,7 +173,7 @@ def control(tmp):
     sp = one_json('posture', '--library', lib, 'spreads')
     pairs = sp['max_spread']
     check(sorted(pairs) == ['TI', 'TL', 'TM', 'TR'] and sp['hand_max_spread'] == max(pairs.values())
-          and 0.06 < sp['hand_max_spread'] < 0.13, f'spreads {sp}')
+          and 0.08 < sp['hand_max_spread'] < 0.18, f'spreads {sp}')
 
 
 def usage():

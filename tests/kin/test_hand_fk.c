@@ -179,17 +179,13 @@ static void test_joint_positions(void **state)
 }
 
 /* The aperture between the pads' surfaces, when a grasp can use it (hand.h): the thumb tip on
- * the palm side, the pads within 0.7 rad of facing each other and each within 0.7 rad of the
- * line between the tips; -1 otherwise. */
+ * the palm side and the pads within 0.7 rad of facing each other; -1 otherwise. */
 static double usable(const hands_digit_pose *t, double rt, const hands_digit_pose *f, double rf)
 {
-    double d = test_dist(t->tip, f->tip), c = cos(0.7);
-    hands_vec3 u = {(f->tip.x - t->tip.x) / d, (f->tip.y - t->tip.y) / d, (f->tip.z - t->tip.z) / d};
     const hands_vec3 *a = &t->pad_normal, *b = &f->pad_normal;
-    if (!(t->tip.z < 0) || a->x * u.x + a->y * u.y + a->z * u.z < c || -(b->x * u.x + b->y * u.y + b->z * u.z) < c ||
-        -(a->x * b->x + a->y * b->y + a->z * b->z) < c)
+    if (!(t->tip.z < 0) || -(a->x * b->x + a->y * b->y + a->z * b->z) < cos(0.7))
         return -1;
-    return d - rt - rf;
+    return test_dist(t->tip, f->tip) - rt - rf;
 }
 
 /* Reach and spread against brute force over the joint limits. */
@@ -203,8 +199,8 @@ static void test_reach_and_spread(void **state)
         /* straight finger: the sum of the phalanges */
         assert_near(hands_digit_reach(m, (hands_finger)f), d->link[1].a + d->link[2].a + d->link[3].a, 1e-12);
         double sp = hands_hand_max_spread(m, (hands_finger)f);
-        /* an adult's widest pad-to-pad grip is about 0.1 m */
-        assert_true(sp > 0.06 && sp < 0.13);
+        /* an adult's widest usable grip, index to little finger: about 0.1 - 0.17 m */
+        assert_true(sp > 0.08 && sp < 0.18);
         /* no flat posture of a finer grid beats it by more than grid error */
         double best = 0, rt = s->digit[0].radius[4], rf = d->radius[3];
         enum { G = 15 };

@@ -197,7 +197,7 @@ static void test_spreads(void **state)
     double best = 0;
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
         assert_near(sa[f], hands_hand_max_spread(a, (hands_finger)f), 0);
-        assert_true(sa[f] > 0.06 && sa[f] < 0.13); /* an adult's widest pad-to-pad grip: ~0.1 m */
+        assert_true(sa[f] > 0.08 && sa[f] < 0.18); /* an adult's widest usable grip: 0.1 - 0.17 m */
         assert_near(sb[f], 1.2 * sa[f], 1e-9);
         best = fmax(best, sa[f]);
     }

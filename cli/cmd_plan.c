@@ -1,0 +1,272 @@
+/* hands plan: the target approach (paper 4.4-4.4.4) for an object on the table: every grasp
+ * candidate with the test that rejected it or its cost, the chosen one, its grasp mode, hand
+ * structure, pinch finger, preshape and arm. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "hands/classify.h"
+#include "hands/environment.h"
+#include "hands/plan.h"
+
+static const char *const USAGE =
+    "hands plan FILE|--scene SCENE [--units m|cm|mm|in] [--scale S] [--up y|z] [--goal G]\n"
+    "           [--mode lateral|palmar|power] [--structure NAME] [--pick N] [--json]\n"
+    "  FILE: a mesh placed on the default scene's table (the default right arm and shoulder);\n"
+    "  --pick N chooses candidate N (it must be feasible) instead of the cheapest";
+
+typedef struct args {
+    const char *file, *scene, *goal;
+    hands_scene_object object;
+    hands_grasp_mode mode;
+    hands_structure structure;
+    int pick;
+    bool json;
+} args;
+
+static int parse_args(int argc, char **argv, args *a)
+{
+    memset(a, 0, sizeof *a);
+    hands_scene_object_defaults(&a->object);
+    a->mode = HANDS_GRASP_MODE_AUTO;
+    a->structure = HANDS_STRUCTURE_AUTO;
+    a->pick = -1;
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = NULL;
+        double d;
+        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            printf("usage: %s\n", USAGE);
+            return CLI_EXIT_OK;
+        } else if (!strcmp(o, "--json")) {
+            a->json = true;
+        } else if (!strcmp(o, "--scene")) {
+            if (!(a->scene = cli_take_string(argc, argv, &i)))
+                return cli_usage(USAGE, "--scene needs a file");
+        } else if (!strcmp(o, "--goal")) {
+            if (!(a->goal = cli_take_string(argc, argv, &i)))
+                return cli_usage(USAGE, "--goal needs a goal's name");
+        } else if (!strcmp(o, "--units")) {
+            if (hands_length_unit_parse(v = cli_take_string(argc, argv, &i), &a->object.units, NULL) != HANDS_OK)
+                return cli_usage(USAGE, "--units takes m, cm, mm or in, not '%s'", v ? v : "");
+        } else if (!strcmp(o, "--up")) {
+            v = cli_take_string(argc, argv, &i);
+            if (!v || (strcmp(v, "y") && strcmp(v, "z")))
+                return cli_usage(USAGE, "--up takes y or z, not '%s'", v ? v : "");
+            a->object.y_up = !strcmp(v, "y");
+        } else if (!strcmp(o, "--scale")) {
+            if (cli_parse_double(v = cli_take_string(argc, argv, &i), &a->object.scale) || a->object.scale <= 0)
+                return cli_usage(USAGE, "--scale takes a positive number, not '%s'", v ? v : "");
+        } else if (!strcmp(o, "--mode")) {
+            if (!hands_grasp_mode_parse(v = cli_take_string(argc, argv, &i), &a->mode) || a->mode == HANDS_GRASP_MODE_AUTO)
+                return cli_usage(USAGE, "--mode takes lateral, palmar or power, not '%s'", v ? v : "");
+        } else if (!strcmp(o, "--structure")) {
+            if (!hands_structure_parse(v = cli_take_string(argc, argv, &i), &a->structure))
+                return cli_usage(USAGE, "--structure takes pinch-TI .. five-TIMRL or auto, not '%s'", v ? v : "");
+        } else if (!strcmp(o, "--pick")) {
+            if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || d != (int)d || d < 0)
+                return cli_usage(USAGE, "--pick takes a candidate's index, not '%s'", v ? v : "");
+            a->pick = (int)d;
+        } else if (o[0] == '-' && o[1]) {
+            return cli_usage(USAGE, "unknown option '%s'", o);
+        } else if (a->file) {
+            return cli_usage(USAGE, "one FILE only ('%s' and '%s')", a->file, o);
+        } else {
+            a->file = o;
+        }
+    }
+    size_t n = a->file ? strlen(a->file) : 0;
+    if (a->file && !a->scene && n > 5 && !strcmp(a->file + n - 5, ".json"))
+        a->scene = a->file, a->file = NULL;
+    if (!a->file == !a->scene)
+        return cli_usage(USAGE, a->file ? "give FILE or --scene, not both" : "no FILE given");
+    return -1;
+}
+
+/* The scene: the file's, or the default one with FILE as its target; the flags override its
+ * task. */
+static int load_scene(const args *a, hands_scene *s, hands_error *err)
+{
+    if (a->scene) {
+        if (hands_scene_load(a->scene, s, err) != HANDS_OK)
+            return cli_fail(err);
+    } else {
+        hands_scene_defaults(s);
+        s->target = a->object;
+        s->target.is_mesh = true;
+        if (strlen(a->file) >= sizeof s->target.mesh_path) {
+            fprintf(stderr, "hands: %s: path too long\n", a->file);
+            return CLI_EXIT_FAIL;
+        }
+        strcpy(s->target.mesh_path, a->file);
+        snprintf(s->target.name, sizeof s->target.name, "object");
+    }
+    if (a->goal) {
+        if (strlen(a->goal) >= sizeof s->task.goal)
+            return cli_usage(USAGE, "--goal: the name '%s' is too long", a->goal);
+        strcpy(s->task.goal, a->goal);
+    }
+    if (a->mode != HANDS_GRASP_MODE_AUTO)
+        s->task.mode = a->mode;
+    if (a->structure != HANDS_STRUCTURE_AUTO)
+        s->task.structure = a->structure;
+    if (a->pick >= 0)
+        s->task.candidate = a->pick;
+    return -1;
+}
+
+/* ---- output ---- */
+
+static cJSON *json_pose(hands_transform t)
+{
+    cJSON *o = cJSON_CreateObject();
+    double q[4] = {t.rot.w, t.rot.x, t.rot.y, t.rot.z};
+    cJSON_AddItemToObject(o, "position", cli_json_vec3(t.pos));
+    cJSON_AddItemToObject(o, "orientation", cli_json_doubles(q, 4));
+    return o;
+}
+
+static cJSON *json_primitive(const hands_primitive *p)
+{
+    cJSON *o = cJSON_CreateObject(), *at = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "type", hands_primitive_type_name(p->type));
+    for (int i = 0; i < hands_primitive_attribute_count(p->type); i++)
+        cJSON_AddNumberToObject(at, hands_primitive_attribute_name(p->type, i), p->dims[i]);
+    cJSON_AddItemToObject(o, "attributes", at);
+    cJSON_AddItemToObject(o, "pose", json_pose(p->pose));
+    return o;
+}
+
+static cJSON *json_candidate(const hands_environment *env, const hands_candidate *c)
+{
+    cJSON *o = cJSON_CreateObject(), *s = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "index", c->index);
+    cJSON_AddNullToObject(o, "part"); /* the whole object */
+    cJSON_AddStringToObject(s, "thumb", env->surfaces[c->thumb_surface].name);
+    cJSON_AddStringToObject(s, "fingers", env->surfaces[c->finger_surface].name);
+    cJSON_AddItemToObject(s, "palm_side", cli_json_vec3(c->palm));
+    cJSON_AddItemToObject(o, "surfaces", s);
+    bool ok = c->status == HANDS_CANDIDATE_FEASIBLE;
+    cJSON_AddStringToObject(o, "status", ok ? "feasible" : "rejected");
+    if (ok)
+        cJSON_AddNullToObject(o, "rejected_by");
+    else
+        cJSON_AddStringToObject(o, "rejected_by", hands_plan_test_name(c->rejected_by));
+    cJSON *nums = cJSON_CreateArray();
+    for (int i = 0; i < HANDS_CANDIDATE_NUMBERS; i++)
+        cJSON_AddItemToArray(nums, isfinite(c->numbers[i]) ? cJSON_CreateNumber(c->numbers[i]) : cJSON_CreateNull());
+    cJSON_AddItemToObject(o, "numbers", nums);
+    if (ok) {
+        cJSON_AddNumberToObject(o, "cost", c->cost);
+        cJSON_AddItemToObject(o, "wrist", json_pose(c->wrist));
+        cJSON_AddStringToObject(o, "structure", hands_structure_name(c->structure));
+    } else {
+        cJSON_AddNullToObject(o, "cost");
+        cJSON_AddNullToObject(o, "wrist");
+    }
+    return o;
+}
+
+static void print_json(const hands_classification *cls, const hands_environment *env, const hands_plan *p, bool chosen)
+{
+    cJSON *o = cJSON_CreateObject(), *arr = cJSON_CreateArray();
+    cJSON_AddItemToObject(o, "primitive", json_primitive(&cls->primitive));
+    cJSON_AddNullToObject(o, "part");
+    for (int i = 0; i < p->count; i++)
+        cJSON_AddItemToArray(arr, json_candidate(env, &p->candidates[i]));
+    cJSON_AddItemToObject(o, "candidates", arr);
+    cJSON *rej = cJSON_CreateObject();
+    for (int t = HANDS_TEST_REACH; t < HANDS_TEST_COUNT; t++)
+        cJSON_AddNumberToObject(rej, hands_plan_test_name((hands_plan_test)t), p->rejected[t]);
+    cJSON_AddItemToObject(o, "rejected", rej);
+    if (chosen) {
+        cJSON_AddNumberToObject(o, "chosen", p->chosen);
+        cJSON_AddStringToObject(o, "mode", hands_grasp_mode_name(p->mode));
+        cJSON_AddStringToObject(o, "structure", hands_structure_name(p->structure));
+        cJSON_AddStringToObject(o, "pinch_finger", hands_finger_name(p->pinch_finger));
+        cJSON_AddItemToObject(o, "preshape", cli_json_doubles(p->preshape.q, HANDS_HAND_DOF));
+        cJSON_AddItemToObject(o, "arm", cli_json_doubles(p->arm, HANDS_ARM_JOINTS));
+    } else {
+        cJSON_AddNullToObject(o, "chosen");
+    }
+    cli_print_json(o);
+}
+
+static void print_text(const char *name, const hands_classification *cls, const hands_environment *env,
+                       const hands_plan *p)
+{
+    printf("%s: %s, %d candidates\n", name, hands_primitive_type_name(cls->primitive.type), p->count);
+    printf("  idx  thumb   fingers  palm side             status     cost\n");
+    for (int i = 0; i < p->count; i++) {
+        const hands_candidate *c = &p->candidates[i];
+        printf("  %3d  %-7s %-8s (%5.2f %5.2f %5.2f)  ", c->index, env->surfaces[c->thumb_surface].name,
+               env->surfaces[c->finger_surface].name, c->palm.x, c->palm.y, c->palm.z);
+        if (c->status == HANDS_CANDIDATE_FEASIBLE)
+            printf("feasible   %.3f  %s%s\n", c->cost, hands_structure_name(c->structure), i == p->chosen ? "  <- chosen" : "");
+        else
+            printf("%-10s\n", hands_plan_test_name(c->rejected_by));
+    }
+    printf("chosen %d: %s grasp, %s, pinch finger %s\n", p->chosen, hands_grasp_mode_name(p->mode),
+           hands_structure_name(p->structure), hands_finger_name(p->pinch_finger));
+}
+
+static int run(const args *a, hands_error *err)
+{
+    static hands_scene s;
+    int rc = load_scene(a, &s, err);
+    if (rc >= 0)
+        return rc;
+    const char *name = a->scene ? a->scene : a->file;
+    hands_scene_world *w = NULL;
+    if (hands_scene_world_create(&s, NULL, &w, err) != HANDS_OK)
+        return cli_fail(err);
+    hands_classify_options co = hands_classify_options_defaults();
+    co.override = w->classify;
+    hands_classification cls;
+    hands_environment env;
+    hands_arm_ik_workspace *ws = NULL;
+    static hands_plan plan;
+    hands_status st = hands_classify(w->target, &co, &cls, err);
+    if (st == HANDS_OK)
+        st = hands_environment_gather(&cls.primitive, &w->support, w->obstacles, w->obstacle_count, w->shoulder, NULL,
+                                      &env, err);
+    if (st == HANDS_OK)
+        st = hands_arm_ik_workspace_create(&ws, err);
+    if (st != HANDS_OK) {
+        hands_scene_world_destroy(w);
+        return cli_fail(err);
+    }
+    hands_environment_apply_goal(&env, &w->goal);
+    hands_plan_options po = hands_plan_options_defaults();
+    po.reach = hands_arm_fingertip_reach(w->arm);
+    po.mode = s.task.mode != HANDS_GRASP_MODE_AUTO ? s.task.mode : w->goal.modes[0];
+    po.structure = s.task.structure;
+    po.pick = s.task.candidate;
+    hands_plan_input in = {w->hand, w->arm, &cls.primitive, cls.centroid, &env, &w->support, w->obstacles,
+                           w->obstacle_count, w->arm_start.q, NULL};
+    st = hands_plan_make(&in, &po, ws, &plan, err);
+    if (st == HANDS_OK || st == HANDS_ERR_UNREACHABLE) {
+        if (a->json)
+            print_json(&cls, &env, &plan, st == HANDS_OK);
+        else if (st == HANDS_OK)
+            print_text(name, &cls, &env, &plan);
+    }
+    hands_arm_ik_workspace_destroy(ws);
+    hands_scene_world_destroy(w);
+    if (st != HANDS_OK) {
+        fprintf(stderr, "hands: %s: %s\n", name, err->message);
+        return st == HANDS_ERR_INVALID_ARGUMENT ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
+    }
+    return CLI_EXIT_OK;
+}
+
+int cli_cmd_plan(int argc, char **argv)
+{
+    args a;
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    hands_error err;
+    hands_error_clear(&err);
+    return run(&a, &err);
+}

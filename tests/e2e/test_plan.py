@@ -1,0 +1,71 @@
+"""End-to-end: `hands plan` on scenes of a block on the table: the JSON keys of the issue, 24
+candidates for a block (paper fig. 12), the pair of the bottom face rejected as blocked, the
+chosen one feasible and cheapest, out-of-reach and picked-but-rejected cases failing with the
+test named, a forced structure that does not fit listing the valid ones.
+Run: python3 tests/e2e/test_plan.py PATH/TO/hands"""
+import json
+import os
+import tempfile
+
+from e2e import check, finish, js, run
+
+tmp = tempfile.mkdtemp()
+
+
+def scene(name, **target):
+    t = {'name': 'block', 'primitive': {'type': 'block', 'attributes': {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}}}
+    t.update(target)
+    path = os.path.join(tmp, name)
+    with open(path, 'w') as f:
+        json.dump({'schema': 'hands.scene', 'version': 1, 'target': t}, f)
+    return path
+
+
+block = scene('block.json')
+p = js('plan', block)
+for k in ('primitive', 'part', 'candidates', 'chosen', 'mode', 'structure', 'pinch_finger', 'preshape', 'arm'):
+    check(k in p, f'plan --json has {k}')
+cands = p['candidates']
+check(len(cands) == 24, f'a block has 24 candidates, not {len(cands)}')
+for c in cands:
+    for k in ('index', 'part', 'surfaces', 'status', 'rejected_by', 'numbers', 'cost', 'wrist'):
+        check(k in c, f'candidate {c.get("index")} has {k}')
+check([c['index'] for c in cands] == list(range(24)), 'candidates indexed in order')
+bottom = [c for c in cands if '-z' in (c['surfaces']['thumb'], c['surfaces']['fingers'])]
+check(len(bottom) == 8 and all(c['rejected_by'] == 'free' for c in bottom), 'the bottom face pair: rejected as blocked')
+feasible = [c for c in cands if c['status'] == 'feasible']
+check(len(feasible) >= 1 and all(c['rejected_by'] is None and c['cost'] is not None for c in feasible), 'feasible ones have costs')
+check(all(c['status'] == 'rejected' and c['cost'] is None for c in cands if c not in feasible), 'rejected ones have none')
+chosen = cands[p['chosen']]
+check(chosen['status'] == 'feasible' and chosen['cost'] == min(c['cost'] for c in feasible), 'the cheapest is chosen')
+check(len(p['preshape']) == 21 and len(p['arm']) == 7, 'preshape 21 angles, arm 7')
+check(p['mode'] == 'palmar' and p['structure'].startswith(('pinch-', 'three-', 'four-', 'five-')), f'mode, structure {p["mode"]} {p["structure"]}')
+rc, out, err = run('plan', block)
+check(rc == 0 and 'chosen' in out and '24 candidates' in out, 'the text table')
+
+# out of reach: every candidate rejected by the reach test; exit 1 and the count
+far = scene('far.json', pose={'position': [1.5, 0, 0.03]})
+rc, out, err = run('plan', far)
+check(rc == 1 and '24 of 24 rejected by reach' in err, f'out of reach: exit 1 counting the rejections ({rc}, {err.strip()})')
+rc, out, err = run('plan', far, '--json')
+check(rc == 1 and json.loads(out)['chosen'] is None, 'out of reach --json: the candidates, chosen null')
+
+# picking a rejected candidate names its test; picking a feasible one chooses it
+rej = next(c['index'] for c in cands if c['rejected_by'] == 'free')
+rc, out, err = run('plan', block, '--pick', rej)
+check(rc == 1 and 'free' in err, f'--pick {rej}: rejected by free ({rc}, {err.strip()})')
+q = js('plan', block, '--pick', feasible[-1]['index'])
+check(q['chosen'] == feasible[-1]['index'], '--pick a feasible one')
+
+# a forced structure that does not fit lists the valid ones
+thin = scene('thin.json', primitive={'type': 'block', 'attributes': {'dx': 0.02, 'dy': 0.02, 'dz': 0.06}},
+             pose={'position': [0.1, -0.2, 0.03]})
+rc, out, err = run('plan', thin, '--structure', 'five-TIMRL')
+check(rc == 2 and 'valid:' in err and 'pinch-TI' in err, f'--structure five-TIMRL on a 2 cm block ({rc}, {err.strip()})')
+
+for bad in (['--mode', 'hook'], ['--structure', 'six'], ['--pick', '-1'], ['--frobnicate']):
+    rc, out, err = run('plan', block, *bad)
+    check(rc == 2 and 'usage' in err, f'bad usage {bad}: exit 2')
+rc, out, err = run('plan', os.path.join(tmp, 'missing.obj'))
+check(rc == 1 and 'missing.obj' in err, 'a missing file is named')
+finish()
