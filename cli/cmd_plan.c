@@ -182,6 +182,8 @@ static void print_json(const hands_classification *cls, const hands_environment 
     if (chosen) {
         cJSON_AddNumberToObject(o, "chosen", p->chosen);
         cJSON_AddStringToObject(o, "mode", hands_grasp_mode_name(p->mode));
+        cJSON_AddNumberToObject(o, "grip_force", p->grip_force);
+        cJSON_AddNumberToObject(o, "grip_strength", p->grip_strength);
         cJSON_AddStringToObject(o, "structure", hands_structure_name(p->structure));
         cJSON_AddStringToObject(o, "pinch_finger", hands_finger_name(p->pinch_finger));
         cJSON_AddItemToObject(o, "preshape", cli_json_doubles(p->preshape.q, HANDS_HAND_DOF));
@@ -239,9 +241,16 @@ static int run(const args *a, hands_error *err)
     hands_environment_apply_goal(&env, &w->goal);
     hands_plan_options po = hands_plan_options_defaults();
     po.reach = hands_arm_fingertip_reach(w->arm);
-    po.mode = s.task.mode != HANDS_GRASP_MODE_AUTO ? s.task.mode : w->goal.modes[0];
+    po.mode = s.task.mode;
+    po.preferred = w->goal.modes[0];
     po.structure = s.task.structure;
     po.pick = s.task.candidate;
+    po.friction = s.target.friction;
+    hands_mass_options mo = hands_mass_options_defaults();
+    mo.density = s.target.density, mo.mass = s.target.mass;
+    hands_mass_properties mp;
+    if (hands_mesh_mass_properties(w->target, &mo, &mp, NULL) == HANDS_OK)
+        po.mass = mp.mass;
     hands_plan_input in = {w->hand, w->arm, &cls.primitive, cls.centroid, &env, &w->support, w->obstacles,
                            w->obstacle_count, w->arm_start.q, NULL};
     st = hands_plan_make(&in, &po, ws, &plan, err);

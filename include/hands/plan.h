@@ -118,7 +118,12 @@ typedef struct hands_plan_options {
     double weight_translation; /* per m of wrist travel (default 1) */
     double weight_rotation;    /* m per rad of wrist rotation (default 0.1: 0.1 rad counts as
                                   1 cm) */
-    hands_grasp_mode mode;     /* AUTO (default): palmar */
+    hands_grasp_mode mode;     /* AUTO (default): power when the object is too heavy to pinch
+                                  (below), else `preferred` */
+    hands_grasp_mode preferred; /* the goal's first mode (hands_goal.modes[0]); default palmar */
+    double mass;               /* kg: the object's, for the power rule; <= 0 (default): unknown,
+                                  never power by weight */
+    double friction;           /* Coulomb coefficient between skin and object (default 0.5) */
     hands_structure structure; /* AUTO (default) or forced */
     int pick;                  /* -1 (default): the cheapest; else that candidate's index, which
                                   must be feasible */
@@ -131,12 +136,24 @@ typedef struct hands_plan {
     hands_candidate candidates[HANDS_CANDIDATE_MAX];
     int chosen;                  /* index into candidates */
     hands_grasp_mode mode;
+    double grip_force;           /* N: what the chosen structure must press to hold the object
+                                    (safety 2, two opposing contacts), 0 when the mass is unknown */
+    double grip_strength;        /* N: what it can press for long (0.3 of its maximum) */
     hands_structure structure;
     hands_finger pinch_finger;
     hands_hand_state preshape;   /* the chosen candidate's preshaped hand */
     double arm[7];               /* the arm at the chosen preshape (hands_arm_ik_solve) */
     int rejected[HANDS_TEST_COUNT]; /* how many candidates each test rejected */
 } hands_plan;
+
+/* The grasp strength of a structure, N, for a hand of length L: the adult mean maximum of its
+ * pinch (after Mathiowetz et al. 1985, "Grip and pinch strength: normative data for adults",
+ * Arch Phys Med Rehabil 66:69-74; men and women averaged and rounded, approximately: tip pinch
+ * 60 N for a two-finger structure, three-jaw (palmar) pinch 90 N for three digits or more,
+ * lateral (key) pinch 90 N in a lateral grasp, power grip 400 N in a power grasp), a pinch with
+ * another finger than the index by its share of the index's force (middle 0.8, ring 0.6,
+ * little 0.45), scaled with the hand's area, (L / 0.19 m)^2. */
+double hands_structure_strength(hands_structure s, hands_grasp_mode mode, double hand_length);
 
 /* The target approach (4.4-4.4.4): candidates, tests 1-4 (hands_plan_candidates), then for each
  * candidate still feasible its structure, preshape and palm pose, test 5 (the shoulder-wrist
@@ -147,7 +164,10 @@ typedef struct hands_plan {
  * preshape opened by 1, 2 and 3 clearances): the first pose that passes both tests is the
  * candidate's. Test 5's IK is a screening solve (15 iterations, 12 swivel samples): a pose it
  * does not reach to the IK's tolerance counts as out of reach; the cheapest (ties: the lower index) or the
- * picked one is chosen. ws: the arm IK's scratch. HANDS_ERR_UNREACHABLE when no candidate is
+ * picked one is chosen. The grasp mode (AUTO): power when holding the object by its weight
+ * needs more than 0.3 of the chosen structure's strength (sustained holding; the force with a
+ * safety factor of 2 over two opposing contacts: 2 m g / (2 friction)), else palmar.
+ * ws: the arm IK's scratch. HANDS_ERR_UNREACHABLE when no candidate is
  * feasible (the message counts the rejections by test) or the picked one is rejected (the
  * message names its test); HANDS_ERR_INVALID_ARGUMENT for bad input. No allocation. */
 hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_options *opts, hands_arm_ik_workspace *ws,

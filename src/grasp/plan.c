@@ -9,6 +9,28 @@
 #include "hands/body.h"
 #include "hands/plan.h"
 
+double hands_structure_strength(hands_structure s, hands_grasp_mode mode, double hand_length)
+{
+    unsigned bits = hands_structure_fingers(s) & ~HANDS_FINGER_BIT_THUMB;
+    if (!bits || !(hand_length > 0))
+        return 0;
+    static const double share[HANDS_FINGER_COUNT] = {0, 1, 0.8, 0.6, 0.45};
+    double area = (hand_length / 0.19) * (hand_length / 0.19), f;
+    if (mode == HANDS_GRASP_MODE_POWER)
+        f = 400;
+    else if (mode == HANDS_GRASP_MODE_LATERAL)
+        f = 90;
+    else if (bits & (bits - 1)) /* two fingers or more with the thumb */
+        f = 90;
+    else {
+        int k = HANDS_INDEX;
+        while (!(bits & (1u << k)))
+            k++;
+        f = 60 * share[k];
+    }
+    return f * area;
+}
+
 hands_plan_options hands_plan_options_defaults(void)
 {
     hands_plan_options o;
@@ -17,6 +39,9 @@ hands_plan_options hands_plan_options_defaults(void)
     o.weight_translation = 1;
     o.weight_rotation = 0.1;
     o.mode = HANDS_GRASP_MODE_AUTO;
+    o.preferred = HANDS_GRASP_MODE_PALMAR;
+    o.mass = 0;
+    o.friction = 0.5;
     o.structure = HANDS_STRUCTURE_AUTO;
     o.pick = -1;
     return o;
@@ -167,9 +192,13 @@ hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_option
     if (!in || !in->hand || !in->arm || !in->target || !in->env || !ws || !out ||
         (in->obstacle_count > 0 && !in->obstacles) || !v3_isfinite(in->center))
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plan: NULL or bad input");
-    if (!(o.clearance > 0) || !(o.weight_translation >= 0) || !(o.weight_rotation >= 0) || !isfinite(o.clearance))
-        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plan: clearance %g m must be > 0 and weights >= 0", o.clearance);
-    hands_grasp_mode mode = o.mode == HANDS_GRASP_MODE_AUTO ? HANDS_GRASP_MODE_PALMAR : o.mode;
+    if (!(o.clearance > 0) || !(o.weight_translation >= 0) || !(o.weight_rotation >= 0) || !isfinite(o.clearance) ||
+        !isfinite(o.mass) || !(o.friction > 0) || !isfinite(o.friction))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
+                           "plan: clearance %g m and friction %g must be > 0, weights >= 0, the mass finite", o.clearance,
+                           o.friction);
+    hands_grasp_mode mode = o.mode != HANDS_GRASP_MODE_AUTO ? o.mode
+                            : o.preferred != HANDS_GRASP_MODE_AUTO ? o.preferred : HANDS_GRASP_MODE_PALMAR;
     double spreads[HANDS_FINGER_COUNT];
     hands_candidate_options co = {o.reach > 0 ? o.reach : hands_arm_fingertip_reach(in->arm),
                                   hands_hand_spreads(in->hand, spreads)};
@@ -225,6 +254,13 @@ hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_option
     out->chosen = best;
     out->mode = mode;
     out->structure = out->candidates[best].structure;
+    double L = hands_hand_model_spec(in->hand)->hand_length;
+    out->grip_strength = 0.3 * hands_structure_strength(out->structure, mode, L);
+    out->grip_force = o.mass > 0 ? 2 * o.mass * 9.81 / (2 * o.friction) : 0;
+    if (o.mode == HANDS_GRASP_MODE_AUTO && out->grip_force > out->grip_strength) {
+        out->mode = HANDS_GRASP_MODE_POWER; /* too heavy to pinch: held against the palm */
+        out->grip_strength = 0.3 * hands_structure_strength(out->structure, out->mode, L);
+    }
     if (o.structure != HANDS_STRUCTURE_AUTO && out->structure != o.structure) {
         const hands_candidate *c = &out->candidates[best];
         const hands_surface *f = &in->env->surfaces[c->finger_surface];

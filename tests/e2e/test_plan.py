@@ -43,6 +43,12 @@ check(p['mode'] == 'palmar' and p['structure'].startswith(('pinch-', 'three-', '
 rc, out, err = run('plan', block)
 check(rc == 0 and 'chosen' in out and '24 candidates' in out, 'the text table')
 
+# heavy: a 2 kg block (its mass given) is held in a power grasp; the default water-dense 0.15 kg one is not
+heavy = scene('heavy.json', mass=2.0)
+h = js('plan', heavy)
+check(h['mode'] == 'power' and abs(h['grip_force'] - 2 * 2 * 9.81 / (2 * 0.5)) < 1e-9, f'2 kg: power ({h["mode"]}, {h["grip_force"]})')
+check(p['mode'] == 'palmar' and p['grip_force'] < p['grip_strength'], 'the 0.15 kg water block: palmar')
+
 # out of reach: every candidate rejected by the reach test; exit 1 and the count
 far = scene('far.json', pose={'position': [1.5, 0, 0.03]})
 rc, out, err = run('plan', far)

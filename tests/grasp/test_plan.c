@@ -172,12 +172,44 @@ static void test_forced_structure(void **state)
     free_world(&w);
 }
 
+/* Heavy objects are held in a power grasp (4.4.3): the force holding m by two opposing contacts
+ * with friction 0.5 and a safety of 2, 2 m g / (2 0.5), against 0.3 of the structure's
+ * strength (plan.h's table: 60 N for a tip pinch, 90 N for three digits or more, for a 0.19 m
+ * hand): 2 kg needs 39 N, above every pinch's 27 N; 0.2 kg needs 3.9 N, below them all. */
+static void test_power_by_weight(void **state)
+{
+    (void)state;
+    world w;
+    make_world(&w, v3_make(0.1, -0.2, 0.03), v3_make(0.04, 0.04, 0.06));
+    hands_plan_options o = hands_plan_options_defaults();
+    hands_plan p;
+    o.mass = 2;
+    assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &p, NULL), HANDS_OK);
+    assert_int_equal(p.mode, HANDS_GRASP_MODE_POWER);
+    assert_near(p.grip_force, 2 * 2 * 9.81 / (2 * 0.5), 1e-12);
+    assert_near(p.grip_strength, 0.3 * 400, 1e-12);
+    o.mass = 0.2;
+    assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &p, NULL), HANDS_OK);
+    assert_int_equal(p.mode, HANDS_GRASP_MODE_PALMAR);
+    assert_true(p.grip_force < p.grip_strength);
+    o.mass = 2, o.mode = HANDS_GRASP_MODE_LATERAL; /* a mode the user forces stays */
+    assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &p, NULL), HANDS_OK);
+    assert_int_equal(p.mode, HANDS_GRASP_MODE_LATERAL);
+    /* the table, scaled with the hand's area */
+    assert_near(hands_structure_strength(HANDS_STRUCTURE_PINCH_TI, HANDS_GRASP_MODE_PALMAR, 0.19), 60, 1e-12);
+    assert_near(hands_structure_strength(HANDS_STRUCTURE_PINCH_TR, HANDS_GRASP_MODE_PALMAR, 0.19), 36, 1e-12);
+    assert_near(hands_structure_strength(HANDS_STRUCTURE_THREE_TIM, HANDS_GRASP_MODE_PALMAR, 0.095), 90 / 4.0, 1e-12);
+    assert_near(hands_structure_strength(HANDS_STRUCTURE_PINCH_TI, HANDS_GRASP_MODE_LATERAL, 0.19), 90, 1e-12);
+    free_world(&w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_block_on_table),
         cmocka_unit_test(test_beyond_reach),
         cmocka_unit_test(test_forced_structure),
+        cmocka_unit_test(test_power_by_weight),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
