@@ -237,6 +237,10 @@ typedef struct hands_arm_ik_options {
     double nullspace_gain;      /* 0..1: pull toward the rest posture in the null space per
                                  * iteration while the error exceeds 0.1 mm or 1 mrad (then the
                                  * last steps converge undisturbed), default 0.05 */
+    int extra_starts;           /* 0..2: when the seeded solve does not reach, how many more
+                                 * starts to try (the shoulder-gimbal seed, then `start`);
+                                 * default 2. 0 makes an unreachable pose cost one solve, for
+                                 * screening many poses */
 } hands_arm_ik_options;
 
 hands_arm_ik_options hands_arm_ik_options_defaults(void);

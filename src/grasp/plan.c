@@ -100,6 +100,7 @@ static int try_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, cons
     hands_arm_ik_options io = hands_arm_ik_options_defaults();
     io.max_iterations = IK_ITERATIONS;
     io.swivel_samples = IK_SWIVELS;
+    io.extra_starts = 0;
     if ((*st = hands_arm_ik_solve(in->arm, ws, palm, &io, &ik, err)) != HANDS_OK)
         return 0;
     *ik_error = fmin(*ik_error, ik.position_error);

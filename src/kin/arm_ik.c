@@ -23,6 +23,7 @@ hands_arm_ik_options hands_arm_ik_options_defaults(void)
     o.orientation_weight = 0.1;
     o.damping = 1e-3;
     o.nullspace_gain = 0.05;
+    o.extra_starts = 2;
     return o;
 }
 
@@ -51,6 +52,8 @@ static hands_status check_options(const hands_arm_ik_options *o, hands_error *er
                            o->orientation_weight);
     if (!isfinite(o->damping) || o->damping <= 0)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "arm IK: damping %g is not positive", o->damping);
+    if (o->extra_starts < 0 || o->extra_starts > 2)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "arm IK: extra_starts %d is outside 0..2", o->extra_starts);
     if (!(o->nullspace_gain >= 0 && o->nullspace_gain <= 1))
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "arm IK: nullspace_gain %g is outside 0..1",
                            o->nullspace_gain);
@@ -113,7 +116,7 @@ hands_status hands_arm_ik_solve(const hands_arm_model *m, hands_arm_ik_workspace
     hands__arm_dls(m, &ws->s, &t, &o, q, &d);
     int iterations = d.iterations;
     /* further starts while not reached: the gimbal seed, then the given start or the rest posture */
-    for (int attempt = 0; attempt < 2 && o.analytic_seed && !reached(&d); attempt++) {
+    for (int attempt = 0; attempt < o.extra_starts && o.analytic_seed && !reached(&d); attempt++) {
         if (attempt == 0 && !hands__arm_seed_gimbal(m, &t, q2))
             continue;
         if (attempt == 1)

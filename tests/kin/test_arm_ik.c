@@ -194,6 +194,15 @@ static void test_impossible_orientation_is_clamped(void **state)
     hands_arm_pose ps;
     hands_arm_fk(f.m, r.q, &ps, NULL);
     assert_near(angle_between(ps.palm.rot, r.palm.rot), 0, 1e-9);
+    /* without the extra starts an unreachable pose costs one solve: the first start's
+     * iterations alone, at most max_iterations, where the default tries three */
+    hands_arm_ik_options o = hands_arm_ik_options_defaults();
+    o.extra_starts = 0;
+    hands_arm_ik_result one;
+    assert_int_equal(hands_arm_ik_solve(f.m, f.ws, &t, &o, &one, NULL), HANDS_OK);
+    assert_int_equal(one.status, HANDS_ARM_IK_CLAMPED);
+    assert_true(one.iterations <= o.max_iterations);
+    assert_true(one.iterations < r.iterations);
     teardown(&f);
 }
 
@@ -226,6 +235,10 @@ static void test_bad_input_is_an_error(void **state)
     o = hands_arm_ik_options_defaults();
     o.damping = -1;
     assert_int_equal(hands_arm_ik_solve(f.m, f.ws, &t, &o, &r, &e), HANDS_ERR_INVALID_ARGUMENT);
+    o = hands_arm_ik_options_defaults();
+    o.extra_starts = 3;
+    assert_int_equal(hands_arm_ik_solve(f.m, f.ws, &t, &o, &r, &e), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(e.message, "extra_starts"));
     double start[7] = {0, 0, 0, NAN, 0, 0, 0};
     o = hands_arm_ik_options_defaults();
     o.start = start;
