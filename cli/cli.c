@@ -66,6 +66,26 @@ const char *cli_take_string(int argc, char **argv, int *i)
     return argv[*i];
 }
 
+int cli_object_option(int argc, char **argv, int *i, hands_scene_object *obj, const char *usage)
+{
+    const char *o = argv[*i], *v;
+    if (!strcmp(o, "--units")) {
+        if (hands_length_unit_parse(v = cli_take_string(argc, argv, i), &obj->units, NULL) != HANDS_OK)
+            return cli_usage(usage, "--units takes m, cm, mm or in, not '%s'", v ? v : "");
+    } else if (!strcmp(o, "--up")) {
+        v = cli_take_string(argc, argv, i);
+        if (!v || (strcmp(v, "y") && strcmp(v, "z")))
+            return cli_usage(usage, "--up takes y or z, not '%s'", v ? v : "");
+        obj->y_up = !strcmp(v, "y");
+    } else if (!strcmp(o, "--scale")) {
+        if (cli_parse_double(v = cli_take_string(argc, argv, i), &obj->scale) || obj->scale <= 0)
+            return cli_usage(usage, "--scale takes a positive number, not '%s'", v ? v : "");
+    } else {
+        return 0;
+    }
+    return 1;
+}
+
 cJSON *cli_json_doubles(const double *v, int n)
 {
     cJSON *a = cJSON_CreateArray();

@@ -36,6 +36,11 @@ int cli_take_some_doubles(int argc, char **argv, int *i, int max, double *out);
 /* Takes the value after argv[*i] as a string; NULL if missing. */
 const char *cli_take_string(int argc, char **argv, int *i);
 
+/* If argv[*i] is one of the options of a mesh object, --units m|cm|mm|in, --up y|z or
+ * --scale S, consumes it and its value into obj and returns 1; returns CLI_EXIT_USAGE after
+ * printing a usage error; 0 if argv[*i] is none of them. */
+int cli_object_option(int argc, char **argv, int *i, hands_scene_object *obj, const char *usage);
+
 /* JSON helpers: arrays of doubles and vec3. */
 cJSON *cli_json_doubles(const double *v, int n);
 cJSON *cli_json_vec3(hands_vec3 v);

@@ -42,6 +42,7 @@ static int parse_args(int argc, char **argv, args *a)
     int nattr = 0;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *v = NULL;
+        int k;
         if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
             printf("usage: %s\n", USAGE);
             return CLI_EXIT_OK;
@@ -52,17 +53,9 @@ static int parse_args(int argc, char **argv, args *a)
         } else if (!strcmp(o, "--scene")) {
             if (!(a->scene = cli_take_string(argc, argv, &i)))
                 return cli_usage(USAGE, "--scene needs a file");
-        } else if (!strcmp(o, "--units")) {
-            if (hands_length_unit_parse(v = cli_take_string(argc, argv, &i), &a->object.units, NULL) != HANDS_OK)
-                return cli_usage(USAGE, "--units takes m, cm, mm or in, not '%s'", v ? v : "");
-        } else if (!strcmp(o, "--up")) {
-            v = cli_take_string(argc, argv, &i);
-            if (!v || (strcmp(v, "y") && strcmp(v, "z")))
-                return cli_usage(USAGE, "--up takes y or z, not '%s'", v ? v : "");
-            a->object.y_up = !strcmp(v, "y");
-        } else if (!strcmp(o, "--scale")) {
-            if (cli_parse_double(v = cli_take_string(argc, argv, &i), &a->object.scale) || a->object.scale <= 0)
-                return cli_usage(USAGE, "--scale takes a positive number, not '%s'", v ? v : "");
+        } else if ((k = cli_object_option(argc, argv, &i, &a->object, USAGE)) != 0) {
+            if (k != 1)
+                return k;
         } else if (!strcmp(o, "--grid")) {
             double g;
             if (cli_parse_double(v = cli_take_string(argc, argv, &i), &g) || g != (int)g || g < 8 || g > 512)

@@ -177,16 +177,17 @@ hands_status hands_shape_plane_distance(const hands_shape *s, hands_vec3 n, doub
     return HANDS_OK;
 }
 
-hands_status hands_body_plane_distance(const hands_body *body, hands_vec3 normal, double offset, double *distance,
-                                       int *part, hands_error *err)
+/* The least of a per-part distance over a body, and where. */
+typedef hands_status (*part_distance)(const hands_body_part *part, const void *what, double *d, hands_error *err);
+
+static hands_status least_over(const hands_body *body, part_distance fn, const void *what, double *distance, int *part,
+                               hands_error *err)
 {
-    if (!body || !distance)
-        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plane distance: NULL body");
     double best = INFINITY;
     int at = -1;
     for (int i = 0; i < body->count; i++) {
         double d;
-        hands_status st = hands_shape_plane_distance(&body->part[i].shape, normal, offset, &d, NULL, err);
+        hands_status st = fn(&body->part[i], what, &d, err);
         if (st != HANDS_OK)
             return st;
         if (d < best)
@@ -196,6 +197,26 @@ hands_status hands_body_plane_distance(const hands_body *body, hands_vec3 normal
     if (part)
         *part = at;
     return HANDS_OK;
+}
+
+typedef struct plane {
+    v3 normal;
+    double offset;
+} plane;
+
+static hands_status part_plane(const hands_body_part *part, const void *what, double *d, hands_error *err)
+{
+    const plane *p = what;
+    return hands_shape_plane_distance(&part->shape, p->normal, p->offset, d, NULL, err);
+}
+
+hands_status hands_body_plane_distance(const hands_body *body, hands_vec3 normal, double offset, double *distance,
+                                       int *part, hands_error *err)
+{
+    if (!body || !distance)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plane distance: NULL body");
+    plane p = {normal, offset};
+    return least_over(body, part_plane, &p, distance, part, err);
 }
 
 /* ---- torus ------------------------------------------------------------------------------- */
@@ -324,23 +345,15 @@ hands_status hands_body_part_primitive_distance(const hands_body_part *part, con
     return hands_capsule_torus_distance(&c, p, distance, NULL, NULL, err);
 }
 
+static hands_status part_primitive(const hands_body_part *part, const void *what, double *d, hands_error *err)
+{
+    return hands_body_part_primitive_distance(part, what, d, err);
+}
+
 hands_status hands_body_primitive_distance(const hands_body *body, const hands_primitive *p, double *distance,
                                            int *part, hands_error *err)
 {
     if (!body || !distance)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "body-primitive distance: NULL body");
-    double best = INFINITY;
-    int at = -1;
-    for (int i = 0; i < body->count; i++) {
-        double d;
-        hands_status st = hands_body_part_primitive_distance(&body->part[i], p, &d, err);
-        if (st != HANDS_OK)
-            return st;
-        if (d < best)
-            best = d, at = i;
-    }
-    *distance = best;
-    if (part)
-        *part = at;
-    return HANDS_OK;
+    return least_over(body, part_primitive, p, distance, part, err);
 }
