@@ -266,3 +266,191 @@ void hands__voxels_free(hands__voxels *v)
     free(v->index);
     memset(v, 0, sizeof *v);
 }
+
+/* ---- the outer envelope (see voxel.h for the rule) ----
+ * Each byte of env holds, while the envelope is built: bit 0 the envelope, bits 1 + 2 d and
+ * 2 + 2 d that the set has a cell below and above the cell along axis d (on its grid line),
+ * bit 7 that the flood of the current axis has seen the cell. */
+
+#define ENV_IN 1u
+#define ENV_BELOW(d) (2u << (2 * (d)))
+#define ENV_ABOVE(d) (4u << (2 * (d)))
+#define ENV_BOTH(d) (ENV_BELOW(d) | ENV_ABOVE(d))
+#define ENV_SEEN 128u
+
+/* Whether some byte x of row[0, n) has (x & mask) == value; eight bytes at a time (SWAR: a
+ * byte of x ^ value, masked, is zero exactly where it matches). */
+static bool row_has(const unsigned char *row, int n, unsigned mask, unsigned value)
+{
+    const uint64_t ones = 0x0101010101010101ull, high = 0x8080808080808080ull;
+    const uint64_t m = ones * (mask & 0xffu), v = ones * (value & 0xffu);
+    int i = 0;
+    for (; i + 8 <= n; i += 8) {
+        uint64_t w;
+        memcpy(&w, row + i, 8);
+        uint64_t x = (w & m) ^ v;
+        if ((x - ones) & ~x & high)
+            return true;
+    }
+    for (; i < n; i++)
+        if ((row[i] & mask) == value)
+            return true;
+    return false;
+}
+
+/* Whether row[0, n) is all zero, eight bytes at a time. */
+static bool row_all_zero(const unsigned char *row, int n)
+{
+    int i = 0;
+    for (; i + 8 <= n; i += 8) {
+        uint64_t w;
+        memcpy(&w, row + i, 8);
+        if (w)
+            return false;
+    }
+    for (; i < n; i++)
+        if (row[i])
+            return false;
+    return true;
+}
+
+size_t hands__envelope_scratch(const int n[3])
+{
+    size_t s[3] = {(size_t)n[1] * (size_t)n[2], (size_t)n[0] * (size_t)n[2], (size_t)n[0] * (size_t)n[1]};
+    size_t m = s[0] > s[1] ? s[0] : s[1];
+    return 2 * (s[0] + s[1] + s[2]) + (m > s[2] ? m : s[2]);
+}
+
+/* The holes of the slices across axis a, filled into env. A hole's cells are enclosed along
+ * both axes of the slice (a straight run to the border would join them to the outside), so
+ * only such candidates are flooded; a piece of candidates that touches any other empty cell
+ * lies outside. */
+static void fill_slice_holes(const int n[3], const unsigned char *occ, const int lo[3], const int hi[3], int a,
+                             double open_max, bool last_axis, unsigned char *env, int *queue)
+{
+    const int stride[3] = {1, n[0], n[0] * n[1]};
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    const unsigned cand = ENV_BOTH(b) | ENV_BOTH(c);
+    int flooded_lo = hi[2] + 1, flooded_hi = lo[2] - 1; /* z range of the cells flooded */
+    for (int k = lo[2]; k <= hi[2]; k++) /* in memory order: each seed floods its own slice */
+        for (int j = lo[1]; j <= hi[1]; j++) {
+            const unsigned char *row = env + (k * n[1] + j) * n[0];
+            /* a cheap look for a candidate in the row first */
+            bool any = row_has(row + lo[0], hi[0] - lo[0] + 1, cand | ENV_SEEN | ENV_IN, cand);
+            for (int i = lo[0]; any && i <= hi[0]; i++) {
+                int c0 = (k * n[1] + j) * n[0] + i;
+                if ((env[c0] & (cand | ENV_SEEN | ENV_IN)) != cand)
+                    continue;
+                int head = 0, tail = 0, open_below = 0, open_above = 0;
+                bool leak = false;
+                env[c0] |= ENV_SEEN;
+                queue[tail++] = c0;
+                while (head < tail) {
+                    int q = queue[head++];
+                    open_below += !(env[q] & ENV_BELOW(a));
+                    open_above += !(env[q] & ENV_ABOVE(a));
+                    /* the neighbours in the slice; a candidate's lie inside the box */
+                    int nbr[4] = {q - stride[b], q + stride[b], q - stride[c], q + stride[c]};
+                    for (int e = 0; e < 4; e++) {
+                        int r = nbr[e];
+                        if (occ[r] || (env[r] & ENV_SEEN))
+                            continue;
+                        if ((env[r] & cand) != cand) {
+                            leak = true; /* joined to the outside; the piece is still flooded */
+                            continue;
+                        }
+                        env[r] |= ENV_SEEN;
+                        queue[tail++] = r;
+                    }
+                }
+                int zlo = a == 2 ? k : queue[0] / stride[2], zhi = zlo;
+                if (a != 2) /* the slice spans z: take the piece's own z range */
+                    for (int m = 1; m < tail; m++) {
+                        int z = queue[m] / stride[2];
+                        zlo = z < zlo ? z : zlo, zhi = z > zhi ? z : zhi;
+                    }
+                flooded_lo = zlo < flooded_lo ? zlo : flooded_lo, flooded_hi = zhi > flooded_hi ? zhi : flooded_hi;
+                if (leak || (open_below > open_max * tail && open_above > open_max * tail))
+                    continue;
+                for (int m = 0; m < tail; m++)
+                    env[queue[m]] |= ENV_IN;
+            }
+        }
+    if (last_axis)
+        return; /* the final pass keeps bit 0 only */
+    for (int k = flooded_lo; k <= flooded_hi; k++) /* the next axis floods afresh */
+        for (int j = lo[1]; j <= hi[1]; j++) {
+            unsigned char *row = env + (k * n[1] + j) * n[0];
+            for (int i = lo[0]; i <= hi[0]; i++)
+                row[i] &= (unsigned char)~ENV_SEEN;
+        }
+}
+
+int hands__envelope(const int n[3], const unsigned char *occ, double open_max, unsigned char *env, int *scratch)
+{
+    int lo[3] = {n[0], n[1], n[2]}, hi[3] = {-1, -1, -1}, cells = n[0] * n[1] * n[2];
+    memset(env, 0, (size_t)cells);
+    for (int k = 0; k < n[2]; k++)
+        for (int j = 0; j < n[1]; j++) {
+            const unsigned char *row = occ + (k * n[1] + j) * n[0];
+            bool any = !row_all_zero(row, n[0]);
+            for (int i = 0; any && i < n[0]; i++)
+                if (row[i]) {
+                    lo[0] = i < lo[0] ? i : lo[0], hi[0] = i > hi[0] ? i : hi[0];
+                    lo[1] = j < lo[1] ? j : lo[1], hi[1] = j > hi[1] ? j : hi[1];
+                    lo[2] = k < lo[2] ? k : lo[2], hi[2] = k > hi[2] ? k : hi[2];
+                }
+        }
+    if (hi[0] < 0)
+        return 0;
+    /* per grid line along x, y and z, the first and last cell of the set */
+    int m0 = n[1] * n[2], m1 = n[0] * n[2], m2 = n[0] * n[1];
+    int *f0 = scratch, *l0 = f0 + m0, *f1 = l0 + m0, *l1 = f1 + m1, *f2 = l1 + m1, *l2 = f2 + m2, *queue = l2 + m2;
+    for (int q = 0; q < m0; q++)
+        f0[q] = n[0], l0[q] = -1;
+    for (int q = 0; q < m1; q++)
+        f1[q] = n[1], l1[q] = -1;
+    for (int q = 0; q < m2; q++)
+        f2[q] = n[2], l2[q] = -1;
+    for (int k = lo[2]; k <= hi[2]; k++)
+        for (int j = lo[1]; j <= hi[1]; j++) {
+            const unsigned char *row = occ + (k * n[1] + j) * n[0];
+            for (int i = lo[0]; i <= hi[0]; i++) {
+                if (!row[i])
+                    continue;
+                int q0 = j + k * n[1], q1 = i + k * n[0], q2 = i + j * n[0];
+                /* memory order: along every line the index only grows */
+                if (f0[q0] > i)
+                    f0[q0] = i;
+                l0[q0] = i;
+                if (f1[q1] > j)
+                    f1[q1] = j;
+                l1[q1] = j;
+                if (f2[q2] > k)
+                    f2[q2] = k;
+                l2[q2] = k;
+            }
+        }
+    for (int k = lo[2]; k <= hi[2]; k++)
+        for (int j = lo[1]; j <= hi[1]; j++) {
+            int base = (k * n[1] + j) * n[0];
+            const int q0 = j + k * n[1], q1 = k * n[0], q2 = j * n[0];
+            for (int i = lo[0]; i <= hi[0]; i++) {
+                unsigned f = occ[base + i] ? ENV_IN : 0;
+                f |= (f0[q0] < i ? ENV_BELOW(0) : 0) | (l0[q0] > i ? ENV_ABOVE(0) : 0);
+                f |= (f1[q1 + i] < j ? ENV_BELOW(1) : 0) | (l1[q1 + i] > j ? ENV_ABOVE(1) : 0);
+                f |= (f2[q2 + i] < k ? ENV_BELOW(2) : 0) | (l2[q2 + i] > k ? ENV_ABOVE(2) : 0);
+                env[base + i] = (unsigned char)f;
+            }
+        }
+    for (int a = 0; a < 3; a++)
+        fill_slice_holes(n, occ, lo, hi, a, open_max, a == 2, env, queue);
+    int count = 0;
+    for (int k = lo[2]; k <= hi[2]; k++)
+        for (int j = lo[1]; j <= hi[1]; j++) {
+            unsigned char *row = env + (k * n[1] + j) * n[0];
+            for (int i = lo[0]; i <= hi[0]; i++)
+                count += (row[i] &= ENV_IN);
+        }
+    return count;
+}

@@ -1,4 +1,5 @@
-/* Internal: solid occupancy of a closed triangle mesh on a regular grid.
+/* Internal: solid occupancy of a closed triangle mesh on a regular grid, and the outer
+ * envelope of a set of cells (hands__envelope, below).
  *
  * A cell is solid when its centre lies inside the mesh. Each column of cells (fixed x, y) is
  * decided by one ray along +z: the ray's crossings with the triangles above that column are
@@ -10,6 +11,8 @@
  * run into each other give their union. */
 #ifndef HANDS_SRC_GEOM_VOXEL_H
 #define HANDS_SRC_GEOM_VOXEL_H
+
+#include <stddef.h>
 
 #include "hands/mesh.h"
 
@@ -32,6 +35,34 @@ typedef struct hands__voxels {
  * no memory; a flat mesh gives solid_count 0 without failing. */
 hands_status hands__voxelize(const hands_mesh *mesh, int first, int count, int max_cells,
                              hands__voxels *out, hands_error *err);
+
+/* The outer envelope of a set of cells: the set with the cavities that open to the outside
+ * filled, the shape a hand closes around (a cup's inside fills, the hole of a handle loop does
+ * not).
+ *
+ * The rule, along each of the three axes a: every slice of the grid across a (cells of equal
+ * index along a) is split into 4-connected pieces of empty cells; a piece that reaches the
+ * border of the set's bounding box lies outside the set in that slice, any other piece is a
+ * hole of the slice. A hole fills when it is closed on one side along a: at most open_max of
+ * its cells see out along -a (no set cell below them on their grid line along a), or at most
+ * open_max of them see out along +a. The envelope is the set and every hole filled across
+ * any of the three axes, all judged on the set itself (one pass, independent of the axis
+ * order). So: a cup or a box without its lid (open along +z) fills, slice by slice across z;
+ * a closed shell fills (its holes are closed on both sides); the hole of a ring, a torus or a
+ * handle stays empty (its cells see out both ways) and so do a torus's concave grooves beside
+ * the hole (their slices' holes include the see-through cells over the hole); a set without
+ * holes in any slice (a solid, a trough open at its ends) is unchanged. The set's 8-connected
+ * walls close a hole (empty cells only join through faces), so a wall one cell thick and
+ * stepping diagonally does not leak.
+ *
+ * occ and env are n[0] x n[1] x n[2] bytes indexed as hands__voxel_index (1 = in the set); env
+ * must not alias occ. scratch holds hands__envelope_scratch(n) ints. Returns the number of
+ * cells in env. Allocates nothing; the cost is a few passes over the set's bounding box per
+ * axis. */
+int hands__envelope(const int n[3], const unsigned char *occ, double open_max, unsigned char *env, int *scratch);
+
+/* Ints of scratch hands__envelope needs on a grid of n cells (four times its largest slice). */
+size_t hands__envelope_scratch(const int n[3]);
 
 /* Frees the arrays of v and zeroes it; NULL is a no-op. */
 void hands__voxels_free(hands__voxels *v);

@@ -7,6 +7,7 @@
 #include "grasp/classify_internal.h"
 
 #define OPEN_MESH_FRACTION 0.02 /* more odd columns than this: the mesh is open, use its hull */
+#define BODY_FRACTION 0.5       /* a part holding this share of the volume is the object's body */
 
 hands_classify_options hands_classify_options_defaults(void)
 {
@@ -57,11 +58,26 @@ static hands_status check_options(const hands_classify_options *o, hands_error *
 
 /* ---- fitting every type to one solid, scoring, the override ---- */
 
+/* IoU from the cells inside (as volume), the set's volume and the primitive's. The cells of
+ * a tight fit can count a little more volume than the primitive holds (an exact box: 1 %
+ * more on the default grid), which would give more than 1: such a fit is exact, IoU 1. */
+static double iou_of(double inter, double vo, double vp)
+{
+    double uni = vo + vp - inter, iou = uni > 0 ? inter / uni : 0;
+    return iou < 1 ? iou : 1;
+}
+
 double cls__iou(const hands_primitive *p, const double *cells, int n, double dv)
 {
-    double inter = fit__count_inside(p, cells, n, 3) * dv, vo = n * dv;
-    double uni = vo + hands_primitive_volume(p) - inter;
-    return uni > 0 ? inter / uni : 0;
+    return iou_of(fit__count_inside(p, cells, n, 3) * dv, n * dv, hands_primitive_volume(p));
+}
+
+double cls__iou_cells(const hands_primitive *p, double arc, const fit_cells *s)
+{
+    double dv = s->cell * s->cell * s->cell, vp = hands_primitive_volume(p);
+    if (p->type == HANDS_PRIMITIVE_TORUS && arc > 0 && arc < 2 * HANDS_PI)
+        vp = HANDS_PI * p->dims[0] * p->dims[1] * p->dims[1] * arc;
+    return iou_of(fit__count_inside_cells(p, arc, s) * dv, s->count * dv, vp);
 }
 
 /* A uniform subset of at most max of the points (every k-th). */
@@ -73,12 +89,12 @@ static int subsample(const v3 *p, int n, v3 *out, int max)
     return m;
 }
 
-hands_status cls__fit_all(cls_work *w, const double *cells, int n, const v3 *hp, int nhp, const v3 *sp, int nsp,
-                          double grow, cls_result *r, hands_error *err)
+hands_status cls__fit_all(cls_work *w, const fit_cells *s, const v3 *hp, int nhp, const v3 *sp, int nsp, double grow,
+                          bool best_only, cls_result *r, hands_error *err)
 {
     fit_cloud *c = &r->cloud;
     memset(r, 0, sizeof *r);
-    if (!fit__principal_axes(cells, n, &c->centroid, c->ev, &c->axes))
+    if (!fit__principal_axes_cells(s, &c->centroid, c->ev, &c->axes))
         return hands__fail(err, HANDS_ERR_BAD_MESH, "classify: the solid is empty");
     int nh = fit__extreme_points(hp, nhp, w->hull, CLS_HULL_MAX, err);
     if (nh < 0)
@@ -90,13 +106,40 @@ hands_status cls__fit_all(cls_work *w, const double *cells, int n, const v3 *hp,
     fit__shuffle(w->surface, c->ns, (int)sizeof(v3), 0x5eed); /* any prefix is a uniform subset */
     c->grow = grow;
     c->scratch = w->scratch;
-    double dv = pow(w->vox.cell, 3);
-    r->best = 0;
+    double vo = s->count * pow(s->cell, 3), bound[HANDS_PRIMITIVE_COUNT];
     for (int t = 0; t < HANDS_PRIMITIVE_COUNT; t++) {
-        fit__circumscribe(c, (hands_primitive_type)t, &r->fits[t]);
-        r->scores[t] = cls__iou(&r->fits[t], cells, n, dv);
-        if (r->scores[t] > r->scores[r->best])
+        double vp = fit__circumscribe(c, (hands_primitive_type)t, &r->fits[t]);
+        bound[t] = vp > vo ? vo / vp : vp / vo; /* IoU <= min(V_o, V_p) / max(V_o, V_p) */
+    }
+    r->best = -1;
+    for (int k = 0; k < HANDS_PRIMITIVE_COUNT; k++) { /* the highest bound first */
+        int t = -1;
+        for (int u = 0; u < HANDS_PRIMITIVE_COUNT; u++)
+            if (bound[u] >= 0 && (t < 0 || bound[u] > bound[t]))
+                t = u;
+        double b = bound[t];
+        bound[t] = -1;
+        if (best_only && r->best >= 0 && b <= r->scores[r->best]) {
+            r->scores[t] = -1; /* cannot win: not counted */
+            continue;
+        }
+        r->scores[t] = cls__iou_cells(&r->fits[t], 2 * HANDS_PI, s);
+        if (r->best < 0 || r->scores[t] > r->scores[r->best] || (r->scores[t] == r->scores[r->best] && t < r->best))
             r->best = t;
+    }
+    /* the torus may be an arc (a handle's C, open where it meets a body) */
+    const int T = HANDS_PRIMITIVE_TORUS;
+    r->torus_arc = 2 * HANDS_PI;
+    hands_primitive ta;
+    double arc, va = fit__circumscribe_torus_arc(c, &r->fits[T], &ta, &arc), b = va > vo ? vo / va : va / vo;
+    double beat = best_only ? r->scores[r->best] : r->scores[T]; /* scores[T] is -1 when not counted */
+    if (arc < 2 * HANDS_PI && b > beat) {
+        double sa = cls__iou_cells(&ta, arc, s);
+        if (sa > beat && sa > r->scores[T]) {
+            r->fits[T] = ta, r->scores[T] = sa, r->torus_arc = arc;
+            if (sa > r->scores[r->best])
+                r->best = T;
+        }
     }
     return HANDS_OK;
 }
@@ -106,14 +149,14 @@ hands_status cls__apply_override(cls_work *w, const hands_classify_options *o, c
 {
     const hands_scene_classify *k = &o->override;
     (void)err;
-    double dv = pow(w->vox.cell, 3);
-    const double *cells = w->vox.centres;
-    int n = w->vox.solid_count;
+    fit_cells cells = cls__envelope_cells(w); /* scored on the outer envelope */
     memcpy(out->fits, r->fits, sizeof r->fits);
     memcpy(out->scores, r->scores, sizeof r->scores);
     out->centroid = r->cloud.centroid;
     out->forced = k->force_type || k->force_dims || k->force_pose;
+    out->torus_arc = r->torus_arc;
     hands_primitive chosen = r->fits[r->best];
+    double arc = r->best == HANDS_PRIMITIVE_TORUS ? r->torus_arc : 0;
     if (k->force_pose) {
         double best = -1;
         for (int t = 0; t < HANDS_PRIMITIVE_COUNT; t++) {
@@ -127,14 +170,17 @@ hands_status cls__apply_override(cls_work *w, const hands_classify_options *o, c
                 fit__circumscribe_oriented(&r->cloud, (hands_primitive_type)t, pose.rot, &p);
             else
                 fit__circumscribe_in_pose(&r->cloud, (hands_primitive_type)t, pose, &p);
-            double s = cls__iou(&p, cells, n, dv);
+            double s = cls__iou_cells(&p, 2 * HANDS_PI, &cells);
             if (s > best)
                 best = s, chosen = p;
         }
+        arc = chosen.type == HANDS_PRIMITIVE_TORUS ? 2 * HANDS_PI : 0; /* a whole ring in a given pose */
     } else if (k->force_type) {
         chosen = r->fits[k->type];
+        arc = k->type == HANDS_PRIMITIVE_TORUS ? r->torus_arc : 0;
     }
     if (k->force_dims) {
+        arc = k->type == HANDS_PRIMITIVE_TORUS ? 2 * HANDS_PI : 0; /* the attributes given: a whole ring */
         chosen.type = k->type;
         memcpy(chosen.dims, k->dims, sizeof chosen.dims);
         if (hands_primitive_attribute_count(k->type) < 3)
@@ -143,7 +189,8 @@ hands_status cls__apply_override(cls_work *w, const hands_classify_options *o, c
             chosen.dims[1] = 0;
     }
     out->primitive = chosen;
-    out->iou = cls__iou(&chosen, cells, n, dv);
+    out->arc = arc;
+    out->iou = out->forced ? cls__iou_cells(&chosen, arc, &cells) : r->scores[r->best];
     return HANDS_OK;
 }
 
@@ -156,13 +203,14 @@ void cls__work_free(cls_work *w)
     free(w->hull);
     free(w->surface);
     free(w->scratch);
-    free(w->cells);
     free(w->sample);
     free(w->member);
     free(w->label);
     free(w->queue);
     free(w->lines);
     free(w->fill);
+    free(w->env);
+    free(w->env_scratch);
     memset(w, 0, sizeof *w);
 }
 
@@ -176,18 +224,31 @@ static hands_status work_alloc(cls_work *w, int vertex_count, hands_error *err)
     w->hull = malloc(sizeof(v3) * (size_t)cap);
     w->surface = malloc(sizeof(v3) * CLS_SURFACE_MAX);
     w->scratch = malloc(sizeof(double) * 6 * (size_t)cap);
-    w->cells = malloc(sizeof(double) * 3 * (size_t)cap);
     w->sample = malloc(sizeof(double) * 3 * CLS_SAMPLE_MAX);
     w->member = malloc((size_t)cells);
     w->fill = malloc((size_t)cells);
+    w->env = malloc((size_t)cells);
+    w->env_scratch = malloc(sizeof(int) * hands__envelope_scratch(w->vox.n));
     w->label = malloc(sizeof(int) * (size_t)cells);
     w->queue = malloc(sizeof(int) * (size_t)cells);
     const int *n = w->vox.n;
     w->lines = malloc(sizeof(int) * 2 * (size_t)(n[0] * n[1] + n[0] * n[2] + n[1] * n[2]));
-    if (!w->lines || !w->fill || !w->pts || !w->hull || !w->surface || !w->scratch || !w->cells || !w->sample || !w->member || !w->label ||
-        !w->queue)
+    if (!w->env || !w->env_scratch || !w->lines || !w->fill || !w->pts || !w->hull || !w->surface || !w->scratch ||
+        !w->sample || !w->member || !w->label || !w->queue)
         return hands__fail(err, HANDS_ERR_NO_MEMORY, "classify: out of memory");
     return HANDS_OK;
+}
+
+void cls__envelope(cls_work *w, const unsigned char *occ)
+{
+    w->ecount = hands__envelope(w->vox.n, occ, CLS_ENVELOPE_OPEN_MAX, w->env, w->env_scratch);
+}
+
+fit_cells cls__envelope_cells(const cls_work *w)
+{
+    const hands__voxels *v = &w->vox;
+    fit_cells s = {w->env, w->ecount, {v->n[0], v->n[1], v->n[2]}, v->origin, v->cell};
+    return s;
 }
 
 /* Voxelizes the triangle range; an open mesh (many odd columns) is replaced by its hull. */
@@ -269,6 +330,17 @@ static hands_status range_vertices(const hands_mesh *m, int first, int count, cl
     return HANDS_OK;
 }
 
+/* Centre of the solid's cells (not of the envelope: the mass centre of a cup is low). */
+static v3 solid_centroid(const hands__voxels *v)
+{
+    double m[3] = {0, 0, 0};
+    for (int s = 0; s < v->solid_count; s++)
+        for (int a = 0; a < 3; a++)
+            m[a] += v->centres[3 * s + a];
+    int n = v->solid_count > 0 ? v->solid_count : 1;
+    return v3_make(m[0] / n, m[1] / n, m[2] / n);
+}
+
 static hands_status classify_range(const hands_mesh *m, int first, int count, const hands_classify_options *o,
                                    bool parts, hands_classification *out, hands_error *err)
 {
@@ -285,15 +357,21 @@ static hands_status classify_range(const hands_mesh *m, int first, int count, co
         int np = 0, nh = 0;
         st = range_vertices(m, first, count, &w, &np, &nh, err);
         cls_result whole;
-        if (st == HANDS_OK) /* hull candidates first in pts, every vertex after them */
-            st = cls__fit_all(&w, w.vox.centres, w.vox.solid_count, w.pts, nh, w.pts + nh, np, 0, &whole, err);
-        if (st == HANDS_OK)
+        if (st == HANDS_OK) { /* hull candidates first in pts, every vertex after them */
+            cls__envelope(&w, w.vox.solid);
+            fit_cells env = cls__envelope_cells(&w);
+            st = cls__fit_all(&w, &env, w.pts, nh, w.pts + nh, np, 0, false, &whole, err);
+        }
+        if (st == HANDS_OK) {
+            out->envelope_volume = w.ecount * pow(w.vox.cell, 3);
             st = cls__apply_override(&w, o, &whole, out, err);
+            out->centroid = solid_centroid(&w.vox);
+        }
         if (st == HANDS_OK && parts)
             st = cls__parts(&w, o, out, err);
         if (st == HANDS_OK && !parts) {
             out->part_count = 1;
-            out->parts[0] = (hands_classify_part){out->primitive, out->iou, out->volume, 1.0, -1, 0};
+            out->parts[0] = (hands_classify_part){out->primitive, out->iou, out->volume, 1.0, -1, 0, out->arc};
         }
     }
     cls__work_free(&w);
@@ -361,8 +439,17 @@ hands_status hands_classify(const hands_mesh *mesh, const hands_classify_options
         st = submesh_parts(mesh, o, out, err);
         if (st == HANDS_OK && out->part_count == 0) {
             out->part_count = 1;
-            out->parts[0] = (hands_classify_part){out->primitive, out->iou, out->volume, 1.0, -1, 0};
+            out->parts[0] = (hands_classify_part){out->primitive, out->iou, out->volume, 1.0, -1, 0, out->arc};
         }
+    }
+    /* an object with a body (a part holding most of the volume: a mug's) that fits better than
+     * the whole is that body, which is what a grasp of the whole goes for; the scores stay
+     * those of the whole */
+    if (st == HANDS_OK && !out->forced && out->part_count > 1 && out->parts[0].volume_fraction >= BODY_FRACTION &&
+        out->parts[0].iou > out->iou) {
+        out->primitive = out->parts[0].primitive;
+        out->iou = out->parts[0].iou;
+        out->arc = out->parts[0].arc;
     }
     return st;
 }
@@ -380,8 +467,18 @@ hands_status hands_classify_iou(const hands_mesh *mesh, const hands_primitive *p
     cls_work w;
     memset(&w, 0, sizeof w);
     st = solid_of(mesh, 0, mesh->triangle_count, grid_cells, &w, err);
-    if (st == HANDS_OK)
-        *iou = cls__iou(primitive, w.vox.centres, w.vox.solid_count, pow(w.vox.cell, 3));
+    if (st == HANDS_OK) {
+        w.env = malloc((size_t)w.vox.n[0] * w.vox.n[1] * w.vox.n[2]);
+        w.env_scratch = malloc(sizeof(int) * hands__envelope_scratch(w.vox.n));
+        if (w.env && w.env_scratch)
+            cls__envelope(&w, w.vox.solid);
+        else
+            st = hands__fail(err, HANDS_ERR_NO_MEMORY, "classify iou: out of memory");
+    }
+    if (st == HANDS_OK) {
+        fit_cells env = cls__envelope_cells(&w);
+        *iou = cls__iou_cells(primitive, 2 * HANDS_PI, &env);
+    }
     cls__work_free(&w);
     return st;
 }

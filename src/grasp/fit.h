@@ -1,7 +1,8 @@
 /* Internal: the pieces of the classifier (classify.c).
  *   fit_hull.c       convex hull (qhull behind a cheap exact filter)
  *   fit_points.c     2-D hull, minimal enclosing circle and sphere, principal axes
- *   fit_primitive.c  least-volume circumscribing fit of each type, rotation refinement
+ *   fit_primitive.c  least-volume circumscribing fit of each type, rotation refinement, torus
+ *                    arcs, counting the cells of a grid set inside a primitive
  *   fit_parts.c      maximum-IoU fit and the connected pieces outside it (and, through
  *                    classify_internal.h, the parts of an object)
  * Points are world coordinates in metres. Nothing here allocates except where it says so. */
@@ -88,9 +89,9 @@ typedef struct fit_prep {
 
 fit_prep fit__prep(const hands_primitive *p);
 
-static inline bool fit__inside(const fit_prep *f, const double *w)
+/* Whether the point q, in the primitive's local frame, lies inside it. */
+static inline bool fit__inside_local(const fit_prep *f, v3 q)
 {
-    v3 q = m3_apply(&f->rt, v3_make(w[0] - f->pos.x, w[1] - f->pos.y, w[2] - f->pos.z));
     const double *d = f->d;
     double rho2 = q.x * q.x + q.y * q.y;
     switch (f->type) {
@@ -111,8 +112,52 @@ static inline bool fit__inside(const fit_prep *f, const double *w)
     }
 }
 
+static inline bool fit__inside(const fit_prep *f, const double *w)
+{
+    return fit__inside_local(f, m3_apply(&f->rt, v3_make(w[0] - f->pos.x, w[1] - f->pos.y, w[2] - f->pos.z)));
+}
+
 /* Count of pts[n] (rows of 3 doubles, `stride` doubles apart) inside p. */
 int fit__count_inside(const hands_primitive *p, const double *pts, int n, int stride);
+
+/* ---- torus arcs (fit_primitive.c) ----
+ * A torus arc is the torus p (R = dims[0], r = dims[1]) cut to the points within arc / 2 of
+ * its local +x axis, turning about local z: arc in (0, 2 pi], 2 pi the whole torus. */
+
+/* The least-volume torus arc around the cloud's surface points (a handle's C): for an
+ * orientation (local z the ring's axis), the ring's centre is the geometric circle of the
+ * points projected on the ring plane (from the algebraic, Kasa, circle by Gauss-Newton
+ * steps), R and r the least-volume torus about it (as the torus fit), the arc the smallest
+ * angle covering the points (2 pi less the largest gap between their angles about the centre;
+ * a gap narrower than the tube's diameter closes). Points all round the axis of `start` (no
+ * such gap) are no arc: `start` is returned at once.
+ * The orientation: the best of `start`'s and the three principal axes, then a local search
+ * over tilts. Grown like the torus (tube by c->grow, the arc by c->grow / R at each end).
+ * `start` is a whole torus around the same cloud (grown alike): when no arc is smaller, it is
+ * the answer, with arc 2 pi. Returns the arc's volume, pi R r^2 arc; *arc its extent. */
+double fit__circumscribe_torus_arc(const fit_cloud *c, const hands_primitive *start, hands_primitive *out, double *arc);
+
+/* Count of pts[n] (rows of 3 doubles, `stride` doubles apart) inside the torus arc (p, arc). */
+int fit__count_inside_arc(const hands_primitive *p, double arc, const double *pts, int n, int stride);
+
+/* ---- sets of grid cells ---- */
+
+/* The cells of a grid with mask[] = 1 (0 or 1 bytes, indexed as hands__voxel_index). */
+typedef struct fit_cells {
+    const unsigned char *mask;
+    int count;         /* cells with mask 1 */
+    int n[3];          /* the grid's cells along x, y, z */
+    v3 origin;         /* world position of the minimum corner of cell (0, 0, 0), metres */
+    double cell;       /* edge, metres */
+} fit_cells;
+
+/* Count of the cells of s whose centre lies inside p; for a torus with 0 < arc < 2 pi, inside
+ * the torus arc (p, arc) (any other arc: the whole torus; arc is ignored for other types). Along each row of the grid the local
+ * coordinates step by a constant: no rotation per cell. */
+int fit__count_inside_cells(const hands_primitive *p, double arc, const fit_cells *s);
+
+/* Principal axes of the centres of the cells of s, as fit__principal_axes; false when empty. */
+bool fit__principal_axes_cells(const fit_cells *s, v3 *mean, double ev[3], m3 *axes);
 
 /* ---- fit_parts.c ---- */
 

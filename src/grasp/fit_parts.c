@@ -185,9 +185,12 @@ static bool hull_candidate(const cls_work *w, int c)
     return (k == a[0] || k == a[1]) && (j == b[0] || j == b[1]) && (i == d[0] || i == d[1]);
 }
 
-/* Classifies the solid cells with member[] set; false when they span no volume. The hull
- * candidates go to w->pts from the front, the boundary cells (for the torus) from the back. */
-static bool classify_cells(cls_work *w, double whole_count, hands_classify_part *part, hands_error *err)
+/* Classifies the solid cells with member[] set, scored on their outer envelope: computed from
+ * member[], or, with have_envelope, already in w->ecells. False when they span no volume. The
+ * hull candidates go to w->pts from the front, the boundary cells (for the torus) from the
+ * back. */
+static bool classify_cells(cls_work *w, double whole_count, bool have_envelope, hands_classify_part *part,
+                           hands_error *err)
 {
     const hands__voxels *v = &w->vox;
     int m = 0, nh = 0, nb = 0;
@@ -197,7 +200,7 @@ static bool classify_cells(cls_work *w, double whole_count, hands_classify_part 
         if (!w->member[c])
             continue;
         const double *p = v->centres + 3 * s;
-        memcpy(w->cells + 3 * m++, p, 3 * sizeof(double));
+        m++;
         if (hull_candidate(w, c))
             w->pts[nh++] = v3_make(p[0], p[1], p[2]);
         else if (is_boundary(v, w->member, c))
@@ -207,11 +210,31 @@ static bool classify_cells(cls_work *w, double whole_count, hands_classify_part 
     for (int i = 0; i < nh && nh + nb < w->cap; i++)
         w->pts[w->cap - 1 - nb++] = w->pts[i];
     cls_result r;
-    if (m == 0 || cls__fit_all(w, w->cells, m, w->pts, nh, w->pts + w->cap - nb, nb, 0.25 * v->cell, &r, err) != HANDS_OK)
+    if (m == 0)
+        return false;
+    if (!have_envelope)
+        cls__envelope(w, w->member);
+    fit_cells env = cls__envelope_cells(w);
+    if (cls__fit_all(w, &env, w->pts, nh, w->pts + w->cap - nb, nb, 0.25 * v->cell, true, &r, err) != HANDS_OK)
         return false;
     double dv = pow(v->cell, 3);
-    *part = (hands_classify_part){r.fits[r.best], r.scores[r.best], m * dv, m / whole_count, -1, 0};
+    *part = (hands_classify_part){r.fits[r.best], r.scores[r.best], m * dv, m / whole_count, -1, 0,
+                                  r.best == HANDS_PRIMITIVE_TORUS ? r.torus_arc : 0};
     return true;
+}
+
+/* p grown by g on every side (the cone: base and height alike). */
+static void grow_by(hands_primitive *p, double g)
+{
+    switch (p->type) {
+    case HANDS_PRIMITIVE_BLOCK:
+        for (int a = 0; a < 3; a++)
+            p->dims[a] += 2 * g;
+        break;
+    case HANDS_PRIMITIVE_SPHERE: p->dims[0] += g; break;
+    case HANDS_PRIMITIVE_TORUS: p->dims[1] += g; break;
+    default: p->dims[0] += g, p->dims[1] += 2 * g; break; /* cylinder, cone */
+    }
 }
 
 static v3 cell_centre(const hands__voxels *v, int c)
@@ -257,10 +280,11 @@ static hands_primitive best_matching(cls_work *w, const hands_classification *ou
 hands_status cls__parts(cls_work *w, const hands_classify_options *o, hands_classification *out, hands_error *err)
 {
     const hands__voxels *v = &w->vox;
-    hands_classify_part whole = {out->fits[0], out->scores[0], out->volume, 1.0, -1, 0};
+    hands_classify_part whole = {out->fits[0], out->scores[0], out->volume, 1.0, -1, 0, 0};
     for (int t = 1; t < HANDS_PRIMITIVE_COUNT; t++)
         if (out->scores[t] > whole.iou)
             whole.primitive = out->fits[t], whole.iou = out->scores[t];
+    whole.arc = whole.primitive.type == HANDS_PRIMITIVE_TORUS ? out->torus_arc : 0;
     out->part_count = 1;
     out->parts[0] = whole;
     if (whole.iou >= o->segment_below_iou)
@@ -268,6 +292,9 @@ hands_status cls__parts(cls_work *w, const hands_classify_options *o, hands_clas
     /* the pieces of the filled solid outside the best match; a piece's share counts only its
      * real solid cells */
     hands_primitive match = best_matching(w, out);
+    /* grown by a cell: the body's outermost layer of cells, which the best match may leave
+     * out, stays with the body rather than joining a handle's ends into one piece */
+    grow_by(&match, v->cell);
     fit_prep f = fit__prep(&match);
     int cells = v->n[0] * v->n[1] * v->n[2], sizes[MAX_PIECES], real[MAX_PIECES] = {0};
     for (int c = 0; c < cells; c++) {
@@ -302,7 +329,13 @@ hands_status cls__parts(cls_work *w, const hands_classify_options *o, hands_clas
             int c = v->index[s], l = w->label[c];
             w->member[c] = k < 0 ? !(l > 0 && large[l - 1]) : l == k + 1;
         }
-        if (classify_cells(w, v->solid_count, &part, err))
+        if (k < 0) /* the body's envelope: the whole's without the large pieces */
+            for (int c = 0; c < cells; c++) {
+                int l = w->label[c];
+                if (w->env[c] && l > 0 && large[l - 1])
+                    w->env[c] = 0, w->ecount--;
+            }
+        if (classify_cells(w, v->solid_count, k < 0, &part, err))
             cls__insert_part(&parts, &part);
     }
     if (parts.part_count > 1) {

@@ -251,31 +251,15 @@ double fit__min_sphere(const v3 *p, int n, v3 *centre)
 
 /* ---- principal axes ---- */
 
-bool fit__principal_axes(const double *pts, int n, v3 *mean, double ev[3], m3 *axes)
+/* Eigenvalues (ascending) and eigenvectors (the columns of a proper rotation) of the
+ * symmetric covariance c[9] (overwritten). */
+static void axes_of(double c[9], double ev[3], m3 *axes)
 {
-    if (n < 1)
-        return false;
-    double m[3] = {0, 0, 0}, c[9] = {0};
-    for (int i = 0; i < n; i++)
-        for (int a = 0; a < 3; a++)
-            m[a] += pts[3 * i + a];
-    for (int a = 0; a < 3; a++)
-        m[a] /= n;
-    for (int i = 0; i < n; i++) {
-        double d[3] = {pts[3 * i] - m[0], pts[3 * i + 1] - m[1], pts[3 * i + 2] - m[2]};
-        for (int a = 0; a < 3; a++)
-            for (int b = a; b < 3; b++)
-                c[3 * a + b] += d[a] * d[b];
-    }
-    for (int a = 0; a < 3; a++)
-        for (int b = a; b < 3; b++)
-            c[3 * b + a] = c[3 * a + b] /= n;
-    *mean = v3_make(m[0], m[1], m[2]);
     double w[3];
     if (LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'V', 'U', 3, c, 3, w) != 0) {
         *axes = m3_identity();
         ev[0] = ev[1] = ev[2] = 0;
-        return true;
+        return;
     }
     for (int a = 0; a < 3; a++) {
         ev[a] = w[a];
@@ -286,6 +270,59 @@ bool fit__principal_axes(const double *pts, int n, v3 *mean, double ev[3], m3 *a
     v3 x = v3_make(axes->m[0][0], axes->m[1][0], axes->m[2][0]), y = v3_make(axes->m[0][1], axes->m[1][1], axes->m[2][1]);
     v3 z = v3_cross(x, y);
     axes->m[0][2] = z.x, axes->m[1][2] = z.y, axes->m[2][2] = z.z;
+}
+
+bool fit__principal_axes(const double *pts, int n, v3 *mean, double ev[3], m3 *axes)
+{
+    if (n < 1)
+        return false;
+    /* one pass of sums about the first point (no cancellation for object-sized spreads) */
+    double o[3] = {pts[0], pts[1], pts[2]}, m[3] = {0, 0, 0}, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+    for (int i = 0; i < n; i++) {
+        double x = pts[3 * i] - o[0], y = pts[3 * i + 1] - o[1], z = pts[3 * i + 2] - o[2];
+        m[0] += x, m[1] += y, m[2] += z;
+        sxx += x * x, sxy += x * y, sxz += x * z, syy += y * y, syz += y * z, szz += z * z;
+    }
+    for (int a = 0; a < 3; a++)
+        m[a] /= n;
+    double c[9] = {sxx / n - m[0] * m[0], sxy / n - m[0] * m[1], sxz / n - m[0] * m[2], 0, syy / n - m[1] * m[1],
+                   syz / n - m[1] * m[2], 0, 0, szz / n - m[2] * m[2]};
+    c[3] = c[1], c[6] = c[2], c[7] = c[5];
+    for (int a = 0; a < 3; a++)
+        m[a] += o[a];
+    *mean = v3_make(m[0], m[1], m[2]);
+    axes_of(c, ev, axes);
+    return true;
+}
+
+bool fit__principal_axes_cells(const fit_cells *s, v3 *mean, double ev[3], m3 *axes)
+{
+    /* sums of the cell indices (whole numbers: exact in doubles) */
+    double n = 0, m[3] = {0, 0, 0}, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+    int nx = s->n[0];
+    for (int k = 0; k < s->n[2]; k++)
+        for (int j = 0; j < s->n[1]; j++) {
+            const unsigned char *row = s->mask + ((size_t)k * s->n[1] + j) * nx;
+            if (!memchr(row, 1, (size_t)nx))
+                continue;
+            double rn = 0, ri = 0, rii = 0; /* the row's count, sum of i, sum of i^2 */
+            for (int i = 0; i < nx; i++)
+                if (row[i])
+                    rn += 1, ri += i, rii += (double)i * i;
+            n += rn, m[0] += ri, m[1] += rn * j, m[2] += rn * k;
+            sxx += rii, sxy += ri * j, sxz += ri * k, syy += rn * j * j, syz += rn * j * k, szz += rn * k * k;
+        }
+    if (n < 1)
+        return false;
+    for (int a = 0; a < 3; a++)
+        m[a] /= n;
+    double h2 = s->cell * s->cell;
+    double c[9] = {h2 * (sxx / n - m[0] * m[0]), h2 * (sxy / n - m[0] * m[1]), h2 * (sxz / n - m[0] * m[2]), 0,
+                   h2 * (syy / n - m[1] * m[1]), h2 * (syz / n - m[1] * m[2]), 0, 0, h2 * (szz / n - m[2] * m[2])};
+    c[3] = c[1], c[6] = c[2], c[7] = c[5];
+    *mean = v3_make(s->origin.x + (m[0] + 0.5) * s->cell, s->origin.y + (m[1] + 0.5) * s->cell,
+                    s->origin.z + (m[2] + 0.5) * s->cell);
+    axes_of(c, ev, axes);
     return true;
 }
 

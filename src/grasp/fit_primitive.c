@@ -7,6 +7,7 @@
  * axes. Everything works on the caller's buffers: no allocation here. */
 #include <float.h>
 #include <math.h>
+#include <string.h>
 
 #include "grasp/fit.h"
 
@@ -418,6 +419,195 @@ double fit__circumscribe_in_pose(const fit_cloud *c, hands_primitive_type type, 
     return hands_primitive_volume(out);
 }
 
+/* ---- torus arcs ---- */
+
+#define ARC_STEP0 0.1      /* radians: first tilt of the arc's orientation search */
+#define ARC_STEP_MIN 4e-3  /* radians: the search stops below this */
+#define ARC_MAX_EVALS 60
+#define CIRCLE_STEPS 8     /* Gauss-Newton steps of the geometric circle */
+
+/* Centre of the circle that fits the points (s[3 i], s[3 i + 1]) best in the algebraic sense
+ * (Kasa: least squares of u^2 + v^2 + D u + E v + F, about the points' mean); false when the
+ * points are (nearly) collinear. */
+static bool kasa_centre(const double *s, int n, double *cu, double *cv)
+{
+    double mu = 0, mv = 0;
+    for (int i = 0; i < n; i++)
+        mu += s[3 * i], mv += s[3 * i + 1];
+    mu /= n, mv /= n;
+    double suu = 0, suv = 0, svv = 0, szu = 0, szv = 0;
+    for (int i = 0; i < n; i++) {
+        double u = s[3 * i] - mu, v = s[3 * i + 1] - mv, z = u * u + v * v;
+        suu += u * u, suv += u * v, svv += v * v, szu += z * u, szv += z * v;
+    }
+    double det = suu * svv - suv * suv;
+    if (!(det > 1e-12 * suu * svv) || suu <= 0 || svv <= 0)
+        return false;
+    /* [suu suv; suv svv] [D E] = -[szu szv]; the centre is -(D, E) / 2 */
+    double D = -(szu * svv - szv * suv) / det, E = -(suu * szv - suv * szu) / det;
+    *cu = mu - 0.5 * D, *cv = mv - 0.5 * E;
+    return true;
+}
+
+/* Refines the centre (cu, cv) to the geometric circle of the points (s[3 i], s[3 i + 1]): the
+ * least squares of |p - c| - mean |p - c|, by Gauss-Newton steps. Unlike the algebraic circle
+ * it is unbiased for a band of points spread evenly across a ring (a torus arc's tube). */
+static void geometric_centre(const double *s, int n, double *cu, double *cv)
+{
+    for (int it = 0; it < CIRCLE_STEPS; it++) {
+        double mu = 0, mv = 0, md = 0;
+        for (int i = 0; i < n; i++) {
+            double x = s[3 * i] - *cu, y = s[3 * i + 1] - *cv, d = radius(x, y);
+            if (d > 0)
+                mu += x / d, mv += y / d;
+            md += d;
+        }
+        mu /= n, mv /= n, md /= n;
+        /* J_i = -(u_i - mean u); (J^T J) delta = -J^T res, res_i = d_i - mean d */
+        double a = 0, b = 0, c = 0, gu = 0, gv = 0;
+        for (int i = 0; i < n; i++) {
+            double x = s[3 * i] - *cu, y = s[3 * i + 1] - *cv, d = radius(x, y);
+            double eu = (d > 0 ? x / d : 0) - mu, ev = (d > 0 ? y / d : 0) - mv, res = d - md;
+            a += eu * eu, b += eu * ev, c += ev * ev, gu += eu * res, gv += ev * res;
+        }
+        double det = a * c - b * b;
+        if (!(det > 1e-12 * (a * c)))
+            return;
+        double du = (c * gu - b * gv) / det, dv = (a * gv - b * gu) / det;
+        *cu += du, *cv += dv;
+        if (du * du + dv * dv < 1e-12 * md * md) /* a millionth of the radius */
+            return;
+    }
+}
+
+/* The largest gap between the angles a[n] (radians, in [-pi, pi]) round the circle, and in
+ * *end the angle where it ends (where the covered arc begins). Linear time: with n buckets
+ * between the smallest and largest angle, the largest gap lies between buckets (pigeonhole).
+ * tmp holds 2 n doubles. */
+static double largest_gap(const double *a, int n, double *tmp, double *end)
+{
+    double lo = a[0], hi = a[0];
+    for (int i = 1; i < n; i++)
+        lo = MIN(lo, a[i]), hi = MAX(hi, a[i]);
+    double gap = 2 * HANDS_PI - (hi - lo); /* round the back, from hi to lo */
+    *end = lo;
+    if (n < 2 || hi <= lo)
+        return gap;
+    double *bmin = tmp, *bmax = tmp + n, width = (hi - lo) / n;
+    for (int b = 0; b < n; b++)
+        bmin[b] = INFINITY, bmax[b] = -INFINITY;
+    for (int i = 0; i < n; i++) {
+        int b = (int)((a[i] - lo) / width);
+        b = b < 0 ? 0 : (b > n - 1 ? n - 1 : b);
+        bmin[b] = MIN(bmin[b], a[i]), bmax[b] = MAX(bmax[b], a[i]);
+    }
+    double prev = bmax[0];
+    for (int b = 1; b < n; b++) {
+        if (bmin[b] == INFINITY)
+            continue;
+        if (bmin[b] - prev > gap)
+            gap = bmin[b] - prev, *end = bmin[b];
+        prev = bmax[b];
+    }
+    return gap;
+}
+
+/* The torus arc of least volume about the orientation q (local z the axis), or INFINITY when
+ * the points project onto a line. The ring's centre is the geometric circle's when `exact`,
+ * else the algebraic circle's (enough to rank orientations). */
+static double eval_torus_arc(const fit_cloud *c, quat q, bool exact, hands_primitive *out, double *arc)
+{
+    m3 r = m3_from_quat(q);
+    int n = c->ns;
+    double *s = c->scratch, cu, cv, wlo = DBL_MAX, whi = -DBL_MAX, start;
+    if (n < 3)
+        return INFINITY;
+    to_local(c->surface, n, &r, c->centroid, s);
+    if (!kasa_centre(s, n, &cu, &cv))
+        return INFINITY;
+    if (exact)
+        geometric_centre(s, n, &cu, &cv);
+    for (int i = 0; i < n; i++) {
+        s[3 * n + i] = atan2(s[3 * i + 1] - cv, s[3 * i] - cu);
+        wlo = MIN(wlo, s[3 * i + 2]), whi = MAX(whi, s[3 * i + 2]);
+    }
+    double gap = largest_gap(s + 3 * n, n, s + 4 * n, &start), wc = 0.5 * (wlo + whi), R, rr;
+    for (int i = 0; i < n; i++) { /* (rho, z) in place: row i is read before rows < i are rewritten */
+        double rho = radius(s[3 * i] - cu, s[3 * i + 1] - cv), z = s[3 * i + 2] - wc;
+        s[2 * i] = rho, s[2 * i + 1] = z;
+    }
+    torus_fit(s, n, &R, &rr);
+    double a = gap < 2 * rr / R ? 2 * HANDS_PI : 2 * HANDS_PI - gap;
+    double mid = a < 2 * HANDS_PI ? start + 0.5 * a : 0;
+    out->type = HANDS_PRIMITIVE_TORUS;
+    out->dims[0] = R, out->dims[1] = rr, out->dims[2] = 0;
+    out->pose.rot = quat_normalize(quat_mul(q, quat_from_axis_angle(v3_make(0, 0, 1), mid)));
+    out->pose.pos = v3_add(c->centroid, m3_apply(&r, v3_make(cu, cv, wc)));
+    *arc = a;
+    return HANDS_PI * R * rr * rr * a;
+}
+
+double fit__circumscribe_torus_arc(const fit_cloud *c, const hands_primitive *start, hands_primitive *out, double *arc)
+{
+    static const v3 e[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    fit_cloud sub = *c;
+    sub.ns = c->ns < SEARCH_POINTS ? c->ns : SEARCH_POINTS; /* the surface is shuffled: a uniform subset */
+    /* points all round the whole torus's axis (no gap wider than its tube) are no arc: a ring,
+     * and every solid the ring was fitted around (the usual case), skip the search */
+    if (sub.ns >= 3) {
+        m3 r0 = m3_from_quat(quat_normalize(start->pose.rot));
+        double *s = c->scratch, end;
+        to_local(c->surface, sub.ns, &r0, start->pose.pos, s);
+        for (int i = 0; i < sub.ns; i++)
+            s[3 * sub.ns + i] = atan2(s[3 * i + 1], s[3 * i]);
+        if (largest_gap(s + 3 * sub.ns, sub.ns, s + 4 * sub.ns, &end) < 2 * start->dims[1] / start->dims[0]) {
+            *out = *start;
+            *arc = 2 * HANDS_PI;
+            return hands_primitive_volume(out);
+        }
+    }
+    quat q[4] = {quat_normalize(start->pose.rot), frame_with_z(col(&c->axes, 0)), frame_with_z(col(&c->axes, 1)),
+                 frame_with_z(col(&c->axes, 2))};
+    hands_primitive trial;
+    double best = INFINITY, a;
+    quat qb = q[0];
+    for (int i = 0; i < 4; i++) {
+        double v = eval_torus_arc(&sub, q[i], false, &trial, &a);
+        if (v < best)
+            best = v, qb = q[i];
+    }
+    double step = ARC_STEP0;
+    for (int evals = 0; step > ARC_STEP_MIN && evals < ARC_MAX_EVALS && best < INFINITY;) {
+        bool improved = false;
+        for (int k = 0; k < 2; k++) /* tilts of the axis; a turn about it changes nothing */
+            for (int sgn = -1; sgn <= 1; sgn += 2) {
+                quat t = quat_normalize(quat_mul(qb, quat_from_axis_angle(e[k], sgn * step)));
+                double v = eval_torus_arc(&sub, t, false, &trial, &a);
+                evals++;
+                if (v < best * (1 - 1e-9))
+                    best = v, qb = t, improved = true;
+            }
+        if (!improved)
+            step *= 0.5;
+    }
+    /* the search saw a subset: the final choice, against the start's orientation, sees all */
+    double v = eval_torus_arc(c, qb, true, out, arc), a0, v0 = eval_torus_arc(c, q[0], true, &trial, &a0);
+    if (v0 < v)
+        v = v0, *out = trial, *arc = a0;
+    if (v < INFINITY) {
+        out->dims[1] += c->grow;
+        if (*arc < 2 * HANDS_PI)
+            *arc = MIN(2 * HANDS_PI, *arc + 2 * c->grow / out->dims[0]);
+        v = HANDS_PI * out->dims[0] * out->dims[1] * out->dims[1] * *arc;
+    }
+    if (v >= hands_primitive_volume(start)) { /* no smaller than the whole torus it started from */
+        *out = *start;
+        *arc = 2 * HANDS_PI;
+        v = hands_primitive_volume(out);
+    }
+    return v;
+}
+
 /* ---- inside tests ---- */
 
 fit_prep fit__prep(const hands_primitive *p)
@@ -433,5 +623,51 @@ int fit__count_inside(const hands_primitive *p, const double *pts, int n, int st
     int count = 0;
     for (int i = 0; i < n; i++)
         count += fit__inside(&f, pts + (size_t)i * stride);
+    return count;
+}
+
+int fit__count_inside_arc(const hands_primitive *p, double arc, const double *pts, int n, int stride)
+{
+    if (arc >= 2 * HANDS_PI)
+        return fit__count_inside(p, pts, n, stride);
+    fit_prep f = fit__prep(p);
+    double R = p->dims[0], r2 = p->dims[1] * p->dims[1], ch = cos(0.5 * arc);
+    int count = 0;
+    for (int i = 0; i < n; i++) {
+        const double *w = pts + (size_t)i * stride;
+        v3 q = m3_apply(&f.rt, v3_make(w[0] - f.pos.x, w[1] - f.pos.y, w[2] - f.pos.z));
+        double rho = radius(q.x, q.y), ring = rho - R;
+        /* within arc / 2 of +x: cos of the angle from +x at least cos(arc / 2) */
+        count += ring * ring + q.z * q.z <= r2 && q.x >= rho * ch;
+    }
+    return count;
+}
+
+int fit__count_inside_cells(const hands_primitive *p, double arc, const fit_cells *s)
+{
+    fit_prep f = fit__prep(p);
+    bool cut = p->type == HANDS_PRIMITIVE_TORUS && arc > 0 && arc < 2 * HANDS_PI;
+    double R = p->dims[0], r2 = p->dims[1] * p->dims[1], ch = cos(0.5 * arc), h = s->cell;
+    v3 step = m3_apply(&f.rt, v3_make(h, 0, 0)); /* one cell along x, in the local frame */
+    int count = 0, nx = s->n[0];
+    for (int k = 0; k < s->n[2]; k++)
+        for (int j = 0; j < s->n[1]; j++) {
+            const unsigned char *row = s->mask + ((size_t)k * s->n[1] + j) * nx;
+            if (!memchr(row, 1, (size_t)nx))
+                continue;
+            v3 w0 = v3_make(s->origin.x + 0.5 * h, s->origin.y + (j + 0.5) * h, s->origin.z + (k + 0.5) * h);
+            v3 q0 = m3_apply(&f.rt, v3_sub(w0, f.pos));
+            for (int i = 0; i < nx; i++) {
+                if (!row[i])
+                    continue;
+                v3 q = v3_madd(q0, step, i);
+                if (!cut) {
+                    count += fit__inside_local(&f, q);
+                } else {
+                    double rho = radius(q.x, q.y), ring = rho - R;
+                    count += ring * ring + q.z * q.z <= r2 && q.x >= rho * ch;
+                }
+            }
+        }
     return count;
 }

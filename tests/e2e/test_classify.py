@@ -199,4 +199,63 @@ badscene = write('bad.json', '{"schema": "hands.scene", "version": 1, "target": 
 rc, out, err = run('classify', '--scene', badscene)
 check(rc == 1 and 'bad.json' in err and 'units' in err, f'bad scene names the file and key ({err.strip()})')
 
+# ---- the outer envelope: what the hand closes around (appended by the classification work) ----
+
+
+def open_box_obj(dx, dy, dz, wall):
+    """An OBJ box (metres) on z = 0 without its lid: walls and floor `wall` thick."""
+    o = [(x, y, z) for z in (0, dz) for y in (-dy / 2, dy / 2) for x in (-dx / 2, dx / 2)]
+    i = [(x, y, z) for z in (wall, dz) for y in (-dy / 2 + wall, dy / 2 - wall) for x in (-dx / 2 + wall, dx / 2 - wall)]
+    quads = [(0, 2, 3, 1), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5),  # outside: bottom and sides
+             (8, 9, 11, 10), (8, 12, 13, 9), (10, 11, 15, 14), (8, 10, 14, 12), (9, 13, 15, 11),  # inside
+             (4, 5, 13, 12), (5, 7, 15, 13), (7, 6, 14, 15), (6, 4, 12, 14)]  # the rim
+    lines = ['v %.9f %.9f %.9f' % p for p in o + i] + ['f %d %d %d %d' % tuple(k + 1 for k in q) for q in quads]
+    return '\n'.join(lines) + '\n'
+
+
+def frame_obj(side, hole, dz):
+    """An OBJ square frame (a ring, metres): side x side x dz with a hole x hole through it along z."""
+    o, h = side / 2, hole / 2
+    v = [(x, y, z) for z in (0, dz) for (x, y) in ((-o, -o), (o, -o), (o, o), (-o, o))]
+    v += [(x, y, z) for z in (0, dz) for (x, y) in ((-h, -h), (h, -h), (h, h), (-h, h))]
+    quads = []
+    for k in range(4):
+        a, b = k, (k + 1) % 4
+        quads += [(a, b, b + 4, a + 4), (8 + b, 8 + a, 12 + a, 12 + b),  # outer and inner sides
+                  (a, 8 + a, 8 + b, b), (4 + a, 4 + b, 12 + b, 12 + a)]  # bottom and top
+    lines = ['v %.9f %.9f %.9f' % p for p in v] + ['f %d %d %d %d' % tuple(k + 1 for k in q) for q in quads]
+    return '\n'.join(lines) + '\n'
+
+
+# a box without its lid (10 x 8 x 6 cm, walls 5 mm) is the block it fills: IoU near 1, where its
+# hollow solid would give (480 - 9 x 7 x 5.5) / 480 = 0.28
+r = js('classify', write('open_box.obj', open_box_obj(0.1, 0.08, 0.06, 0.005)))
+dims = sorted(r['attributes'].values())
+check(r['primitive'] == 'block' and r['iou'] > 0.95, f'open box: a block of IoU {r["iou"]:.3f} ({r["primitive"]})')
+check(all(abs(a - b) < 1e-6 for a, b in zip(dims, [0.06, 0.08, 0.1])), f'open box: the outside box {dims}')
+check(abs(r['volume'] - (0.1 * 0.08 * 0.06 - 0.09 * 0.07 * 0.055)) < 0.05 * 0.1 * 0.08 * 0.06,
+      f'open box: volume is still the solid\'s ({r["volume"]:.3g} m^3)')
+# a ring (a square frame 10 x 10 x 2 cm with a 6 x 6 cm hole) keeps its hole: the block around it
+# holds (100 - 36) / 100 of its volume
+r = js('classify', write('frame.obj', frame_obj(0.1, 0.06, 0.02)))
+check(abs(r['scores']['block'] - 0.64) < 0.03, f'frame: the hole stays empty (block IoU {r["scores"]["block"]:.3f})')
+
+# the mug: a cylinder (its body, scored on the envelope: IoU >= 0.8, not 0.27 as on its hollow
+# solid), the handle a torus part of its own beside the body (radius 4.47 cm)
+if os.path.exists(MUG):
+    r = js('classify', MUG, '--units', 'cm', '--up', 'y')
+    check(r['primitive'] == 'cylinder' and r['iou'] >= 0.8, f'mug: a cylinder of IoU {r["iou"]:.3f} ({r["primitive"]})')
+    body = r['parts'][0]
+    check(body['primitive'] == 'cylinder' and body['iou'] >= 0.8, f'mug body: cylinder IoU {body["iou"]:.3f}')
+    check(r['attributes'] == body['attributes'], 'mug: the primitive is the body\'s')
+    handles = [p for p in r['parts'][1:] if p['primitive'] == 'torus']
+    check(len(handles) == 1, f'mug: the handle is a torus part ({[p["primitive"] for p in r["parts"]]})')
+    if handles:
+        hd = handles[0]
+        check(hd['pose']['position'][0] > 0.0447 and abs(hd['pose']['position'][1]) < 0.002,
+              f'mug handle beside the body: {hd["pose"]["position"]}')
+        check(0.01 < hd['attributes']['R'] < 0.03 and hd['attributes']['r'] < hd['attributes']['R'],
+              f'mug handle ring: {hd["attributes"]}')
+        check(0.03 < hd['volume_fraction'] < 0.1, f'mug handle share {hd["volume_fraction"]:.3f}')
+
 finish()

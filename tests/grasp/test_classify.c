@@ -103,6 +103,7 @@ static void test_random_shapes(void **state)
     test_rng_seed(&rng, 20240601);
     int confusion[HANDS_PRIMITIVE_COUNT][HANDS_PRIMITIVE_COUNT] = {{0}}, right = 0;
     double worst_attr = 0, worst_centre = 0, worst_axis = 0;
+    int filled = 0; /* shapes whose envelope is more than their solid */
     hands_classify_options opt = hands_classify_options_defaults();
     for (int s = 0; s < SHAPES; s++) {
         hands_primitive_type t = (hands_primitive_type)(s % HANDS_PRIMITIVE_COUNT);
@@ -114,6 +115,12 @@ static void test_random_shapes(void **state)
         hands_error err;
         assert_int_equal(hands_classify(m, &opt, &c, &err), HANDS_OK);
         confusion[t][c.primitive.type]++;
+        /* none has a cavity: the convex ones cannot, and a torus's hole sees through both ways */
+        if (c.envelope_volume != c.volume) {
+            filled++;
+            print_message("shape %d (%s): envelope %.6g m^3 is more than the solid %.6g m^3\n", s,
+                          hands_primitive_type_name(t), c.envelope_volume, c.volume);
+        }
         /* the attributes and pose of the right type's fit, whatever was chosen */
         const hands_primitive *fit = &c.fits[t];
         double ae = attribute_error(&truth, fit), ce = v3_dist(fit->pose.pos, truth.pose.pos) / largest_dim(&truth);
@@ -136,7 +143,8 @@ static void test_random_shapes(void **state)
     for (int i = 0; i < HANDS_PRIMITIVE_COUNT; i++)
         print_message("  %-9s %4d %4d %4d %4d %4d\n", hands_primitive_type_name(i), confusion[i][0], confusion[i][1],
                       confusion[i][2], confusion[i][3], confusion[i][4]);
-    assert_true(right >= 0.98 * SHAPES);
+    assert_int_equal(right, SHAPES); /* every generated shape is its own type */
+    assert_int_equal(filled, 0);
     assert_true(worst_attr <= 0.05);
     assert_true(worst_centre <= 0.05);
     assert_true(worst_axis <= 3);
@@ -390,7 +398,146 @@ static void test_parts_of_body_and_handle(void **state)
     hands_mesh_destroy(b);
 }
 
-/* The MuJoCo sample mug (centimetres, Y up): its body is a cylinder of the mug's size. */
+/* ---- a cup with a handle, built by hand ---- */
+
+#define CUP_SEG 64
+
+/* A mesh from vertices v[nv][3] and triangles t[nt][3] (fails the test if it does not build). */
+static hands_mesh *mesh_of(const double *v, int nv, const int *t, int nt)
+{
+    hands_mesh *m = NULL;
+    assert_int_equal(hands_mesh_create(nv, v, nt, t, &m, NULL), HANDS_OK);
+    return m;
+}
+
+/* A cup standing on z = 0 about the z axis: outer radius a, height h, wall w, floor t; the
+ * closed profile (0, 0) (a, 0) (a, h) (a - w, h) (a - w, t) (0, t) turned about the axis. */
+static hands_mesh *cup_mesh(double a, double h, double w, double t)
+{
+    const double prof[6][2] = {{0, 0}, {a, 0}, {a, h}, {a - w, h}, {a - w, t}, {0, t}};
+    static double v[3 * (4 * CUP_SEG + 2)];
+    static int tri[3 * (10 * CUP_SEG)];
+    int nv = 0, nt = 0, ring[6]; /* first vertex of each profile point's ring (the axis points: one) */
+    for (int p = 0; p < 6; p++) {
+        ring[p] = nv;
+        int copies = prof[p][0] == 0 ? 1 : CUP_SEG;
+        for (int s = 0; s < copies; s++, nv++) {
+            double phi = 2 * HANDS_PI * s / CUP_SEG;
+            v[3 * nv] = prof[p][0] * cos(phi), v[3 * nv + 1] = prof[p][0] * sin(phi), v[3 * nv + 2] = prof[p][1];
+        }
+    }
+    for (int p = 0; p < 6; p++) { /* the band between profile points p and p + 1 */
+        int q = (p + 1) % 6;
+        for (int s = 0; s < CUP_SEG; s++) {
+            int s1 = (s + 1) % CUP_SEG;
+            int a0 = prof[p][0] == 0 ? ring[p] : ring[p] + s, a1 = prof[p][0] == 0 ? ring[p] : ring[p] + s1;
+            int b0 = prof[q][0] == 0 ? ring[q] : ring[q] + s, b1 = prof[q][0] == 0 ? ring[q] : ring[q] + s1;
+            if (a0 != a1) {
+                int tr[3] = {a0, a1, b0};
+                memcpy(tri + 3 * nt++, tr, sizeof tr);
+            }
+            if (b0 != b1) {
+                int tr[3] = {a1, b1, b0};
+                memcpy(tri + 3 * nt++, tr, sizeof tr);
+            }
+        }
+    }
+    return mesh_of(v, nv, tri, nt);
+}
+
+/* A closed torus arc (tube and two end discs): ring radius R, tube r, over the angles
+ * [-half, half] about its axis, in the frame `pose` (axis local z, the arc round local +x). */
+static hands_mesh *torus_arc_mesh(double R, double r, double half, hands_transform pose)
+{
+    enum { NA = 48, NT = 16 };
+    static double v[3 * ((NA + 1) * NT + 2)];
+    static int tri[3 * (2 * NA * NT + 2 * NT)];
+    int nv = 0, nt = 0;
+    for (int i = 0; i <= NA; i++)
+        for (int j = 0; j < NT; j++, nv++) {
+            double phi = -half + 2 * half * i / NA, psi = 2 * HANDS_PI * j / NT, rho = R + r * cos(psi);
+            v3 p = xform_apply(pose, v3_make(rho * cos(phi), rho * sin(phi), r * sin(psi)));
+            v[3 * nv] = p.x, v[3 * nv + 1] = p.y, v[3 * nv + 2] = p.z;
+        }
+    for (int e = 0; e < 2; e++, nv++) { /* the end discs' centres */
+        double phi = e ? half : -half;
+        v3 p = xform_apply(pose, v3_make(R * cos(phi), R * sin(phi), 0));
+        v[3 * nv] = p.x, v[3 * nv + 1] = p.y, v[3 * nv + 2] = p.z;
+    }
+    for (int i = 0; i < NA; i++)
+        for (int j = 0; j < NT; j++) {
+            int a = i * NT + j, b = i * NT + (j + 1) % NT, c = a + NT, d = b + NT;
+            int t1[3] = {a, c, b}, t2[3] = {b, c, d};
+            memcpy(tri + 3 * nt++, t1, sizeof t1);
+            memcpy(tri + 3 * nt++, t2, sizeof t2);
+        }
+    for (int j = 0; j < NT; j++) {
+        int j1 = (j + 1) % NT, t1[3] = {nv - 2, j1, j}, t2[3] = {nv - 1, NA * NT + j, NA * NT + j1};
+        memcpy(tri + 3 * nt++, t1, sizeof t1);
+        memcpy(tri + 3 * nt++, t2, sizeof t2);
+    }
+    return mesh_of(v, nv, tri, nt);
+}
+
+/* A cup (radius 4 cm, 9 cm tall, wall 4 mm, floor 6 mm) with a handle: a torus arc (R 2.5 cm,
+ * tube 6 mm, its ring centre 1.2 cm outside the wall at mid height, axis along y) whose ends
+ * stop 1.5 mm short of the wall: half its extent phi_e with 1.2 cm + (R + r) cos phi_e =
+ * 1.5 mm, 219.6 degrees in all. As one piece (segmented) and as two sub-meshes, the body is a
+ * cylinder of the cup's size scored on its envelope (its solid alone would give an IoU near
+ * 0.3: the wall and floor hold 28 % of the cylinder), and the handle a torus arc of that
+ * extent. */
+static void test_cup_with_a_torus_arc_handle(void **state)
+{
+    (void)state;
+    const double a = 0.04, h = 0.09, R = 0.025, r = 0.006, d = 0.012, gap = 0.0015;
+    double half = acos((gap - d) / (R + r));
+    hands_transform pose = xform_make(quat_from_axis_angle(v3_make(1, 0, 0), -0.5 * HANDS_PI), v3_make(a + d, 0, 0.5 * h));
+    hands_mesh *cup = cup_mesh(a, h, 0.004, 0.006), *handle = torus_arc_mesh(R, r, half, pose);
+    double vcup = HANDS_PI * (a * a * h - (a - 0.004) * (a - 0.004) * (h - 0.006));
+    print_message("cup: the solid is %.1f %% of its cylinder; handle arc %.1f deg\n", 100 * vcup / (HANDS_PI * a * a * h),
+                  2 * half * 180 / HANDS_PI);
+    for (int parts = 1; parts <= 2; parts++) {
+        hands_mesh *m = union_mesh(cup, handle, parts);
+        hands_classification c;
+        assert_int_equal(hands_classify(m, NULL, &c, NULL), HANDS_OK);
+        print_message("%s: %s IoU %.3f; %d parts: %s IoU %.3f, %s R %.4f r %.4f arc %.3f IoU %.3f\n",
+                      parts == 1 ? "one piece" : "sub-meshes", hands_primitive_type_name(c.primitive.type), c.iou,
+                      c.part_count, hands_primitive_type_name(c.parts[0].primitive.type), c.parts[0].iou,
+                      hands_primitive_type_name(c.parts[c.part_count - 1].primitive.type),
+                      c.parts[c.part_count - 1].primitive.dims[0], c.parts[c.part_count - 1].primitive.dims[1],
+                      c.parts[c.part_count - 1].arc, c.parts[c.part_count - 1].iou);
+        assert_int_equal(c.part_count, 2);
+        const hands_classify_part *body = &c.parts[0], *hd = &c.parts[1];
+        assert_int_equal(body->primitive.type, HANDS_PRIMITIVE_CYLINDER);
+        assert_near(body->primitive.dims[0], a, a * 0.05);
+        assert_near(body->primitive.dims[1], h, h * 0.05);
+        assert_true(body->iou >= 0.9);
+        assert_near(body->arc, 0, 0);
+        /* the chosen primitive is the body's */
+        assert_int_equal(c.primitive.type, HANDS_PRIMITIVE_CYLINDER);
+        assert_near(c.iou, body->iou, 0);
+        assert_true(c.envelope_volume > 2 * c.volume); /* the cup's inside counts */
+        assert_int_equal(hd->primitive.type, HANDS_PRIMITIVE_TORUS);
+        assert_near(hd->primitive.dims[0], R, R * 0.1);
+        assert_near(hd->primitive.dims[1], r, r * 0.25); /* a tube of 3 cells each side */
+        assert_near(hd->arc, 2 * half, 2 * half * 0.1);
+        v3 axis = quat_rotate(hd->primitive.pose.rot, v3_make(0, 0, 1)), mid = quat_rotate(hd->primitive.pose.rot, v3_make(1, 0, 0));
+        assert_true(fabs(axis.y) > cos(3 * HANDS_PI / 180));
+        assert_true(mid.x > cos(5 * HANDS_PI / 180)); /* the arc bulges away from the cup, along +x */
+        assert_near(hd->primitive.pose.pos.x, a + d, 0.003);
+        assert_near(hd->primitive.pose.pos.z, 0.5 * h, 0.003);
+        assert_int_equal(hd->triangle_first, parts == 2 ? cup->triangle_count : -1);
+        hands_mesh_destroy(m);
+    }
+    hands_mesh_destroy(cup);
+    hands_mesh_destroy(handle);
+}
+
+/* The MuJoCo sample mug (centimetres, Y up): it is its body, a cylinder of the mug's size
+ * scored on the mug's outer envelope (IoU >= 0.8; on the hollow solid it was 0.27), and its
+ * handle is a part of its own, a torus arc in the plane of the handle (xz). The body's radius
+ * and height come from the mesh's own vertices: the handle sticks out along +x only and is
+ * thin in y, so the largest |y| is the body's radius. */
 static void test_mug(void **state)
 {
     (void)state;
@@ -404,19 +551,50 @@ static void test_mug(void **state)
         print_message("skipped: %s\n", err.message);
         skip();
     }
+    v3 lo, hi;
+    bounds(m, &lo, &hi);
+    double a = fmax(-lo.y, hi.y), h = hi.z - lo.z, vcyl = HANDS_PI * a * a * h;
     hands_classification c;
     assert_int_equal(hands_classify(m, NULL, &c, &err), HANDS_OK);
-    print_message("mug: whole %s (IoU %.3f), %d parts; body %s r %.4f h %.4f IoU %.3f fraction %.3f\n",
+    print_message("mug: %s (IoU %.3f), %d parts; body %s r %.4f h %.4f IoU %.3f fraction %.3f; envelope %.1f cm^3, "
+                  "solid %.1f cm^3, cylinder of the mesh (r %.4f h %.4f) %.1f cm^3\n",
                   hands_primitive_type_name(c.primitive.type), c.iou, c.part_count,
                   hands_primitive_type_name(c.parts[0].primitive.type), c.parts[0].primitive.dims[0],
-                  c.parts[0].primitive.dims[1], c.parts[0].iou, c.parts[0].volume_fraction);
+                  c.parts[0].primitive.dims[1], c.parts[0].iou, c.parts[0].volume_fraction, 1e6 * c.envelope_volume,
+                  1e6 * c.volume, a, h, 1e6 * vcyl);
     assert_true(c.part_count >= 2); /* the body and the handle */
     const hands_primitive *b = &c.parts[0].primitive;
     assert_int_equal(b->type, HANDS_PRIMITIVE_CYLINDER);
+    assert_true(c.parts[0].iou >= 0.8);
     assert_true(b->dims[0] >= 0.035 && b->dims[0] <= 0.046); /* the body is 4.47 cm in radius */
     assert_true(b->dims[1] >= 0.069 && b->dims[1] <= 0.075); /* and 7.19 cm tall */
     v3 axis = quat_rotate(b->pose.rot, v3_make(0, 0, 1));
     assert_true(fabs(axis.z) > cos(3 * HANDS_PI / 180)); /* standing up */
+    /* the mug is its body */
+    assert_int_equal(c.primitive.type, HANDS_PRIMITIVE_CYLINDER);
+    assert_near(c.iou, c.parts[0].iou, 0);
+    /* the envelope: about the cylinder the body stands in (its rim and foot are rounded), plus
+     * the handle; the hollow solid is well under half of it */
+    int hi_part = c.part_count - 1;
+    for (int i = 1; i < c.part_count; i++)
+        if (c.parts[i].primitive.type == HANDS_PRIMITIVE_TORUS)
+            hi_part = i;
+    const hands_classify_part *hd = &c.parts[hi_part];
+    assert_true(c.envelope_volume >= 0.9 * vcyl && c.envelope_volume <= vcyl + hd->volume);
+    assert_true(c.volume < 0.4 * c.envelope_volume);
+    /* the handle: a torus arc beside the body, its ring in the xz plane */
+    print_message("mug handle: %s R %.4f r %.4f arc %.3f (%.0f deg) at (%.4f, %.4f, %.4f), IoU %.3f, fraction %.3f\n",
+                  hands_primitive_type_name(hd->primitive.type), hd->primitive.dims[0], hd->primitive.dims[1], hd->arc,
+                  hd->arc * 180 / HANDS_PI, hd->primitive.pose.pos.x, hd->primitive.pose.pos.y, hd->primitive.pose.pos.z,
+                  hd->iou, hd->volume_fraction);
+    assert_int_equal(hd->primitive.type, HANDS_PRIMITIVE_TORUS);
+    assert_true(hd->arc > 0.5 * HANDS_PI && hd->arc < 2 * HANDS_PI); /* open where it meets the body */
+    v3 ha = quat_rotate(hd->primitive.pose.rot, v3_make(0, 0, 1)), mid = quat_rotate(hd->primitive.pose.rot, v3_make(1, 0, 0));
+    assert_true(fabs(ha.y) > cos(5 * HANDS_PI / 180));
+    assert_true(mid.x > cos(30 * HANDS_PI / 180)); /* the arc bulges out along +x */
+    assert_true(hd->primitive.pose.pos.x > a && hd->primitive.pose.pos.x < hi.x);
+    assert_true(fabs(hd->primitive.pose.pos.y) < 0.002);
+    assert_true(hd->volume_fraction > 0.03 && hd->volume_fraction < 0.1);
     hands_mesh_destroy(m);
 }
 
@@ -477,6 +655,7 @@ int main(void)
         cmocka_unit_test(test_override_type_dims_pose),
         cmocka_unit_test(test_override_pose_fits_attributes),
         cmocka_unit_test(test_parts_of_body_and_handle),
+        cmocka_unit_test(test_cup_with_a_torus_arc_handle),
         cmocka_unit_test(test_mug),
         cmocka_unit_test(test_box_and_bad_meshes),
     };

@@ -138,6 +138,45 @@ static void test_principal_axes(void **state)
     assert_false(fit__principal_axes(pts, 0, &mean, ev, &ax));
 }
 
+/* The principal axes of a block of 9 x 5 x 3 cells: its centre, and the variances of a uniform
+ * run of m cells, (m^2 - 1) / 12 cells^2, along z, y, x; the same as from the cells' centres. */
+static void test_principal_axes_of_cells(void **state)
+{
+    (void)state;
+    static unsigned char mask[14 * 10 * 8];
+    memset(mask, 0, sizeof mask);
+    const double h = 0.004;
+    fit_cells s = {mask, 9 * 5 * 3, {14, 10, 8}, v3_make(0.1, -0.2, 0.3), h};
+    double pts[3 * 135];
+    int n = 0;
+    for (int k = 2; k < 5; k++)
+        for (int j = 3; j < 8; j++)
+            for (int i = 1; i < 10; i++) {
+                mask[(k * 10 + j) * 14 + i] = 1;
+                pts[3 * n] = 0.1 + (i + 0.5) * h, pts[3 * n + 1] = -0.2 + (j + 0.5) * h, pts[3 * n + 2] = 0.3 + (k + 0.5) * h;
+                n++;
+            }
+    v3 mean, mp;
+    double ev[3], evp[3];
+    m3 ax, axp;
+    assert_true(fit__principal_axes_cells(&s, &mean, ev, &ax));
+    assert_near(mean.x, 0.1 + 5.5 * h, 1e-12); /* cells 1..9: the centre of cell 5, 5.5 cells in */
+    assert_near(mean.y, -0.2 + 5.5 * h, 1e-12);
+    assert_near(mean.z, 0.3 + 3.5 * h, 1e-12);
+    assert_near(ev[0], h * h * (9 - 1) / 12.0, 1e-15);
+    assert_near(ev[1], h * h * (25 - 1) / 12.0, 1e-15);
+    assert_near(ev[2], h * h * (81 - 1) / 12.0, 1e-15);
+    assert_near(fabs(ax.m[2][0]), 1, 1e-9); /* smallest along z, largest along x */
+    assert_near(fabs(ax.m[0][2]), 1, 1e-9);
+    assert_true(fit__principal_axes(pts, n, &mp, evp, &axp));
+    assert_near(v3_dist(mp, mean), 0, 1e-12);
+    for (int a = 0; a < 3; a++)
+        assert_near(evp[a], ev[a], 1e-15);
+    memset(mask, 0, sizeof mask);
+    s.count = 0;
+    assert_false(fit__principal_axes_cells(&s, &mean, ev, &ax));
+}
+
 static void test_shuffle_permutes(void **state)
 {
     (void)state;
@@ -159,6 +198,7 @@ int main(void)
         cmocka_unit_test(test_min_sphere_contains_and_is_tight),
         cmocka_unit_test(test_hull2d),
         cmocka_unit_test(test_principal_axes),
+        cmocka_unit_test(test_principal_axes_of_cells),
         cmocka_unit_test(test_shuffle_permutes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
