@@ -279,6 +279,9 @@ double hands_digit_reach(const hands_hand_model *model, hands_finger f);
  * pads within 0.7 rad of facing each other. Grid search (11 steps per joint), m; 0 for the
  * thumb itself, a bad value, or when no such posture exists. */
 double hands_hand_max_spread(const hands_hand_model *model, hands_finger f);
+/* The posture of that spread: the thumb's angles thumb[5] and finger f's finger[4] (coupled).
+ * Returns the spread (m), 0 for a bad finger (the arrays then untouched). */
+double hands_hand_max_spread_posture(const hands_hand_model *model, hands_finger f, double *thumb, double *finger);
 
 /* ---- inverse kinematics ------------------------------------------------------------------ */
 

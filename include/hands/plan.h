@@ -162,8 +162,9 @@ double hands_structure_strength(hands_structure s, hands_grasp_mode mode, double
  * obstacles and the target itself), and its cost. The palm's side is taken give or take a roll
  * about the pinch line of up to 45 degrees (0, +-15, +-30, +-45 tried in turn, with the
  * preshape opened by 1, 2 and 3 clearances): the first pose that passes both tests is the
- * candidate's. Test 5's IK is a screening solve (15 iterations, 12 swivel samples): a pose it
- * does not reach to the IK's tolerance counts as out of reach; the cheapest (ties: the lower index) or the
+ * candidate's. Test 5's IK is a screening solve (15 iterations, 12 swivel samples, no extra
+ * starts); a pose it misses by less than 1 cm is solved again with the IK's defaults, and one
+ * that still misses counts as out of reach; the cheapest (ties: the lower index) or the
  * picked one is chosen. The grasp mode (AUTO): power when holding the object by its weight
  * needs more than 0.3 of the chosen structure's strength (sustained holding; the force with a
  * safety factor of 2 over two opposing contacts: 2 m g / (2 friction)), else palmar.
@@ -203,16 +204,18 @@ typedef struct hands_preshape {
     hands_vec3 finger_tip;       /* the pinch finger's tip, same frame */
     double aperture;             /* m between the two pads' surfaces (tip distance less both
                                     distal radii) */
-    double t;                    /* where on the path: -1 flat, 0 rest, 1 the relaxed pinch */
+    double t;                    /* where on the path: -2 the widest (the maximum spread's
+                                    posture), -1 flat, 0 rest, 1 the relaxed pinch */
 } hands_preshape;
 
 /* The preshape of a structure opened to `aperture` (m: the contact surfaces' distance plus a
- * clearance): the thumb and the pinch finger move together along flat -> rest -> relaxed pinch
- * (sys: hands_system_postures_compute; the paper interpolates rest -> pinch, the flat part
- * opens wider than rest), found by bisection to 1e-6 m of aperture; the other fingers of the
- * structure go as far along their own flat -> rest -> relaxed pinch paths, the fingers outside
- * it curl to the fist. HANDS_ERR_UNREACHABLE when the aperture is
- * wider than the flat hand opens; HANDS_ERR_INVALID_ARGUMENT for bad input. No allocation. */
+ * clearance): the thumb and the pinch finger move together along widest -> flat -> rest ->
+ * relaxed pinch (sys: hands_system_postures_compute; widest: the posture of their maximum
+ * spread, hands_hand_max_spread_posture; the paper interpolates rest -> pinch, the rest of the
+ * path opens wider than rest), found by bisection to 1e-6 m of aperture; the other fingers of the
+ * structure go as far along their own widest -> flat -> rest -> relaxed pinch paths, the fingers
+ * outside it curl to the fist. HANDS_ERR_UNREACHABLE when the aperture is wider than the
+ * widest posture opens; HANDS_ERR_INVALID_ARGUMENT for bad input. No allocation. */
 hands_status hands_plan_preshape(const hands_hand_model *model, const hands_system_postures *sys, hands_structure s,
                                  double aperture, hands_preshape *out, hands_error *err);
 

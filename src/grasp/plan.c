@@ -85,7 +85,7 @@ static void reject(hands_candidate *c, hands_plan_test t, double a, double b, do
  * shifts of the pinch line toward the palm, as fractions of how far the thumb's face reaches
  * that way. */
 #define ROLLS 7
-static const int IK_ITERATIONS = 15, IK_SWIVELS = 12; /* a screening solve: a pose it misses is taken as out of reach */
+static const int IK_ITERATIONS = 15, IK_SWIVELS = 12; /* a screening solve; a near miss is solved again fully */
 #define SHIFTS 4
 static const double rolls[ROLLS] = {0, 0.2618, -0.2618, 0.5236, -0.5236, 0.7854, -0.7854};
 static const double shifts[SHIFTS] = {0, 0.3, 0.6, 0.9};
@@ -102,6 +102,9 @@ static int try_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, cons
     io.swivel_samples = IK_SWIVELS;
     io.extra_starts = 0;
     if ((*st = hands_arm_ik_solve(in->arm, ws, palm, &io, &ik, err)) != HANDS_OK)
+        return 0;
+    if (ik.status != HANDS_ARM_IK_REACHED && ik.position_error < 0.01 && /* a near miss: solve it fully */
+        (*st = hands_arm_ik_solve(in->arm, ws, palm, NULL, &ik, err)) != HANDS_OK)
         return 0;
     *ik_error = fmin(*ik_error, ik.position_error);
     if (ik.status != HANDS_ARM_IK_REACHED)
@@ -145,8 +148,17 @@ static hands_status evaluate(const hands_plan_input *in, const hands_plan_option
     int reached = 0;
     hands_status st = HANDS_OK;
     for (int k = 1; k <= 3; k++) {
-        if (hands_plan_preshape(in->hand, sys, c->structure, gap + k * o->clearance, pre, NULL) != HANDS_OK)
+        if (hands_plan_preshape(in->hand, sys, c->structure, gap + k * o->clearance, pre, NULL) != HANDS_OK) {
+            if (k == 1) { /* the hand cannot open that wide with the pads facing */
+                unsigned bits = hands_structure_fingers(c->structure) & ~HANDS_FINGER_BIT_THUMB;
+                hands_finger pf = HANDS_INDEX;
+                while (pf < HANDS_LITTLE && !(bits & (1u << pf)))
+                    pf = (hands_finger)(pf + 1);
+                reject(c, HANDS_TEST_SPREAD, gap + o->clearance, hands_hand_max_spread(in->hand, pf), 0);
+                return HANDS_OK;
+            }
             break;
+        }
         for (int r = 0; r < ROLLS; r++) {
             /* the palm side turned about the pinch line: the four sides are where the palm is,
              * give or take the roll the arm needs */

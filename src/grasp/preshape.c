@@ -64,17 +64,28 @@ hands_status hands_plan_structure(const hands_hand_model *model, double free_len
     return HANDS_OK;
 }
 
-/* The thumb and finger f along flat (t = -1) -> rest (0) -> relaxed pinch (1). */
-static void along_path(const hands_system_postures *sys, hands_finger f, double t, hands_hand_state *s)
+/* The thumb and finger f along the widest posture (t = -2: their maximum spread's,
+ * hands_hand_max_spread_posture, the pads facing) -> flat (-1) -> rest (0) -> relaxed pinch (1). */
+static void along_path(const hands_hand_model *m, const hands_system_postures *sys, hands_finger f, double t,
+                       hands_hand_state *s)
 {
-    const hands_hand_state *a = &sys->posture[HANDS_POSTURE_REST];
-    const hands_hand_state *b = t < 0 ? &sys->posture[HANDS_POSTURE_FLAT] : &sys->posture[hands_pinch_posture(f)];
-    double k = fabs(t);
+    const hands_hand_state *rest = &sys->posture[HANDS_POSTURE_REST], *flat = &sys->posture[HANDS_POSTURE_FLAT];
+    double wide_t[HANDS_THUMB_DOF], wide_f[HANDS_FINGER_DOF];
     int o = hands_finger_offset(f);
+    const double *at = rest->q, *af = rest->q + o, *bt, *bf;
+    double k;
+    if (t >= 0) {
+        bt = sys->posture[hands_pinch_posture(f)].q, bf = bt + o, k = t;
+    } else if (t >= -1) {
+        bt = flat->q, bf = flat->q + o, k = -t;
+    } else {
+        hands_hand_max_spread_posture(m, f, wide_t, wide_f);
+        at = flat->q, af = flat->q + o, bt = wide_t, bf = wide_f, k = -1 - t;
+    }
     for (int j = 0; j < HANDS_THUMB_DOF; j++)
-        s->q[j] = a->q[j] + k * (b->q[j] - a->q[j]);
+        s->q[j] = at[j] + k * (bt[j] - at[j]);
     for (int j = 0; j < HANDS_FINGER_DOF; j++)
-        s->q[o + j] = a->q[o + j] + k * (b->q[o + j] - a->q[o + j]);
+        s->q[o + j] = af[j] + k * (bf[j] - af[j]);
 }
 
 static double aperture_of(const hands_hand_model *m, hands_finger f, const hands_hand_state *s, v3 *tt, v3 *ft)
@@ -106,15 +117,15 @@ hands_status hands_plan_preshape(const hands_hand_model *model, const hands_syst
         if (!(bits & (1u << f))) /* out of the way */
             memcpy(p.state.q + hands_finger_offset((hands_finger)f),
                    sys->posture[HANDS_POSTURE_FIST].q + hands_finger_offset((hands_finger)f), HANDS_FINGER_DOF * sizeof(double));
-    double lo = -1, hi = 1; /* the aperture shrinks from lo to hi */
-    along_path(sys, pf, lo, &p.state);
+    double lo = -2, hi = 1; /* the aperture shrinks from lo to hi */
+    along_path(model, sys, pf, lo, &p.state);
     double widest = aperture_of(model, pf, &p.state, &p.thumb_tip, &p.finger_tip);
     if (widest < aperture)
         return hands__fail(err, HANDS_ERR_UNREACHABLE,
-                           "preshape: %s opens %.3f m at most (flat), not %.3f m", hands_structure_name(s), widest, aperture);
+                           "preshape: %s opens %.3f m at most, not %.3f m", hands_structure_name(s), widest, aperture);
     for (int i = 0; i < 60 && hi - lo > 1e-9; i++) {
         double mid = 0.5 * (lo + hi);
-        along_path(sys, pf, mid, &p.state);
+        along_path(model, sys, pf, mid, &p.state);
         double a = aperture_of(model, pf, &p.state, &p.thumb_tip, &p.finger_tip);
         if (fabs(a - aperture) <= 1e-6) {
             lo = hi = mid;
@@ -130,8 +141,8 @@ hands_status hands_plan_preshape(const hands_hand_model *model, const hands_syst
      * the pinch finger's: set last) */
     for (int f = HANDS_FINGER_COUNT - 1; f >= HANDS_INDEX; f--)
         if ((bits & (1u << f)) && f != (int)pf)
-            along_path(sys, (hands_finger)f, p.t, &p.state);
-    along_path(sys, pf, p.t, &p.state);
+            along_path(model, sys, (hands_finger)f, p.t, &p.state);
+    along_path(model, sys, pf, p.t, &p.state);
     p.aperture = aperture_of(model, pf, &p.state, &p.thumb_tip, &p.finger_tip);
     *out = p;
     return HANDS_OK;

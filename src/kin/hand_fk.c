@@ -2,6 +2,7 @@
  * the paper's maximum spread. All computed on the right-hand chains, then mirrored for a left
  * hand, then placed in the world by the palm pose. */
 #include <math.h>
+#include <string.h>
 
 #include "core/error.h"
 #include "kin/hand_internal.h"
@@ -158,7 +159,7 @@ static double compute_reach(const hands_hand_model *model, hands_finger f)
     return fmax(best, v3_dist(chain_fk(c, q, NULL).p, c->base.p));
 }
 
-static double compute_spread(const hands_hand_model *model, hands_finger f);
+static double compute_spread(const hands_hand_model *model, hands_finger f, double *thumb, double *finger);
 
 /* The derived figures, computed by the first caller while the others wait. */
 static const hands_hand_model *derived(const hands_hand_model *model)
@@ -170,7 +171,7 @@ static const hands_hand_model *derived(const hands_hand_model *model)
     if (atomic_compare_exchange_strong(&m->derived, &expect, 1)) {
         for (int f = 0; f < HANDS_FINGER_COUNT; f++) {
             m->reach[f] = compute_reach(model, (hands_finger)f);
-            m->spread[f] = f == HANDS_THUMB ? 0 : compute_spread(model, (hands_finger)f);
+            m->spread[f] = f == HANDS_THUMB ? 0 : compute_spread(model, (hands_finger)f, m->spread_thumb[f], m->spread_finger[f]);
         }
         atomic_store_explicit(&m->derived, 2, memory_order_release);
     }
@@ -193,6 +194,16 @@ double hands_hand_max_spread(const hands_hand_model *model, hands_finger f)
     return derived(model)->spread[f];
 }
 
+double hands_hand_max_spread_posture(const hands_hand_model *model, hands_finger f, double *thumb, double *finger)
+{
+    if (!model || f <= HANDS_THUMB || f >= HANDS_FINGER_COUNT || !thumb || !finger)
+        return 0;
+    const hands_hand_model *m = derived(model);
+    memcpy(thumb, m->spread_thumb[f], sizeof m->spread_thumb[f]);
+    memcpy(finger, m->spread_finger[f], sizeof m->spread_finger[f]);
+    return m->spread[f];
+}
+
 /* Thumb-finger aperture between the pads' surfaces, when a grasp can use it: the thumb tip on
  * the palm side and the pads within SPREAD_FACING of facing each other; -1 otherwise.
  * Right-hand palm frame. */
@@ -204,7 +215,8 @@ static double usable_aperture(v3 tt, v3 tp, double rt, v3 ft, v3 fp, double rf)
     return v3_dist(tt, ft) - rt - rf;
 }
 
-static double compute_spread(const hands_hand_model *model, hands_finger f)
+/* The maximum spread of finger f and its posture (thumb[5], finger[4]). */
+static double compute_spread(const hands_hand_model *model, hands_finger f, double *thumb, double *finger)
 {
     enum { G = 11 };
     const hands_digit_spec *dt = &model->spec.digit[HANDS_THUMB], *df = &model->spec.digit[f];
@@ -219,6 +231,7 @@ static double compute_spread(const hands_hand_model *model, hands_finger f)
         fpad[i] = v3_make(t.R.m[0][1], t.R.m[1][1], t.R.m[2][1]);
     }
     double best = 0;
+    int at = -1, ak = 0;
     for (int i = 0; i < G * G * G; i++) {
         double q[5];
         for (int j = 0, r = i; j < 3; j++, r /= G)
@@ -227,8 +240,19 @@ static double compute_spread(const hands_hand_model *model, hands_finger f)
         q[4] = clampd(0, dt->lower[4], dt->upper[4]);
         v3 tt, tp;
         hands__thumb_fk_fast(model, q, &tt, &tp);
-        for (int k = 0; k < G; k++)
-            best = fmax(best, usable_aperture(tt, tp, rt, ftip[k], fpad[k], rf));
+        for (int k = 0; k < G; k++) {
+            double a = usable_aperture(tt, tp, rt, ftip[k], fpad[k], rf);
+            if (a > best)
+                best = a, at = i, ak = k;
+        }
     }
+    for (int j = 0, r = at < 0 ? 0 : at; j < 3; j++, r /= G) /* none: the straight thumb */
+        thumb[j] = at < 0 ? clampd(0, dt->lower[j], dt->upper[j]) : grid(dt->lower[j], dt->upper[j], r % G, G);
+    thumb[3] = clampd(0, dt->lower[3], dt->upper[3]);
+    thumb[4] = clampd(0, dt->lower[4], dt->upper[4]);
+    finger[0] = grid(df->lower[0], df->upper[0], ak, G);
+    finger[1] = clampd(0, df->lower[1], df->upper[1]);
+    finger[2] = clampd(0, df->lower[2], df->upper[2]);
+    hands_finger_apply_coupling(model, f, finger);
     return best;
 }

@@ -45,6 +45,8 @@ struct hands_hand_model {
     atomic_int derived;                 /* 0 not yet, 1 being computed, 2 ready */
     double reach[HANDS_FINGER_COUNT];   /* hands_digit_reach */
     double spread[HANDS_FINGER_COUNT];  /* hands_hand_max_spread (thumb: 0) */
+    double spread_thumb[HANDS_FINGER_COUNT][HANDS_THUMB_DOF];  /* ... its posture */
+    double spread_finger[HANDS_FINGER_COUNT][HANDS_FINGER_DOF];
 };
 
 /* Checks a spec (message names fields as the JSON does, "fingers.index.links[2].a: ...") and

@@ -91,12 +91,14 @@ static void test_preshape_aperture(void **state)
         assert_near(p.aperture, got, 1e-12);
         for (int j = 0; j < HANDS_FINGER_DOF; j++) /* the ring and little fingers: fist */
             assert_near(p.state.q[13 + j], sys.posture[HANDS_POSTURE_FIST].q[13 + j], 0);
-        /* the middle finger as far along its flat -> rest -> pinch-TM path */
-        const hands_hand_state *to = p.t < 0 ? &sys.posture[HANDS_POSTURE_FLAT] : &sys.posture[HANDS_POSTURE_PINCH_TM];
-        for (int j = 0; j < HANDS_FINGER_DOF; j++) {
-            double r = sys.posture[HANDS_POSTURE_REST].q[9 + j];
-            assert_near(p.state.q[9 + j], r + fabs(p.t) * (to->q[9 + j] - r), 1e-12);
-        }
+        /* the middle finger as far along its widest -> flat -> rest -> pinch-TM path */
+        double wt[HANDS_THUMB_DOF], wf[HANDS_FINGER_DOF];
+        hands_hand_max_spread_posture(m, HANDS_MIDDLE, wt, wf);
+        const double *from = p.t < -1 ? sys.posture[HANDS_POSTURE_FLAT].q + 9 : sys.posture[HANDS_POSTURE_REST].q + 9;
+        const double *to = p.t < -1 ? wf : p.t < 0 ? sys.posture[HANDS_POSTURE_FLAT].q + 9 : sys.posture[HANDS_POSTURE_PINCH_TM].q + 9;
+        double k = p.t < -1 ? -1 - p.t : fabs(p.t);
+        for (int j = 0; j < HANDS_FINGER_DOF; j++)
+            assert_near(p.state.q[9 + j], from[j] + k * (to[j] - from[j]), 1e-12);
     }
     hands_preshape p;
     assert_int_equal(hands_plan_preshape(m, &sys, HANDS_STRUCTURE_PINCH_TI, 0.5, &p, NULL), HANDS_ERR_UNREACHABLE);

@@ -220,6 +220,14 @@ static void test_reach_and_spread(void **state)
             hands_digit_fk(m, (hands_finger)f, qf, NULL, &b, NULL);
             best = fmax(best, usable(&a, rt, &b, rf));
         }
+        /* its posture gives it: finger flat, thumb straight, the pads facing */
+        double qt[5], qf[4];
+        assert_near(hands_hand_max_spread_posture(m, (hands_finger)f, qt, qf), sp, 0);
+        hands_digit_pose pa, pb;
+        hands_digit_fk(m, HANDS_THUMB, qt, NULL, &pa, NULL);
+        hands_digit_fk(m, (hands_finger)f, qf, NULL, &pb, NULL);
+        assert_near(usable(&pa, s->digit[0].radius[4], &pb, d->radius[3]), sp, 1e-12);
+        assert_true(qt[3] == 0 && qt[4] == 0 && qf[1] == 0 && qf[2] == 0);
         if (!(best <= sp + 5e-3 && best >= sp - 5e-3))
             print_error("%s: spread %.4f m, finer grid %.4f m\n", hands_finger_name((hands_finger)f), sp, best);
         assert_true(best <= sp + 5e-3);
