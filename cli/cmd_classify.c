@@ -210,6 +210,8 @@ static void print_json(const char *name, const hands_classification *c, const ha
     cJSON_AddStringToObject(o, "file", name);
     add_primitive(o, &c->primitive);
     cJSON_AddNumberToObject(o, "iou", c->iou);
+    if (c->primitive.type == HANDS_PRIMITIVE_TORUS)
+        cJSON_AddNumberToObject(o, "arc", c->arc);
     cJSON_AddBoolToObject(o, "forced", c->forced);
     cJSON *scores = cJSON_CreateObject();
     for (int t = 0; t < HANDS_PRIMITIVE_COUNT; t++)
@@ -220,12 +222,15 @@ static void print_json(const char *name, const hands_classification *c, const ha
         cJSON *p = cJSON_CreateObject();
         add_primitive(p, &c->parts[i].primitive);
         cJSON_AddNumberToObject(p, "iou", c->parts[i].iou);
+        if (c->parts[i].primitive.type == HANDS_PRIMITIVE_TORUS)
+            cJSON_AddNumberToObject(p, "arc", c->parts[i].arc);
         cJSON_AddNumberToObject(p, "volume_fraction", c->parts[i].volume_fraction);
         cJSON_AddNumberToObject(p, "volume", c->parts[i].volume);
         cJSON_AddItemToArray(parts, p);
     }
     cJSON_AddItemToObject(o, "parts", parts);
     cJSON_AddNumberToObject(o, "volume", c->volume);
+    cJSON_AddNumberToObject(o, "envelope_volume", c->envelope_volume);
     cJSON_AddItemToObject(o, "centroid", cli_json_vec3(c->centroid));
     cJSON_AddNumberToObject(o, "cell", c->cell);
     cJSON_AddBoolToObject(o, "used_hull", c->used_hull);
@@ -259,6 +264,8 @@ static void print_text(const char *name, const hands_classification *c, const ha
     printf("\n  parts: %d\n", c->part_count);
     for (int i = 0; i < c->part_count; i++) {
         printf("    %d: %.0f %% of the volume, IoU %.3f: ", i, 100 * c->parts[i].volume_fraction, c->parts[i].iou);
+        if (c->parts[i].primitive.type == HANDS_PRIMITIVE_TORUS && c->parts[i].arc < 6.2831853)
+            printf("%.0f deg arc of a ", c->parts[i].arc * 57.29578);
         print_primitive_text("", &c->parts[i].primitive);
     }
     if (!env)

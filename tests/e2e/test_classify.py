@@ -258,4 +258,10 @@ if os.path.exists(MUG):
               f'mug handle ring: {hd["attributes"]}')
         check(0.03 < hd['volume_fraction'] < 0.1, f'mug handle share {hd["volume_fraction"]:.3f}')
 
+# the CLI reports the envelope's volume and a torus part's arc (the mug's handle)
+if os.path.exists(MUG):
+    r = js('classify', MUG, '--units', 'cm', '--up', 'y')
+    check(r['envelope_volume'] > r['volume'], f'the envelope holds the cup\'s inside: {r["envelope_volume"]} > {r["volume"]}')
+    tori = [p for p in r['parts'] if p['primitive'] == 'torus']
+    check(len(tori) == 1 and 0 < tori[0]['arc'] < 2 * math.pi, f'the handle is a torus arc: {tori}')
 finish()
