@@ -84,8 +84,8 @@ typedef struct hands_pinch_options {
     double pad_weight;   /* m: weight of the pads' facing against the tips' meeting in the joint
                             search (default 0.002: 1 mm of tip error counts as much as the pads
                             0.5 rad from facing) */
-    double naturalness;  /* pull toward the natural pulp pinch the search starts from (default
-                            4e-6; 0: the pads as close to facing as the limits allow) */
+    double naturalness;  /* pull toward a natural pulp pinch (default 1.5e-6; 0: none, the pads
+                            as close to facing as the search from its start finds) */
     int max_iterations;  /* cap on the joint search's steps (default 60) */
     double gap_min;      /* m: accepted tip gaps are [gap_min, gap_max], the search aims at */
     double gap_max;      /*    their middle (defaults 1e-5, 1e-4: touching within 0.1 mm, and
