@@ -90,6 +90,51 @@ static const int IK_ITERATIONS = 15, IK_SWIVELS = 12; /* a screening solve; a ne
 static const double rolls[ROLLS] = {0, 0.2618, -0.2618, 0.5236, -0.5236, 0.7854, -0.7854};
 static const double shifts[SHIFTS] = {0, 0.3, 0.6, 0.9};
 
+/* Least distance of digit f's parts (hand at palm) to the target and the support. */
+static double finger_clearance(const hands_plan_input *in, const hands_hand_state *s, const hands_transform *palm,
+                               hands_finger f)
+{
+    hands_body b;
+    if (hands_body_of_hand(in->hand, s, palm, &b, NULL) != HANDS_OK)
+        return -INFINITY;
+    double least = INFINITY;
+    for (int i = 0; i < b.count; i++) {
+        const hands_body_part *part = &b.part[i];
+        if (part->kind != HANDS_BODY_LINK || part->digit != (int)f)
+            continue;
+        double d;
+        if (hands_body_part_primitive_distance(part, in->target, &d, NULL) == HANDS_OK)
+            least = fmin(least, d);
+        if (in->support && in->support->kind == HANDS_SUPPORT_PLANE &&
+            hands_shape_plane_distance(&part->shape, v3_make(0, 0, 1), in->support->height, &d, NULL, NULL) == HANDS_OK)
+            least = fmin(least, d);
+    }
+    return least;
+}
+
+/* The structure's other fingers (4.4.4: they move toward their relaxed pinch until they touch
+ * the primitive): each one that would cut into the target or the support at the placed
+ * preshape closes toward its relaxed pinch, in fifths, to the first posture clear of both. */
+static void settle_fingers(const hands_plan_input *in, const hands_system_postures *sys, hands_structure st,
+                           const hands_transform *palm, hands_preshape *pre)
+{
+    unsigned bits = hands_structure_fingers(st) & ~HANDS_FINGER_BIT_THUMB;
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+        if (!(bits & (1u << f)) || f == (int)pre->pinch_finger)
+            continue;
+        int o = hands_finger_offset((hands_finger)f);
+        double from[HANDS_FINGER_DOF];
+        const double *to = sys->posture[hands_pinch_posture((hands_finger)f)].q + o;
+        memcpy(from, pre->state.q + o, sizeof from);
+        for (int k = 0; k <= 5; k++) {
+            for (int j = 0; j < HANDS_FINGER_DOF; j++)
+                pre->state.q[o + j] = from[j] + 0.2 * k * (to[j] - from[j]);
+            if (finger_clearance(in, &pre->state, palm, (hands_finger)f) >= 0)
+                break;
+        }
+    }
+}
+
 /* One palm pose: test 5 (*reached set when the arm IK reached it) and test 6 (clear[3]); 1 when
  * both pass, with the arm in q. */
 static int try_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, const hands_preshape *pre,
@@ -174,7 +219,10 @@ static hands_status evaluate(const hands_plan_input *in, const hands_plan_option
                 if (reach > limit)
                     continue;
                 int here = 0;
-                if (try_pose(in, ws, pre, &palm, q, clear, &here, &ik_error, &st, err)) {
+                hands_preshape placed = *pre;
+                settle_fingers(in, sys, c->structure, &palm, &placed);
+                if (try_pose(in, ws, &placed, &palm, q, clear, &here, &ik_error, &st, err)) {
+                    *pre = placed;
                     c->wrist = palm;
                     c->numbers[0] = clear[0], c->numbers[1] = clear[1], c->numbers[2] = clear[2];
                     c->cost = o->weight_translation * v3_dist(palm.pos, start->palm.pos) +
