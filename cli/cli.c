@@ -94,6 +94,15 @@ cJSON *cli_json_doubles(const double *v, int n)
     return a;
 }
 
+cJSON *cli_json_pose(hands_transform t)
+{
+    cJSON *o = cJSON_CreateObject();
+    double q[4] = {t.rot.w, t.rot.x, t.rot.y, t.rot.z};
+    cJSON_AddItemToObject(o, "position", cli_json_vec3(t.pos));
+    cJSON_AddItemToObject(o, "orientation", cli_json_doubles(q, 4));
+    return o;
+}
+
 cJSON *cli_json_vec3(hands_vec3 v)
 {
     double a[3] = {v.x, v.y, v.z};

@@ -44,6 +44,8 @@ int cli_object_option(int argc, char **argv, int *i, hands_scene_object *obj, co
 /* JSON helpers: arrays of doubles and vec3. */
 cJSON *cli_json_doubles(const double *v, int n);
 cJSON *cli_json_vec3(hands_vec3 v);
+/* {"position": [x, y, z], "orientation": [w, x, y, z]} */
+cJSON *cli_json_pose(hands_transform t);
 
 /* Prints obj on one line to stdout (followed by a newline) and frees it. */
 void cli_print_json(cJSON *obj);

@@ -156,20 +156,11 @@ static cJSON *json_attributes(const hands_primitive *p)
     return o;
 }
 
-static cJSON *json_pose(hands_transform t)
-{
-    cJSON *o = cJSON_CreateObject();
-    double q[4] = {t.rot.w, t.rot.x, t.rot.y, t.rot.z};
-    cJSON_AddItemToObject(o, "position", cli_json_vec3(t.pos));
-    cJSON_AddItemToObject(o, "orientation", cli_json_doubles(q, 4));
-    return o;
-}
-
 static void add_primitive(cJSON *o, const hands_primitive *p)
 {
     cJSON_AddStringToObject(o, "primitive", hands_primitive_type_name(p->type));
     cJSON_AddItemToObject(o, "attributes", json_attributes(p));
-    cJSON_AddItemToObject(o, "pose", json_pose(p->pose));
+    cJSON_AddItemToObject(o, "pose", cli_json_pose(p->pose));
 }
 
 static const char *primary_tag(unsigned tags)

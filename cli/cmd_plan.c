@@ -110,15 +110,6 @@ static int load_scene(const args *a, hands_scene *s, hands_error *err)
 
 /* ---- output ---- */
 
-static cJSON *json_pose(hands_transform t)
-{
-    cJSON *o = cJSON_CreateObject();
-    double q[4] = {t.rot.w, t.rot.x, t.rot.y, t.rot.z};
-    cJSON_AddItemToObject(o, "position", cli_json_vec3(t.pos));
-    cJSON_AddItemToObject(o, "orientation", cli_json_doubles(q, 4));
-    return o;
-}
-
 static cJSON *json_primitive(const hands_primitive *p)
 {
     cJSON *o = cJSON_CreateObject(), *at = cJSON_CreateObject();
@@ -126,7 +117,7 @@ static cJSON *json_primitive(const hands_primitive *p)
     for (int i = 0; i < hands_primitive_attribute_count(p->type); i++)
         cJSON_AddNumberToObject(at, hands_primitive_attribute_name(p->type, i), p->dims[i]);
     cJSON_AddItemToObject(o, "attributes", at);
-    cJSON_AddItemToObject(o, "pose", json_pose(p->pose));
+    cJSON_AddItemToObject(o, "pose", cli_json_pose(p->pose));
     return o;
 }
 
@@ -151,7 +142,7 @@ static cJSON *json_candidate(const hands_environment *env, const hands_candidate
     cJSON_AddItemToObject(o, "numbers", nums);
     if (ok) {
         cJSON_AddNumberToObject(o, "cost", c->cost);
-        cJSON_AddItemToObject(o, "wrist", json_pose(c->wrist));
+        cJSON_AddItemToObject(o, "wrist", cli_json_pose(c->wrist));
         cJSON_AddStringToObject(o, "structure", hands_structure_name(c->structure));
     } else {
         cJSON_AddNullToObject(o, "cost");
