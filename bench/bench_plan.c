@@ -47,9 +47,10 @@ int main(void)
         double t0 = bench_now();
         for (int k = 0; k < SCENES; k++) {
             hands_primitive target = scene_target(k);
-            hands_environment env;
-            hands_environment_gather(&target, &table, NULL, 0, start.shoulder, NULL, &env, NULL);
-            hands_plan_input in = {hand, arm, &target, target.pose.pos, &env, &table, NULL, 0, NULL, &sys};
+            hands_plan_part part;
+            hands_plan_part_make("whole", &target, 0, target.pose.pos, true, &table, NULL, 0, start.shoulder, NULL, &part,
+                                 NULL);
+            hands_plan_input in = {hand, arm, &part, 1, &table, NULL, 0, NULL, &sys, NULL};
             int ok = hands_plan_make(&in, NULL, ws, &plan, NULL) == HANDS_OK;
             if (r == 0)
                 feasible += ok, total++;

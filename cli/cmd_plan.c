@@ -12,9 +12,12 @@
 
 static const char *const USAGE =
     "hands plan FILE|--scene SCENE [--units m|cm|mm|in] [--scale S] [--up y|z] [--goal G]\n"
-    "           [--mode lateral|palmar|power] [--structure NAME] [--pick N] [--json]\n"
+    "           [--mode lateral|palmar|power] [--structure NAME] [--pick N]\n"
+    "           [--weight-translation W] [--weight-rotation W] [--first] [--json]\n"
     "  FILE: a mesh placed on the default scene's table (the default right arm and shoulder);\n"
-    "  --pick N chooses candidate N (it must be feasible) instead of the cheapest";
+    "  --pick N chooses candidate N (it must be feasible) instead of the cheapest;\n"
+    "  cost = W_t x wrist travel (m) + W_r x wrist rotation (rad), defaults 1 and 0.1;\n"
+    "  --first stops testing at the first candidate that passes (the others: untested)";
 
 typedef struct args {
     const char *file, *scene, *goal;
@@ -22,7 +25,8 @@ typedef struct args {
     hands_grasp_mode mode;
     hands_structure structure;
     int pick;
-    bool json;
+    double weight_translation, weight_rotation;
+    bool json, first;
 } args;
 
 static int parse_args(int argc, char **argv, args *a)
@@ -32,6 +36,7 @@ static int parse_args(int argc, char **argv, args *a)
     a->mode = HANDS_GRASP_MODE_AUTO;
     a->structure = HANDS_STRUCTURE_AUTO;
     a->pick = -1;
+    a->weight_translation = a->weight_rotation = NAN;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *v = NULL;
         int k;
@@ -56,6 +61,12 @@ static int parse_args(int argc, char **argv, args *a)
         } else if (!strcmp(o, "--structure")) {
             if (!hands_structure_parse(v = cli_take_string(argc, argv, &i), &a->structure))
                 return cli_usage(USAGE, "--structure takes pinch-TI .. five-TIMRL or auto, not '%s'", v ? v : "");
+        } else if (!strcmp(o, "--first")) {
+            a->first = true;
+        } else if (!strcmp(o, "--weight-translation") || !strcmp(o, "--weight-rotation")) {
+            if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || !(d >= 0) || !isfinite(d))
+                return cli_usage(USAGE, "%s takes a weight >= 0, not '%s'", o, v ? v : "");
+            *(!strcmp(o, "--weight-translation") ? &a->weight_translation : &a->weight_rotation) = d;
         } else if (!strcmp(o, "--pick")) {
             if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || d != (int)d || d < 0)
                 return cli_usage(USAGE, "--pick takes a candidate's index, not '%s'", v ? v : "");
@@ -121,18 +132,22 @@ static cJSON *json_primitive(const hands_primitive *p)
     return o;
 }
 
-static cJSON *json_candidate(const hands_environment *env, const hands_candidate *c)
+static cJSON *json_candidate(const hands_plan_part *parts, const hands_candidate *c)
 {
+    const hands_environment *env = &parts[c->part].env;
     cJSON *o = cJSON_CreateObject(), *s = cJSON_CreateObject();
     cJSON_AddNumberToObject(o, "index", c->index);
-    cJSON_AddNullToObject(o, "part"); /* the whole object */
+    cJSON_AddStringToObject(o, "part", parts[c->part].name);
+    cJSON_AddStringToObject(o, "family", hands_candidate_family_name(c->family));
     cJSON_AddStringToObject(s, "thumb", env->surfaces[c->thumb_surface].name);
     cJSON_AddStringToObject(s, "fingers", env->surfaces[c->finger_surface].name);
     cJSON_AddItemToObject(s, "palm_side", cli_json_vec3(c->palm));
+    cJSON_AddItemToObject(s, "thumb_point", cli_json_vec3(c->thumb_point));
+    cJSON_AddItemToObject(s, "finger_point", cli_json_vec3(c->finger_point));
     cJSON_AddItemToObject(o, "surfaces", s);
-    bool ok = c->status == HANDS_CANDIDATE_FEASIBLE;
-    cJSON_AddStringToObject(o, "status", ok ? "feasible" : "rejected");
-    if (ok)
+    bool ok = c->status == HANDS_CANDIDATE_FEASIBLE, tried = c->status != HANDS_CANDIDATE_REJECTED;
+    cJSON_AddStringToObject(o, "status", hands_candidate_status_name(c->status));
+    if (tried)
         cJSON_AddNullToObject(o, "rejected_by");
     else
         cJSON_AddStringToObject(o, "rejected_by", hands_plan_test_name(c->rejected_by));
@@ -140,7 +155,8 @@ static cJSON *json_candidate(const hands_environment *env, const hands_candidate
     for (int i = 0; i < HANDS_CANDIDATE_NUMBERS; i++)
         cJSON_AddItemToArray(nums, isfinite(c->numbers[i]) ? cJSON_CreateNumber(c->numbers[i]) : cJSON_CreateNull());
     cJSON_AddItemToObject(o, "numbers", nums);
-    if (ok) {
+    cJSON_AddNumberToObject(o, "gap", c->gap);
+    if (tried && isfinite(c->cost)) {
         cJSON_AddNumberToObject(o, "cost", c->cost);
         cJSON_AddItemToObject(o, "wrist", cli_json_pose(c->wrist));
         cJSON_AddStringToObject(o, "structure", hands_structure_name(c->structure));
@@ -148,16 +164,31 @@ static cJSON *json_candidate(const hands_environment *env, const hands_candidate
         cJSON_AddNullToObject(o, "cost");
         cJSON_AddNullToObject(o, "wrist");
     }
+    if (ok)
+        cJSON_AddNumberToObject(o, "rank", c->rank);
+    else
+        cJSON_AddNullToObject(o, "rank");
     return o;
 }
 
-static void print_json(const hands_classification *cls, const hands_environment *env, const hands_plan *p, bool chosen)
+static void print_json(const hands_classification *cls, const hands_plan_part *parts, int part_count,
+                       const hands_plan *p, bool chosen)
 {
-    cJSON *o = cJSON_CreateObject(), *arr = cJSON_CreateArray();
+    cJSON *o = cJSON_CreateObject(), *arr = cJSON_CreateArray(), *pa = cJSON_CreateArray();
     cJSON_AddItemToObject(o, "primitive", json_primitive(&cls->primitive));
-    cJSON_AddNullToObject(o, "part");
+    if (chosen)
+        cJSON_AddStringToObject(o, "part", parts[p->candidates[p->chosen].part].name);
+    else
+        cJSON_AddNullToObject(o, "part");
+    for (int i = 0; i < part_count; i++) {
+        cJSON *q = cJSON_CreateObject();
+        cJSON_AddStringToObject(q, "name", parts[i].name);
+        cJSON_AddItemToObject(q, "primitive", json_primitive(&parts[i].primitive));
+        cJSON_AddItemToArray(pa, q);
+    }
+    cJSON_AddItemToObject(o, "parts", pa);
     for (int i = 0; i < p->count; i++)
-        cJSON_AddItemToArray(arr, json_candidate(env, &p->candidates[i]));
+        cJSON_AddItemToArray(arr, json_candidate(parts, &p->candidates[i]));
     cJSON_AddItemToObject(o, "candidates", arr);
     cJSON *rej = cJSON_CreateObject();
     for (int t = HANDS_TEST_REACH; t < HANDS_TEST_COUNT; t++)
@@ -178,22 +209,27 @@ static void print_json(const hands_classification *cls, const hands_environment 
     cli_print_json(o);
 }
 
-static void print_text(const char *name, const hands_classification *cls, const hands_environment *env,
+static void print_text(const char *name, const hands_classification *cls, const hands_plan_part *parts,
                        const hands_plan *p)
 {
     printf("%s: %s, %d candidates\n", name, hands_primitive_type_name(cls->primitive.type), p->count);
-    printf("  idx  thumb   fingers  palm side             status     cost\n");
+    printf("  idx  part    family thumb   fingers  palm side             status     rank  cost\n");
     for (int i = 0; i < p->count; i++) {
         const hands_candidate *c = &p->candidates[i];
-        printf("  %3d  %-7s %-8s (%5.2f %5.2f %5.2f)  ", c->index, env->surfaces[c->thumb_surface].name,
+        const hands_environment *env = &parts[c->part].env;
+        printf("  %3d  %-7s %-6s %-7s %-8s (%5.2f %5.2f %5.2f)  ", c->index, parts[c->part].name,
+               hands_candidate_family_name(c->family), env->surfaces[c->thumb_surface].name,
                env->surfaces[c->finger_surface].name, c->palm.x, c->palm.y, c->palm.z);
         if (c->status == HANDS_CANDIDATE_FEASIBLE)
-            printf("feasible   %.3f  %s%s\n", c->cost, hands_structure_name(c->structure), i == p->chosen ? "  <- chosen" : "");
+            printf("feasible   %4d  %.3f  %s%s\n", c->rank, c->cost, hands_structure_name(c->structure),
+                   i == p->chosen ? "  <- chosen" : "");
+        else if (c->status == HANDS_CANDIDATE_UNTESTED)
+            printf("untested         %.3f\n", c->cost);
         else
             printf("%-10s\n", hands_plan_test_name(c->rejected_by));
     }
-    printf("chosen %d: %s grasp, %s, pinch finger %s\n", p->chosen, hands_grasp_mode_name(p->mode),
-           hands_structure_name(p->structure), hands_finger_name(p->pinch_finger));
+    printf("chosen %d (%s): %s grasp, %s, pinch finger %s\n", p->chosen, parts[p->candidates[p->chosen].part].name,
+           hands_grasp_mode_name(p->mode), hands_structure_name(p->structure), hands_finger_name(p->pinch_finger));
 }
 
 static int run(const args *a, hands_error *err)
@@ -208,41 +244,46 @@ static int run(const args *a, hands_error *err)
         return cli_fail(err);
     hands_classify_options co = hands_classify_options_defaults();
     co.override = w->classify;
-    hands_classification cls;
-    hands_environment env;
+    static hands_classification cls;
+    static hands_plan_part parts[HANDS_CLASSIFY_MAX_PARTS];
+    int part_count = 0;
     hands_arm_ik_workspace *ws = NULL;
     static hands_plan plan;
     hands_status st = hands_classify(w->target, &co, &cls, err);
     if (st == HANDS_OK)
-        st = hands_environment_gather(&cls.primitive, &w->support, w->obstacles, w->obstacle_count, w->shoulder, NULL,
-                                      &env, err);
+        st = hands_plan_parts_from_classification(&cls, &w->support, w->obstacles, w->obstacle_count, w->shoulder,
+                                                  &w->goal, parts, HANDS_CLASSIFY_MAX_PARTS, &part_count, err);
     if (st == HANDS_OK)
         st = hands_arm_ik_workspace_create(&ws, err);
     if (st != HANDS_OK) {
         hands_scene_world_destroy(w);
         return cli_fail(err);
     }
-    hands_environment_apply_goal(&env, &w->goal);
     hands_plan_options po = hands_plan_options_defaults();
     po.reach = hands_arm_fingertip_reach(w->arm);
     po.mode = s.task.mode;
     po.preferred = w->goal.modes[0];
     po.structure = s.task.structure;
     po.pick = s.task.candidate;
+    po.evaluate_all = !a->first;
+    if (isfinite(a->weight_translation))
+        po.weight_translation = a->weight_translation;
+    if (isfinite(a->weight_rotation))
+        po.weight_rotation = a->weight_rotation;
     po.friction = s.target.friction;
     hands_mass_options mo = hands_mass_options_defaults();
     mo.density = s.target.density, mo.mass = s.target.mass;
     hands_mass_properties mp;
     if (hands_mesh_mass_properties(w->target, &mo, &mp, NULL) == HANDS_OK)
         po.mass = mp.mass;
-    hands_plan_input in = {w->hand, w->arm, &cls.primitive, cls.centroid, &env, &w->support, w->obstacles,
-                           w->obstacle_count, w->arm_start.q, NULL};
+    hands_plan_input in = {w->hand, w->arm, parts, part_count, &w->support, w->obstacles,
+                           w->obstacle_count, w->arm_start.q, NULL, &w->goal};
     st = hands_plan_make(&in, &po, ws, &plan, err);
     if (st == HANDS_OK || st == HANDS_ERR_UNREACHABLE) {
         if (a->json)
-            print_json(&cls, &env, &plan, st == HANDS_OK);
+            print_json(&cls, parts, part_count, &plan, st == HANDS_OK);
         else if (st == HANDS_OK)
-            print_text(name, &cls, &env, &plan);
+            print_text(name, &cls, parts, &plan);
     }
     hands_arm_ik_workspace_destroy(ws);
     hands_scene_world_destroy(w);

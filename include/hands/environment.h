@@ -89,6 +89,12 @@ hands_status hands_environment_gather(const hands_primitive *target, const hands
                                       const hands_environment_options *opts, hands_environment *out,
                                       hands_error *err);
 
+/* Which body holds the world point x when each is grown by `tolerance` (m): 0 the support
+ * (plane: x.z <= height + tolerance; box), 1 + i obstacle i, -1 none. support and obstacles may
+ * be NULL. */
+int hands_environment_point_holder(hands_vec3 x, const hands_scene_support *support,
+                                   const hands_environment_body *obstacles, int n, double tolerance);
+
 /* Whether a goal lets the hand touch a surface with these tag bits: none of them in
  * goal->keep_free, and when goal->touch is not 0, at least one of them in it. */
 bool hands_goal_allows_surface(const hands_goal *goal, unsigned tags);

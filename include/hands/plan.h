@@ -1,27 +1,49 @@
-/* HANDS target approach, first part (paper 4.4-4.4.1): the grasp candidates of a primitive, thumb
- * and fingers on opposite contact surfaces, and the contact-surface tests that rule candidates
- * out, each naming itself and keeping the numbers it compared.
+/* HANDS target approach (paper 4.4-4.4.4): the grasp candidates of an object's parts, thumb and
+ * fingers on opposite contact surfaces, the six feasibility tests that rule candidates out (each
+ * naming itself and keeping the numbers it compared), the ranking, the hand structure, the
+ * grasp mode and the preshape.
  *
- * A candidate takes a pair of opposite surfaces of the primitive (environment.h), puts the
- * thumb on one of them and the fingers on the other, and the palm on one of the four sides
- * across the pinch line. A block has 3 pairs x 2 thumb sides x 4 palm sides = 24 candidates
- * (paper fig. 12); a sphere's six caps and a cylinder's four side quarters and two discs pair up
- * the same way.
+ * Candidate families, by the part's primitive (world frame, metres; "palm" is the side of the
+ * object the palm is on, the pinch line runs from the thumb's contact to the fingers'):
+ *   block     FACES  3 pairs of opposite faces x 2 thumb sides x 4 palm sides = 24 (fig. 12)
+ *   cylinder  SIDE   the pinch line across the axis, palm beside it: 8 palm directions around
+ *                    the axis x 3 heights (-h/4, 0, +h/4 from the centre) x 2 thumb sides = 48
+ *             TOP    the pinch line across the axis at h/4 toward the palm's end, the palm over
+ *                    that end: 8 pinch directions x 2 ends = 16
+ *             END    thumb on one disc, fingers on the other: 2 thumb ends x 4 palm sides = 8
+ *   cone      SIDE and TOP as the cylinder's, the contacts on the slanted side (64; no END: the
+ *             apex is no surface)
+ *   sphere    AXIS   26 pinch-axis directions (a cube's faces, edges and corners) x 4 palm
+ *                    rolls = 104
+ *   torus     HOOK   the fingers through the ring, the thumb on the tube's outside, the palm
+ *                    beside the ring's plane: 5 places along the ring (8 for a whole ring)
+ *                    x 2 palm sides
+ *             RING   the pinch across the tube's thickness, palm outside the ring or along
+ *                    it: 5 (8) places x 2 thumb sides x 3 palm sides
+ * A part's candidates are named by the part (hands_plan_part.name).
  *
  * The tests, in the paper's order (4.4.1), each applied only to candidates still feasible:
- *   1 reach   the shoulder's distance to both contact surfaces (to their centres,
- *             hands_surface.distance_from_shoulder) <= the arm's reach to the fingertips (arm
- *             length to the wrist plus the hand length);
- *   2 spread  the distance between the contact surfaces <= the hand's maximum spread
+ *   1 reach   the shoulder's distance to both contacts <= the arm's reach to the fingertips
+ *             (arm length to the wrist plus the hand length);
+ *   2 spread  the distance between the contacts <= the hand's maximum spread
  *             (hands_hand_spreads);
- *   3 free    neither surface blocked by the support or an obstacle;
- *   4 goal    both surfaces allowed by the goal (hands_environment_apply_goal).
- * World frame, metres. */
+ *   3 free    neither contact blocked by the support or an obstacle (a block's faces: the
+ *             surface's blocked flag, hands_environment_gather; other contacts: the point
+ *             within the contact tolerance of a body);
+ *   4 goal    both contacts allowed by the goal's surface tags (judged from their world
+ *             normals) and the palm not over a surface the goal keeps free; on the main part
+ *             only (the object's body: a handle is for holding);
+ *   5 wrist   the shoulder-wrist distance <= the arm length and the arm IK reaching the palm
+ *             pose inside its limits (hands_plan_make);
+ *   6 clear   the preshaped hand and the arm clear of the support, the obstacles and every
+ *             part of the object (hands_plan_make). */
 #ifndef HANDS_PLAN_H
 #define HANDS_PLAN_H
 
 #include "hands/arm.h"
+#include "hands/classify.h"
 #include "hands/environment.h"
+#include "hands/goal.h"
 #include "hands/hand.h"
 #include "hands/pose.h"
 #include "hands/structure.h"
@@ -44,70 +66,146 @@ typedef enum hands_plan_test {
 /* "none", "reach", "spread", "free", "goal", "wrist", "clear" (NULL for a bad value). */
 const char *hands_plan_test_name(hands_plan_test t);
 
-typedef enum hands_candidate_status { HANDS_CANDIDATE_FEASIBLE = 0, HANDS_CANDIDATE_REJECTED } hands_candidate_status;
+typedef enum hands_candidate_status {
+    HANDS_CANDIDATE_FEASIBLE = 0, /* passed every test run on it */
+    HANDS_CANDIDATE_REJECTED,     /* rejected_by names the test */
+    HANDS_CANDIDATE_UNTESTED      /* passed tests 1-4, ranked after the chosen one, and tests 5-6
+                                     were not run (hands_plan_options.evaluate_all false) */
+} hands_candidate_status;
+
+/* "feasible", "rejected", "untested" (NULL for a bad value). */
+const char *hands_candidate_status_name(hands_candidate_status s);
+
+typedef enum hands_candidate_family {
+    HANDS_FAMILY_FACES = 0, /* a block's pair of opposite faces */
+    HANDS_FAMILY_SIDE,      /* cylinder, cone: across the axis, the palm beside it */
+    HANDS_FAMILY_TOP,       /* cylinder, cone: across the axis, the palm over an end */
+    HANDS_FAMILY_END,       /* cylinder: thumb on one disc, fingers on the other */
+    HANDS_FAMILY_AXIS,      /* sphere: a pinch axis through the centre */
+    HANDS_FAMILY_HOOK,      /* torus: the fingers through the ring, the thumb outside */
+    HANDS_FAMILY_RING,      /* torus: across the tube's thickness */
+    HANDS_FAMILY_COUNT
+} hands_candidate_family;
+
+/* "faces", "side", "top", "end", "axis", "hook", "ring" (NULL for a bad value). */
+const char *hands_candidate_family_name(hands_candidate_family f);
 
 #define HANDS_CANDIDATE_NUMBERS 3
 
 typedef struct hands_candidate {
     int index;            /* 0 .. count-1, in generation order */
-    int thumb_surface;    /* environment surface index under the thumb */
-    int finger_surface;   /* ... under the fingers (its opposite) */
-    hands_vec3 pinch;     /* unit, world: the pinch line's direction, thumb surface to finger
-                             surface (the thumb surface's inward normal) */
+    int part;             /* index into the plan's parts */
+    hands_candidate_family family;
+    int thumb_surface;    /* the part's environment surface the thumb's contact lies on */
+    int finger_surface;   /* ... the fingers' */
+    hands_vec3 thumb_point;   /* world: the thumb's contact on the primitive's surface */
+    hands_vec3 finger_point;  /* world: the pinch finger's */
+    hands_vec3 thumb_normal;  /* world, unit: the surface's outward normal there */
+    hands_vec3 finger_normal;
+    hands_vec3 center;    /* world: where the pinch line's midpoint goes (a block: the centre of
+                             mass; otherwise the contacts' midpoint) */
+    hands_vec3 pinch;     /* unit, world: the pinch line's direction, thumb toward fingers */
     hands_vec3 palm;      /* unit, world: the side the palm is on, across the pinch line (the
-                             direction from the primitive toward the palm) */
-    int palm_side;        /* 0 .. 3: which of the four sides (+t, +b, -t, -b of the thumb
-                             surface's tangent t and b = normal x t) */
+                             direction from the object toward the palm) */
+    int palm_side;        /* which of the family's palm sides (FACES: 0 .. 3 for +t, +b, -t,
+                             -b of the thumb face's tangent t and b = normal x t) */
+    double gap;           /* m: the contacts' distance along the pinch line */
+    double free_length;   /* m: the finger-side surface's length across the fingers (4.4.3) */
     hands_candidate_status status;
-    hands_plan_test rejected_by;                /* HANDS_TEST_NONE while feasible */
+    hands_plan_test rejected_by;                /* HANDS_TEST_NONE unless rejected */
     double numbers[HANDS_CANDIDATE_NUMBERS];    /* what the rejecting test compared, or the
                                                    last test's when feasible:
                                                    reach  {thumb distance, finger distance, reach}
-                                                   spread {surface distance, max spread, 0}
-                                                   free   {thumb blocked fraction, finger's, 0}
-                                                   goal   {thumb allowed, finger allowed, 0}
+                                                   spread {contact distance, max spread, 0}
+                                                   free   {thumb blocked (a face: its blocked
+                                                           fraction), finger's, 0}
+                                                   goal   {thumb allowed, finger allowed, palm
+                                                           side allowed}
                                                    wrist  {shoulder-wrist distance, arm length,
                                                            arm IK position error}
                                                    clear  {least distance to the support, to
-                                                           an obstacle, to the target} */
+                                                           an obstacle, to the object} */
     /* filled by hands_plan_make for the candidates that pass tests 1-4 */
     hands_structure structure;  /* the hand structure (4.4.3) */
-    double cost;                /* weighted wrist translation + rotation from the start (4.4.2);
-                                   +infinity when rejected */
+    double cost;                /* weighted wrist translation + rotation from the start (4.4.2):
+                                   the nominal pose's until tests 5-6 ran, then the pose's that
+                                   passed; +infinity when rejected */
+    int rank;                   /* 0 = the cheapest feasible, 1 the next ...; -1 when rejected
+                                   or untested */
     hands_transform wrist;      /* the palm frame in the world at the preshape (wrist = pos) */
 } hands_candidate;
 
-#define HANDS_CANDIDATE_MAX 64
+#define HANDS_CANDIDATE_MAX 192
+
+#define HANDS_PART_NAME_MAX 16
+
+/* One part of the object to grasp: its primitive and its gathered environment. */
+typedef struct hands_plan_part {
+    char name[HANDS_PART_NAME_MAX]; /* "whole" (a one-part object), "body" (the main part of
+                                       several), "handle" (a torus part), "part N" */
+    hands_primitive primitive;      /* world */
+    double arc;                     /* a torus: the ring's angular extent about local +x
+                                       (classify.h); 0 or 2 pi: the whole ring */
+    hands_vec3 center;              /* world: the pinch lines of a block go through it (the
+                                       object's centre of mass for the main part); the
+                                       cylinder's and cone's heights are measured from its
+                                       projection on the axis */
+    bool main;                      /* the goal's surface tags apply (the object's body) */
+    hands_environment env;          /* hands_environment_gather of the primitive, goal applied */
+} hands_plan_part;
+
+/* Fills a part: gathers the primitive's environment (hands_environment_gather with the support,
+ * obstacles[n] and shoulder) and applies the goal (NULL: none). Errors as those. */
+hands_status hands_plan_part_make(const char *name, const hands_primitive *primitive, double arc, hands_vec3 center,
+                                  bool main, const hands_scene_support *support, const hands_environment_body *obstacles,
+                                  int n, hands_vec3 shoulder, const hands_goal *goal, hands_plan_part *out,
+                                  hands_error *err);
+
+/* The parts to plan on from an object's classification (classify.h): its parts when it has
+ * several and nothing was forced ("body" the largest, the main one, its centre the object's
+ * centre of mass; a torus part "handle", others "part N", centred on their primitives), else the
+ * whole as "whole". Each gathered as hands_plan_part_make does. out[capacity]; *count receives
+ * how many. Errors as hands_plan_part_make's; HANDS_ERR_INVALID_ARGUMENT for NULL arguments. */
+hands_status hands_plan_parts_from_classification(const hands_classification *cls, const hands_scene_support *support,
+                                                  const hands_environment_body *obstacles, int n, hands_vec3 shoulder,
+                                                  const hands_goal *goal, hands_plan_part *out, int capacity,
+                                                  int *count, hands_error *err);
 
 typedef struct hands_candidate_options {
     double reach;      /* m: the arm's reach to the fingertips, > 0 (no default: from the arm) */
     double max_spread; /* m: the hand's maximum spread, > 0 (hands_hand_spreads) */
+    const hands_goal *goal;                  /* NULL: the environment's touch_allowed flags only */
+    const hands_scene_support *support;      /* NULL: none */
+    const hands_environment_body *obstacles; /* [obstacle_count] */
+    int obstacle_count;
+    double contact_tolerance; /* m: a contact this close to a body is blocked; <= 0: 0.005 */
 } hands_candidate_options;
 
-/* The candidates of the gathered environment env (surfaces with their blocked and
- * touch_allowed flags and shoulder distances), tested in order 1-4. out[HANDS_CANDIDATE_MAX];
- * *count receives how many (24 for a block, a sphere or a cylinder; fewer for a cone or a
- * torus, whose surfaces have fewer opposites). No allocation. HANDS_ERR_INVALID_ARGUMENT for
- * NULL arguments or a reach or spread that is not a positive number. */
-hands_status hands_plan_candidates(const hands_environment *env, const hands_candidate_options *opts,
-                                   hands_candidate *out, int *count, hands_error *err);
+/* The candidates of part (index part_index in the plan), tested in order 1-4, appended to
+ * out[*count .. capacity - 1]; *count grows by how many (24 for a block, 72 for a cylinder, 64
+ * for a cone, 104 for a sphere, 40 for a torus arc, 64 for a whole ring) or stops at capacity.
+ * No allocation. HANDS_ERR_INVALID_ARGUMENT for NULL arguments, an invalid primitive, or a reach
+ * or spread that is not a positive number; HANDS_ERR_LIMIT when capacity ran out (the candidates
+ * that fit are kept). */
+hands_status hands_plan_candidates(const hands_plan_part *part, int part_index, const hands_candidate_options *opts,
+                                   hands_candidate *out, int capacity, int *count, hands_error *err);
 
 /* ---- the plan ---------------------------------------------------------------------------------- */
 
-/* What a plan is made from. The environment is gathered for the target (hands_environment_gather
- * with the same support and obstacles, hands_environment_apply_goal with the goal). */
+/* What a plan is made from. */
 typedef struct hands_plan_input {
     const hands_hand_model *hand;
     const hands_arm_model *arm;             /* carries the hand: its palm frame is the hand's */
-    const hands_primitive *target;          /* the object's primitive (world) */
-    hands_vec3 center;                      /* world: the object's centre of mass */
-    const hands_environment *env;
+    const hands_plan_part *parts;           /* [part_count] >= 1: the object's parts, the main
+                                               one first (hands_plan_part_make) */
+    int part_count;
     const hands_scene_support *support;     /* NULL: none */
     const hands_environment_body *obstacles; /* [obstacle_count] */
     int obstacle_count;
     const double *arm_start;                /* 7 angles: where the arm starts (NULL: its rest) */
     const hands_system_postures *postures;  /* the hand's (hands_system_postures_compute), to
                                                reuse across plans; NULL: computed here */
+    const hands_goal *goal;                 /* NULL: none (the parts' touch_allowed flags) */
 } hands_plan_input;
 
 typedef struct hands_plan_options {
@@ -127,6 +225,9 @@ typedef struct hands_plan_options {
     hands_structure structure; /* AUTO (default) or forced */
     int pick;                  /* -1 (default): the cheapest; else that candidate's index, which
                                   must be feasible */
+    bool evaluate_all;         /* false (default): tests 5-6 run on the candidates in the order of
+                                  their nominal costs until one passes (the others stay
+                                  UNTESTED); true: on every candidate, for a full account */
 } hands_plan_options;
 
 hands_plan_options hands_plan_options_defaults(void);
@@ -155,22 +256,26 @@ typedef struct hands_plan {
  * little 0.45), scaled with the hand's area, (L / 0.19 m)^2. */
 double hands_structure_strength(hands_structure s, hands_grasp_mode mode, double hand_length);
 
-/* The target approach (4.4-4.4.4): candidates, tests 1-4 (hands_plan_candidates), then for each
- * candidate still feasible its structure, preshape and palm pose, test 5 (the shoulder-wrist
- * distance within the arm length, hands_arm_length, and the arm IK reaching the palm pose
- * inside its limits) and test 6 (the preshaped hand and the arm clear of the support, the
- * obstacles and the target itself), and its cost. The palm's side is taken give or take a roll
- * about the pinch line of up to 45 degrees (0, +-15, +-30, +-45 tried in turn, with the
- * preshape opened by 1, 2 and 3 clearances): the first pose that passes both tests is the
- * candidate's. Test 5's IK is a screening solve (15 iterations, 12 swivel samples, no extra
- * starts); a pose it misses by less than 1 cm is solved again with the IK's defaults, and one
- * that still misses counts as out of reach; the cheapest (ties: the lower index) or the
- * picked one is chosen. The grasp mode (AUTO): power when holding the object by its weight
- * needs more than 0.3 of the chosen structure's strength (sustained holding; the force with a
- * safety factor of 2 over two opposing contacts: 2 m g / (2 friction)), else palmar.
- * ws: the arm IK's scratch. HANDS_ERR_UNREACHABLE when no candidate is
- * feasible (the message counts the rejections by test) or the picked one is rejected (the
- * message names its test); HANDS_ERR_INVALID_ARGUMENT for bad input. No allocation. */
+/* The target approach (4.4-4.4.4): the candidates of every part with tests 1-4
+ * (hands_plan_candidates), then for each candidate still feasible its structure, preshape and
+ * nominal palm pose (the pinch line through the candidate's centre, the palm square to its
+ * side), whose cost ranks it; then, in that order, test 5 (the shoulder-wrist distance within
+ * the arm length, hands_arm_length, and the arm IK reaching the palm pose inside its limits)
+ * and test 6 (the preshaped hand and the arm clear of the support, the obstacles and the
+ * object's parts). The palm's side is taken give or take a roll about the pinch line of up to
+ * 45 degrees (0, +-15, +-30, +-45 tried in turn, with the preshape opened by 1, 2 and 3
+ * clearances, the pinch line moved toward the palm when the fingers would cut the far edge):
+ * the first pose that passes both tests is the candidate's, with its cost. Test 5's IK is a
+ * screening solve (15 iterations, 12 swivel samples, no extra starts); a pose it misses by
+ * less than 1 cm is solved again with the IK's defaults, and one that still misses counts as
+ * out of reach. The first candidate to pass (evaluate_all: the cheapest of all that pass, ties
+ * to the lower index) or the picked one is chosen. The grasp mode (AUTO): power when holding
+ * the object by its weight needs more than 0.3 of the chosen structure's strength (sustained
+ * holding; the force with a safety factor of 2 over two opposing contacts: 2 m g / (2
+ * friction)), else the preferred one. ws: the arm IK's scratch. HANDS_ERR_UNREACHABLE when no
+ * candidate is feasible (the message counts the rejections by test) or the picked one is
+ * rejected (the message names its test); HANDS_ERR_INVALID_ARGUMENT for bad input. No
+ * allocation. */
 hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_options *opts, hands_arm_ik_workspace *ws,
                              hands_plan *out, hands_error *err);
 
@@ -226,6 +331,20 @@ hands_status hands_plan_preshape(const hands_hand_model *model, const hands_syst
  * it is turned a quarter about the pinch line, the thumb side leading. No allocation. */
 hands_status hands_plan_place(const hands_hand_model *model, const hands_preshape *pre, hands_vec3 center, hands_vec3 pinch,
                               hands_vec3 palm_side, hands_grasp_mode mode, hands_transform *palm_pose, hands_error *err);
+
+/* The power grasp's wrap (4.4.3: "the palm in contact and all fingers wrapping"): the hand at
+ * rest with its back toward palm_side (unit, world: from the object toward the palm) and its
+ * fingers along pinch (made perpendicular to palm_side), `center` (world) in front of the
+ * distal half of the palm, so that a cylinder whose axis is across pinch lies across the palm;
+ * the hand moved along palm_side until the palm is `clearance` (m) from target; then each
+ * finger and last the thumb closed from rest toward the fist (or opened toward flat where it
+ * cuts into the target) to the last posture that keeps clearance / 2 from the target, by
+ * tenths of the path, then bisection to 1e-3 of it. A digit clear nowhere on its path stays at
+ * rest. state and palm_pose receive the result. No allocation. HANDS_ERR_INVALID_ARGUMENT for
+ * bad input (pinch along palm_side among it). */
+hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
+                             hands_vec3 center, hands_vec3 pinch, hands_vec3 palm_side, double clearance,
+                             hands_hand_state *state, hands_transform *palm_pose, hands_error *err);
 
 #ifdef __cplusplus
 }

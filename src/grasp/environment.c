@@ -241,6 +241,24 @@ static int holder(v3 x, const hands_scene_support *support, const hands_primitiv
     return -1;
 }
 
+int hands_environment_point_holder(hands_vec3 x, const hands_scene_support *support,
+                                   const hands_environment_body *obstacles, int n, double tolerance)
+{
+    if (support && support->kind == HANDS_SUPPORT_PLANE && x.z <= support->height + tolerance)
+        return 0;
+    if (support && support->kind == HANDS_SUPPORT_BOX) {
+        hands_primitive g = grown(&support->box, tolerance);
+        if (hands_primitive_contains(&g, x))
+            return 0;
+    }
+    for (int i = 0; obstacles && i < n; i++) {
+        hands_primitive g = grown(&obstacles[i].primitive, tolerance);
+        if (hands_primitive_contains(&g, x))
+            return 1 + i;
+    }
+    return -1;
+}
+
 static void mark(hands_surface *s, const hands_primitive *target, const face *f, const hands_scene_support *support,
                  const hands_primitive *bodies, const hands_environment_body *obstacles, int n, double tol)
 {

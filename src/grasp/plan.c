@@ -44,14 +44,8 @@ hands_plan_options hands_plan_options_defaults(void)
     o.friction = 0.5;
     o.structure = HANDS_STRUCTURE_AUTO;
     o.pick = -1;
+    o.evaluate_all = false;
     return o;
-}
-
-/* The finger-side surface's length across the fingers (along pinch x palm). */
-static double free_length(const hands_surface *f, hands_vec3 pinch, hands_vec3 palm)
-{
-    v3 row = v3_normalize_or(v3_cross(pinch, palm), v3_make(0, 0, 0)), bin = v3_cross(f->normal, f->tangent);
-    return 2 * (fabs(v3_dot(row, f->tangent)) >= fabs(v3_dot(row, bin)) ? f->half_length : f->half_width);
 }
 
 /* Least distances of a body to the support, the obstacles and the target. */
@@ -68,8 +62,12 @@ static hands_status clearances(const hands_plan_input *in, const hands_body *b, 
         st = hands_body_primitive_distance(b, &in->obstacles[i].primitive, &d, NULL, err);
         out[1] = fmin(out[1], d);
     }
-    if (st == HANDS_OK)
-        st = hands_body_primitive_distance(b, in->target, &out[2], NULL, err);
+    out[2] = INFINITY;
+    for (int i = 0; st == HANDS_OK && i < in->part_count; i++) {
+        double d;
+        st = hands_body_primitive_distance(b, &in->parts[i].primitive, &d, NULL, err);
+        out[2] = fmin(out[2], d);
+    }
     return st;
 }
 
@@ -103,8 +101,9 @@ static double finger_clearance(const hands_plan_input *in, const hands_hand_stat
         if (part->kind != HANDS_BODY_LINK || part->digit != (int)f)
             continue;
         double d;
-        if (hands_body_part_primitive_distance(part, in->target, &d, NULL) == HANDS_OK)
-            least = fmin(least, d);
+        for (int k = 0; k < in->part_count; k++)
+            if (hands_body_part_primitive_distance(part, &in->parts[k].primitive, &d, NULL) == HANDS_OK)
+                least = fmin(least, d);
         if (in->support && in->support->kind == HANDS_SUPPORT_PLANE &&
             hands_shape_plane_distance(&part->shape, v3_make(0, 0, 1), in->support->height, &d, NULL, NULL) == HANDS_OK)
             least = fmin(least, d);
@@ -136,10 +135,11 @@ static void settle_fingers(const hands_plan_input *in, const hands_system_postur
 }
 
 /* One palm pose: test 5 (*reached set when the arm IK reached it) and test 6 (clear[3]); 1 when
- * both pass, with the arm in q. */
-static int try_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, const hands_preshape *pre,
-                    const hands_transform *palm, double *q, double *clear, int *reached, double *ik_error,
-                    hands_status *st, hands_error *err)
+ * both pass, with the arm in q. `slack`: a miss within 3 mm and 0.1 rad counts as reached, the
+ * pose reached replacing *palm (a power wrap has its clearance to spare). */
+static int try_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, const hands_preshape *pre, int slack,
+                    hands_transform *palm, double *q, double *clear, int *reached, double *ik_error, hands_status *st,
+                    hands_error *err)
 {
     hands_arm_ik_result ik;
     hands_arm_ik_options io = hands_arm_ik_options_defaults();
@@ -152,13 +152,17 @@ static int try_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, cons
         (*st = hands_arm_ik_solve(in->arm, ws, palm, NULL, &ik, err)) != HANDS_OK)
         return 0;
     *ik_error = fmin(*ik_error, ik.position_error);
-    if (ik.status != HANDS_ARM_IK_REACHED)
+    int near = slack && ik.position_error <= 0.003 && ik.angle_error <= 0.1;
+    if (ik.status != HANDS_ARM_IK_REACHED && !near)
         return 0;
     *reached = 1;
     hands_arm_pose ap;
     hands_body b;
-    if ((*st = hands_arm_fk(in->arm, ik.q, &ap, err)) != HANDS_OK ||
-        (*st = hands_body_of_hand(in->hand, &pre->state, palm, &b, err)) != HANDS_OK ||
+    if ((*st = hands_arm_fk(in->arm, ik.q, &ap, err)) != HANDS_OK)
+        return 0;
+    if (ik.status != HANDS_ARM_IK_REACHED)
+        *palm = ap.palm;
+    if ((*st = hands_body_of_hand(in->hand, &pre->state, palm, &b, err)) != HANDS_OK ||
         (*st = hands_body_add_arm(&b, &ap, NULL, err)) != HANDS_OK || (*st = clearances(in, &b, clear, err)) != HANDS_OK)
         return 0;
     if (!(clear[0] >= 0 && clear[1] >= 0 && clear[2] >= 0))
@@ -167,66 +171,129 @@ static int try_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, cons
     return 1;
 }
 
-/* How far the surface reaches from its centre along unit direction d (in its plane). */
-static double extent_along(const hands_surface *s, hands_vec3 d)
+/* Preshapes already made in this plan, by structure, aperture: the candidates of a part share
+ * a few gaps. */
+#define CACHE 48
+typedef struct preshape_cache {
+    int count;
+    struct {
+        hands_structure s;
+        double aperture;
+        hands_status st;
+        hands_preshape pre;
+    } e[CACHE];
+} preshape_cache;
+
+static hands_status preshape(preshape_cache *pc, const hands_plan_input *in, const hands_system_postures *sys,
+                             hands_structure s, double aperture, hands_preshape *out)
 {
-    v3 bin = v3_cross(s->normal, s->tangent);
-    return fabs(v3_dot(d, s->tangent)) >= fabs(v3_dot(d, bin)) ? s->half_length : s->half_width;
+    for (int i = 0; i < pc->count; i++)
+        if (pc->e[i].s == s && pc->e[i].aperture == aperture) {
+            *out = pc->e[i].pre;
+            return pc->e[i].st;
+        }
+    hands_status st = hands_plan_preshape(in->hand, sys, s, aperture, out, NULL);
+    if (pc->count < CACHE) {
+        int k = pc->count++;
+        pc->e[k].s = s, pc->e[k].aperture = aperture, pc->e[k].st = st, pc->e[k].pre = *out;
+    }
+    return st;
 }
 
-/* Tests 5 and 6 and the cost of a candidate that passed 1-4; the preshape and arm of the pose
- * taken in *pre and q. */
-static hands_status evaluate(const hands_plan_input *in, const hands_plan_options *o, hands_grasp_mode mode,
-                             hands_arm_ik_workspace *ws, const hands_system_postures *sys, const hands_arm_pose *start,
-                             hands_candidate *c, hands_preshape *pre, double *q, hands_error *err)
+typedef struct context {
+    const hands_plan_input *in;
+    const hands_plan_options *o;
+    hands_grasp_mode mode;
+    hands_arm_ik_workspace *ws;
+    const hands_system_postures *sys;
+    hands_arm_pose start;
+    preshape_cache cache;
+} context;
+
+static double pose_cost(const context *x, const hands_transform *palm)
 {
-    const hands_surface *t = &in->env->surfaces[c->thumb_surface], *f = &in->env->surfaces[c->finger_surface];
-    double gap = fabs(v3_dot(v3_sub(f->center, t->center), c->pinch));
+    return x->o->weight_translation * v3_dist(palm->pos, x->start.palm.pos) +
+           x->o->weight_rotation * quat_angle_between(palm->rot, x->start.palm.rot);
+}
+
+/* The structure of a candidate that passed tests 1-4, its preshape at one clearance and the
+ * nominal palm pose, whose cost ranks it; a structure or preshape that cannot be had rejects it
+ * by the spread test. */
+static hands_status prepare(context *x, hands_candidate *c, hands_error *err)
+{
     hands_structure_choice sc;
-    if (hands_plan_structure(in->hand, free_length(f, c->pinch, c->palm), gap, HANDS_STRUCTURE_AUTO, &sc, NULL) != HANDS_OK) {
-        reject(c, HANDS_TEST_SPREAD, gap, 0, 0);
+    if (hands_plan_structure(x->in->hand, c->free_length, c->gap, HANDS_STRUCTURE_AUTO, &sc, NULL) != HANDS_OK) {
+        reject(c, HANDS_TEST_SPREAD, c->gap, 0, 0);
         return HANDS_OK;
     }
-    c->structure = o->structure != HANDS_STRUCTURE_AUTO && (sc.valid & (1u << o->structure)) ? o->structure : sc.structure;
-    double limit = hands_arm_length(in->arm), clear[3] = {0}, reach = 0, ik_error = INFINITY;
-    double room = extent_along(t, c->palm) - hands_hand_model_spec(in->hand)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
+    hands_structure forced = x->o->structure;
+    c->structure = forced != HANDS_STRUCTURE_AUTO && (sc.valid & (1u << forced)) ? forced : sc.structure;
+    hands_preshape pre;
+    if (preshape(&x->cache, x->in, x->sys, c->structure, c->gap + x->o->clearance, &pre) != HANDS_OK) {
+        unsigned bits = hands_structure_fingers(c->structure) & ~HANDS_FINGER_BIT_THUMB;
+        hands_finger pf = HANDS_INDEX;
+        while (pf < HANDS_LITTLE && !(bits & (1u << pf)))
+            pf = (hands_finger)(pf + 1);
+        reject(c, HANDS_TEST_SPREAD, c->gap + x->o->clearance, hands_hand_max_spread(x->in->hand, pf), 0);
+        return HANDS_OK;
+    }
+    hands_status st = hands_plan_place(x->in->hand, &pre, c->center, c->pinch, c->palm, x->mode, &c->wrist, err);
+    if (st == HANDS_OK)
+        c->cost = pose_cost(x, &c->wrist);
+    return st;
+}
+
+/* How far the thumb's face reaches from its centre along unit direction d (in its plane); 0
+ * for the contacts of the other families, whose pinch line stays on the centre. */
+static double room_along(const context *x, const hands_candidate *c)
+{
+    if (c->family != HANDS_FAMILY_FACES)
+        return 0;
+    const hands_surface *s = &x->in->parts[c->part].env.surfaces[c->thumb_surface];
+    v3 bin = v3_cross(s->normal, s->tangent);
+    double e = fabs(v3_dot(c->palm, s->tangent)) >= fabs(v3_dot(c->palm, bin)) ? s->half_length : s->half_width;
+    return e - hands_hand_model_spec(x->in->hand)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
+}
+
+/* Tests 5 and 6 on a prepared candidate; the preshape and arm of the pose that passed in *pre
+ * and q, with its wrist and cost. */
+static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre, double *q, hands_error *err)
+{
+    const hands_plan_input *in = x->in;
+    double limit = hands_arm_length(in->arm), clear[3] = {0}, reach = 0, ik_error = INFINITY, room = room_along(x, c);
     int reached = 0;
     hands_status st = HANDS_OK;
     for (int k = 1; k <= 3; k++) {
-        if (hands_plan_preshape(in->hand, sys, c->structure, gap + k * o->clearance, pre, NULL) != HANDS_OK) {
-            if (k == 1) { /* the hand cannot open that wide with the pads facing */
-                unsigned bits = hands_structure_fingers(c->structure) & ~HANDS_FINGER_BIT_THUMB;
-                hands_finger pf = HANDS_INDEX;
-                while (pf < HANDS_LITTLE && !(bits & (1u << pf)))
-                    pf = (hands_finger)(pf + 1);
-                reject(c, HANDS_TEST_SPREAD, gap + o->clearance, hands_hand_max_spread(in->hand, pf), 0);
-                return HANDS_OK;
-            }
+        if (preshape(&x->cache, in, x->sys, c->structure, c->gap + k * x->o->clearance, pre) != HANDS_OK)
             break;
-        }
         for (int r = 0; r < ROLLS; r++) {
-            /* the palm side turned about the pinch line: the four sides are where the palm is,
-             * give or take the roll the arm needs */
+            /* the palm side turned about the pinch line: the sides are where the palm is, give
+             * or take the roll the arm needs */
             v3 side = quat_rotate(quat_from_axis_angle(c->pinch, rolls[r]), c->palm);
             for (int h = 0; h < SHIFTS && (h == 0 || room > 0); h++) {
                 /* the pinch line through the centre, or moved toward the palm across the face when
                  * the preshaped fingers would cut through the object's far edge */
                 hands_transform palm;
-                v3 at = v3_madd(in->center, c->palm, shifts[h] * fmax(room, 0));
-                if ((st = hands_plan_place(in->hand, pre, at, c->pinch, side, mode, &palm, err)) != HANDS_OK)
+                v3 at = v3_madd(c->center, c->palm, shifts[h] * fmax(room, 0));
+                if ((st = hands_plan_place(in->hand, pre, at, c->pinch, side, x->mode, &palm, err)) != HANDS_OK)
                     return st;
-                reach = v3_dist(palm.pos, in->env->shoulder);
+                reach = v3_dist(palm.pos, in->parts[c->part].env.shoulder);
                 if (reach > limit)
                     continue;
                 int here = 0;
                 hands_preshape placed = *pre;
-                settle_fingers(in, sys, c->structure, &palm, &placed);
-                if (try_pose(in, ws, &placed, &palm, q, clear, &here, &ik_error, &st, err)) {
+                if (x->mode == HANDS_GRASP_MODE_POWER &&
+                    (st = hands_plan_wrap(in->hand, x->sys, &in->parts[c->part].primitive, at, c->pinch, side,
+                                          x->o->clearance, &placed.state, &palm, err)) != HANDS_OK)
+                    return st;
+                if (x->mode != HANDS_GRASP_MODE_POWER)
+                    settle_fingers(in, x->sys, c->structure, &palm, &placed);
+                if (try_pose(in, x->ws, &placed, x->mode == HANDS_GRASP_MODE_POWER, &palm, q, clear, &here, &ik_error, &st,
+                             err)) {
                     *pre = placed;
                     c->wrist = palm;
                     c->numbers[0] = clear[0], c->numbers[1] = clear[1], c->numbers[2] = clear[2];
-                    c->cost = o->weight_translation * v3_dist(palm.pos, start->palm.pos) +
-                              o->weight_rotation * quat_angle_between(palm.rot, start->palm.rot);
+                    c->cost = pose_cost(x, &palm);
                     return HANDS_OK;
                 }
                 if (st != HANDS_OK)
@@ -243,91 +310,235 @@ static hands_status evaluate(const hands_plan_input *in, const hands_plan_option
         reject(c, HANDS_TEST_WRIST, reach, limit, ik_error);
     else
         reject(c, HANDS_TEST_CLEAR, clear[0], clear[1], clear[2]);
+    c->cost = INFINITY;
     return HANDS_OK;
+}
+
+static int cheaper(const hands_candidate *a, const hands_candidate *b)
+{
+    return a->cost < b->cost || (a->cost == b->cost && a->index < b->index);
+}
+
+/* order[0 .. n-1]: the candidates of status `status` by cost, ties to the lower index. */
+static int sorted(const hands_plan *p, hands_candidate_status status, int *order)
+{
+    int n = 0;
+    for (int i = 0; i < p->count; i++) {
+        if (p->candidates[i].status != status)
+            continue;
+        int j = n++;
+        while (j > 0 && cheaper(&p->candidates[i], &p->candidates[order[j - 1]]))
+            order[j] = order[j - 1], j--;
+        order[j] = i;
+    }
+    return n;
+}
+
+static hands_status check_input(const hands_plan_input *in, const hands_plan_options *o, hands_arm_ik_workspace *ws,
+                                hands_plan *out, hands_error *err)
+{
+    if (!in || !in->hand || !in->arm || !in->parts || in->part_count < 1 || !ws || !out ||
+        (in->obstacle_count > 0 && !in->obstacles))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plan: NULL or bad input");
+    for (int i = 0; i < in->part_count; i++)
+        if (!v3_isfinite(in->parts[i].center))
+            return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plan: part %d's centre is not finite", i);
+    if (!(o->clearance > 0) || !(o->weight_translation >= 0) || !(o->weight_rotation >= 0) || !isfinite(o->clearance) ||
+        !isfinite(o->weight_translation) || !isfinite(o->weight_rotation) || !isfinite(o->mass) ||
+        !(o->friction > 0) || !isfinite(o->friction))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
+                           "plan: clearance %g m and friction %g must be > 0, weights (%g, %g) >= 0, the mass finite",
+                           o->clearance, o->friction, o->weight_translation, o->weight_rotation);
+    return HANDS_OK;
+}
+
+/* Tests 1-4 on every part's candidates. */
+static hands_status gather_candidates(const hands_plan_input *in, const hands_plan_options *o, hands_plan *out,
+                                      hands_error *err)
+{
+    double spreads[HANDS_FINGER_COUNT];
+    hands_candidate_options co = {o->reach > 0 ? o->reach : hands_arm_fingertip_reach(in->arm),
+                                  hands_hand_spreads(in->hand, spreads), in->goal, in->support, in->obstacles,
+                                  in->obstacle_count, 0};
+    for (int i = 0; i < in->part_count; i++) {
+        hands_status st = hands_plan_candidates(&in->parts[i], i, &co, out->candidates, HANDS_CANDIDATE_MAX, &out->count, err);
+        if (st != HANDS_OK)
+            return st;
+    }
+    return HANDS_OK;
+}
+
+/* Tests 5 and 6 in the order of the nominal costs: on all, or until one passes. */
+static hands_status verify(context *x, hands_plan *out, int *best, hands_error *err)
+{
+    int order[HANDS_CANDIDATE_MAX];
+    int n = sorted(out, HANDS_CANDIDATE_FEASIBLE, order);
+    *best = -1;
+    for (int k = 0; k < n; k++) {
+        hands_candidate *c = &out->candidates[order[k]];
+        if ((x->o->pick >= 0 && c->index != x->o->pick) || (*best >= 0 && !x->o->evaluate_all)) {
+            c->status = HANDS_CANDIDATE_UNTESTED;
+            continue;
+        }
+        hands_preshape pre;
+        double q[HANDS_ARM_JOINTS];
+        hands_status st = evaluate(x, c, &pre, q, err);
+        if (st != HANDS_OK)
+            return st;
+        if (c->status == HANDS_CANDIDATE_FEASIBLE && (*best < 0 || cheaper(c, &out->candidates[*best]))) {
+            *best = c->index;
+            out->preshape = pre.state;
+            out->pinch_finger = pre.pinch_finger;
+            memcpy(out->arm, q, sizeof q);
+        }
+    }
+    return HANDS_OK;
+}
+
+static void count_and_rank(hands_plan *out)
+{
+    int order[HANDS_CANDIDATE_MAX];
+    memset(out->rejected, 0, sizeof out->rejected);
+    for (int i = 0; i < out->count; i++)
+        if (out->candidates[i].status == HANDS_CANDIDATE_REJECTED)
+            out->rejected[out->candidates[i].rejected_by]++;
+    int n = sorted(out, HANDS_CANDIDATE_FEASIBLE, order);
+    for (int k = 0; k < n; k++)
+        out->candidates[order[k]].rank = k;
+}
+
+/* The grip force the object's weight needs (safety 2, two opposing contacts) and what the
+ * chosen structure can press for long in its mode (0.3 of its maximum). */
+static void grip(const hands_plan_input *in, const hands_plan_options *o, hands_plan *out)
+{
+    double L = hands_hand_model_spec(in->hand)->hand_length;
+    out->grip_strength = 0.3 * hands_structure_strength(out->structure, out->mode, L);
+    out->grip_force = o->mass > 0 ? 2 * o->mass * 9.81 / (2 * o->friction) : 0;
+}
+
+/* The modes to try in turn: the forced one; else the goal's in its order (or the preferred
+ * one) and then power, which holds what a pinch cannot. */
+static int mode_list(const hands_plan_input *in, const hands_plan_options *o, hands_grasp_mode *m)
+{
+    int n = 0;
+    if (o->mode != HANDS_GRASP_MODE_AUTO) {
+        m[n++] = o->mode;
+        return n;
+    }
+    if (in->goal && in->goal->mode_count > 0)
+        for (int i = 0; i < in->goal->mode_count && i < HANDS_GOAL_MAX_MODES; i++)
+            m[n++] = in->goal->modes[i];
+    else
+        m[n++] = o->preferred != HANDS_GRASP_MODE_AUTO ? o->preferred : HANDS_GRASP_MODE_PALMAR;
+    int has_power = 0;
+    for (int i = 0; i < n; i++)
+        has_power |= m[i] == HANDS_GRASP_MODE_POWER;
+    if (!has_power)
+        m[n++] = HANDS_GRASP_MODE_POWER;
+    return n;
+}
+
+/* Tests 5-6 and the choice in one mode, from the candidates that passed tests 1-4 (passed[]). */
+static hands_status plan_in_mode(context *x, hands_grasp_mode mode, const unsigned char *passed, hands_plan *out,
+                                 int *best, hands_error *err)
+{
+    x->mode = mode;
+    for (int i = 0; i < out->count; i++) {
+        hands_candidate *c = &out->candidates[i];
+        if (!passed[i])
+            continue;
+        c->status = HANDS_CANDIDATE_FEASIBLE, c->rejected_by = HANDS_TEST_NONE;
+        c->numbers[0] = c->numbers[1] = c->numbers[2] = 1;
+        c->cost = INFINITY, c->rank = -1, c->structure = HANDS_STRUCTURE_AUTO;
+        hands_status st = prepare(x, c, err);
+        if (st != HANDS_OK)
+            return st;
+    }
+    hands_status st = verify(x, out, best, err);
+    count_and_rank(out);
+    return st;
+}
+
+static hands_status no_choice(const hands_plan *out, int pick, hands_error *err)
+{
+    if (pick >= 0)
+        return hands__fail(err, HANDS_ERR_UNREACHABLE, "plan: candidate %d was rejected by the %s test", pick,
+                           hands_plan_test_name(out->candidates[pick].rejected_by));
+    const int *r = out->rejected;
+    return hands__fail(err, HANDS_ERR_UNREACHABLE,
+                       "plan: no candidate is feasible: %d of %d rejected by reach, %d by spread, %d by free, %d by goal,"
+                       " %d by wrist, %d by clear",
+                       r[HANDS_TEST_REACH], out->count, r[HANDS_TEST_SPREAD], r[HANDS_TEST_FREE], r[HANDS_TEST_GOAL],
+                       r[HANDS_TEST_WRIST], r[HANDS_TEST_CLEAR]);
 }
 
 hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_options *opts, hands_arm_ik_workspace *ws,
                              hands_plan *out, hands_error *err)
 {
     hands_plan_options o = opts ? *opts : hands_plan_options_defaults();
-    if (!in || !in->hand || !in->arm || !in->target || !in->env || !ws || !out ||
-        (in->obstacle_count > 0 && !in->obstacles) || !v3_isfinite(in->center))
-        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plan: NULL or bad input");
-    if (!(o.clearance > 0) || !(o.weight_translation >= 0) || !(o.weight_rotation >= 0) || !isfinite(o.clearance) ||
-        !isfinite(o.mass) || !(o.friction > 0) || !isfinite(o.friction))
-        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
-                           "plan: clearance %g m and friction %g must be > 0, weights >= 0, the mass finite", o.clearance,
-                           o.friction);
-    hands_grasp_mode mode = o.mode != HANDS_GRASP_MODE_AUTO ? o.mode
-                            : o.preferred != HANDS_GRASP_MODE_AUTO ? o.preferred : HANDS_GRASP_MODE_PALMAR;
-    double spreads[HANDS_FINGER_COUNT];
-    hands_candidate_options co = {o.reach > 0 ? o.reach : hands_arm_fingertip_reach(in->arm),
-                                  hands_hand_spreads(in->hand, spreads)};
-    memset(out, 0, sizeof *out);
-    hands_status st = hands_plan_candidates(in->env, &co, out->candidates, &out->count, err);
+    hands_status st = check_input(in, &o, ws, out, err);
     if (st != HANDS_OK)
         return st;
-    hands_system_postures own;
-    const hands_system_postures *sys = in->postures;
-    if (!sys && (st = hands_system_postures_compute(in->hand, &own, err)) != HANDS_OK)
+    context x;
+    memset(&x, 0, sizeof x);
+    x.in = in, x.o = &o, x.ws = ws;
+    x.mode = o.mode != HANDS_GRASP_MODE_AUTO ? o.mode : o.preferred != HANDS_GRASP_MODE_AUTO ? o.preferred
+                                                                                         : HANDS_GRASP_MODE_PALMAR;
+    memset(out, 0, sizeof *out);
+    out->chosen = -1;
+    if ((st = gather_candidates(in, &o, out, err)) != HANDS_OK)
         return st;
-    if (!sys)
-        sys = &own;
+    if (o.pick >= out->count)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plan: --pick %d, but there are %d candidates", o.pick,
+                           out->count);
+    hands_system_postures own;
+    x.sys = in->postures;
+    if (!x.sys && (st = hands_system_postures_compute(in->hand, &own, err)) != HANDS_OK)
+        return st;
+    if (!x.sys)
+        x.sys = &own;
     double q0[HANDS_ARM_JOINTS];
     if (in->arm_start)
         memcpy(q0, in->arm_start, sizeof q0);
     else
         hands_arm_default_rest(q0);
-    hands_arm_pose start;
-    if ((st = hands_arm_fk(in->arm, q0, &start, err)) != HANDS_OK)
+    if ((st = hands_arm_fk(in->arm, q0, &x.start, err)) != HANDS_OK)
         return st;
-    int best = -1;
-    for (int i = 0; i < out->count; i++) {
-        hands_candidate *c = &out->candidates[i];
-        hands_preshape pre;
-        double q[HANDS_ARM_JOINTS];
-        if (c->status == HANDS_CANDIDATE_FEASIBLE &&
-            (st = evaluate(in, &o, mode, ws, sys, &start, c, &pre, q, err)) != HANDS_OK)
+    unsigned char passed[HANDS_CANDIDATE_MAX];
+    for (int i = 0; i < out->count; i++)
+        passed[i] = out->candidates[i].status == HANDS_CANDIDATE_FEASIBLE;
+    hands_grasp_mode modes[HANDS_GRASP_MODE_COUNT];
+    int n_modes = mode_list(in, &o, modes), best = -1;
+    for (int m = 0; m < n_modes && best < 0; m++) {
+        if ((st = plan_in_mode(&x, modes[m], passed, out, &best, err)) != HANDS_OK)
             return st;
-        out->rejected[c->rejected_by]++;
-        int wanted = o.pick >= 0 ? i == o.pick : best < 0 || c->cost < out->candidates[best].cost;
-        if (c->status == HANDS_CANDIDATE_FEASIBLE && wanted) {
-            best = i;
-            out->preshape = pre.state;
-            out->pinch_finger = pre.pinch_finger;
-            memcpy(out->arm, q, sizeof q);
+        if (best < 0 || o.mode != HANDS_GRASP_MODE_AUTO || modes[m] == HANDS_GRASP_MODE_POWER)
+            continue;
+        out->mode = modes[m], out->structure = out->candidates[best].structure;
+        grip(in, &o, out);
+        if (out->grip_force > out->grip_strength) { /* too heavy to pinch: held against the palm */
+            static _Thread_local hands_plan precise;
+            precise = *out;
+            int held = -1;
+            if ((st = plan_in_mode(&x, HANDS_GRASP_MODE_POWER, passed, out, &held, err)) != HANDS_OK)
+                return st;
+            if (held >= 0)
+                best = held, modes[m] = HANDS_GRASP_MODE_POWER;
+            else
+                *out = precise;
         }
+        x.mode = modes[m];
     }
-    out->rejected[HANDS_TEST_NONE] = 0;
-    if (o.pick >= out->count)
-        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "plan: --pick %d, but there are %d candidates", o.pick,
-                           out->count);
-    if (o.pick >= 0 && best < 0)
-        return hands__fail(err, HANDS_ERR_UNREACHABLE, "plan: candidate %d was rejected by the %s test", o.pick,
-                           hands_plan_test_name(out->candidates[o.pick].rejected_by));
     if (best < 0)
-        return hands__fail(err, HANDS_ERR_UNREACHABLE,
-                           "plan: no candidate is feasible: %d of %d rejected by reach, %d by spread, %d by free, %d by goal,"
-                           " %d by wrist, %d by clear",
-                           out->rejected[HANDS_TEST_REACH], out->count, out->rejected[HANDS_TEST_SPREAD],
-                           out->rejected[HANDS_TEST_FREE], out->rejected[HANDS_TEST_GOAL], out->rejected[HANDS_TEST_WRIST],
-                           out->rejected[HANDS_TEST_CLEAR]);
+        return no_choice(out, o.pick, err);
     out->chosen = best;
-    out->mode = mode;
+    out->mode = x.mode;
     out->structure = out->candidates[best].structure;
-    double L = hands_hand_model_spec(in->hand)->hand_length;
-    out->grip_strength = 0.3 * hands_structure_strength(out->structure, mode, L);
-    out->grip_force = o.mass > 0 ? 2 * o.mass * 9.81 / (2 * o.friction) : 0;
-    if (o.mode == HANDS_GRASP_MODE_AUTO && out->grip_force > out->grip_strength) {
-        out->mode = HANDS_GRASP_MODE_POWER; /* too heavy to pinch: held against the palm */
-        out->grip_strength = 0.3 * hands_structure_strength(out->structure, out->mode, L);
-    }
+    grip(in, &o, out);
     if (o.structure != HANDS_STRUCTURE_AUTO && out->structure != o.structure) {
         const hands_candidate *c = &out->candidates[best];
-        const hands_surface *f = &in->env->surfaces[c->finger_surface];
-        double gap = fabs(v3_dot(v3_sub(f->center, in->env->surfaces[c->thumb_surface].center), c->pinch));
         hands_structure_choice sc;
-        return hands_plan_structure(in->hand, free_length(f, c->pinch, c->palm), gap, o.structure, &sc, err);
+        return hands_plan_structure(in->hand, c->free_length, c->gap, o.structure, &sc, err);
     }
     return HANDS_OK;
 }

@@ -13,12 +13,19 @@
 #include "core/vecmath.h"
 #include "hands/plan.h"
 
+static hands_plan_part part;
+
 static hands_environment gather(hands_vec3 dims, hands_vec3 at, const hands_scene_support *sup, hands_vec3 shoulder)
 {
     hands_primitive b = {HANDS_PRIMITIVE_BLOCK, {dims.x, dims.y, dims.z}, xform_make(quat_identity(), at)};
-    hands_environment e;
-    assert_int_equal(hands_environment_gather(&b, sup, NULL, 0, shoulder, NULL, &e, NULL), HANDS_OK);
-    return e;
+    assert_int_equal(hands_plan_part_make("whole", &b, 0, at, true, sup, NULL, 0, shoulder, NULL, &part, NULL), HANDS_OK);
+    return part.env;
+}
+
+static hands_status candidates(const hands_candidate_options *o, hands_candidate *c, int *n, hands_error *err)
+{
+    *n = 0;
+    return hands_plan_candidates(&part, 0, o, c, HANDS_CANDIDATE_MAX, n, err);
 }
 
 static int count_rejected(const hands_candidate *c, int n, hands_plan_test t)
@@ -41,8 +48,8 @@ static void test_block_within_reach(void **state)
     hands_environment e = gather(v3_make(0.06, 0.05, 0.04), v3_make(0.4, 0, 0.3), NULL, v3_make(0, 0, 0.3));
     hands_candidate c[HANDS_CANDIDATE_MAX];
     int n = -1;
-    hands_candidate_options o = {0.7, 0.09};
-    assert_int_equal(hands_plan_candidates(&e, &o, c, &n, NULL), HANDS_OK);
+    hands_candidate_options o = {0.7, 0.09, NULL, NULL, NULL, 0, 0};
+    assert_int_equal(candidates(&o, c, &n, NULL), HANDS_OK);
     assert_int_equal(n, 24);
     int seen[6][6][4];
     memset(seen, 0, sizeof seen);
@@ -68,11 +75,11 @@ static void test_block_within_reach(void **state)
 static void test_beyond_reach(void **state)
 {
     (void)state;
-    hands_environment e = gather(v3_make(0.06, 0.05, 0.04), v3_make(1.2, 0, 0.3), NULL, v3_make(0, 0, 0.3));
+    gather(v3_make(0.06, 0.05, 0.04), v3_make(1.2, 0, 0.3), NULL, v3_make(0, 0, 0.3));
     hands_candidate c[HANDS_CANDIDATE_MAX];
     int n;
-    hands_candidate_options o = {0.7, 0.09};
-    assert_int_equal(hands_plan_candidates(&e, &o, c, &n, NULL), HANDS_OK);
+    hands_candidate_options o = {0.7, 0.09, NULL, NULL, NULL, 0, 0};
+    assert_int_equal(candidates(&o, c, &n, NULL), HANDS_OK);
     assert_int_equal(count_rejected(c, n, HANDS_TEST_REACH), 24);
     for (int i = 0; i < n; i++) {
         /* the nearest face centre is 1.2 - 0.03 = 1.17 m away */
@@ -89,8 +96,8 @@ static void test_wider_than_spread(void **state)
     hands_environment e = gather(v3_make(0.12, 0.05, 0.04), v3_make(0.4, 0, 0.3), NULL, v3_make(0, 0, 0.3));
     hands_candidate c[HANDS_CANDIDATE_MAX];
     int n;
-    hands_candidate_options o = {0.7, 0.09};
-    assert_int_equal(hands_plan_candidates(&e, &o, c, &n, NULL), HANDS_OK);
+    hands_candidate_options o = {0.7, 0.09, NULL, NULL, NULL, 0, 0};
+    assert_int_equal(candidates(&o, c, &n, NULL), HANDS_OK);
     assert_int_equal(count_rejected(c, n, HANDS_TEST_SPREAD), 8);
     for (int i = 0; i < n; i++) {
         int across_x = axis_of(&e, c[i].thumb_surface) == 0;
@@ -112,16 +119,16 @@ static void test_on_the_table_and_goal(void **state)
     hands_environment e = gather(v3_make(0.06, 0.05, 0.04), v3_make(0.4, 0, 0.02), &table, v3_make(0, 0, 0.3));
     hands_candidate c[HANDS_CANDIDATE_MAX];
     int n;
-    hands_candidate_options o = {0.7, 0.09};
-    assert_int_equal(hands_plan_candidates(&e, &o, c, &n, NULL), HANDS_OK);
+    hands_candidate_options o = {0.7, 0.09, NULL, NULL, NULL, 0, 0};
+    assert_int_equal(candidates(&o, c, &n, NULL), HANDS_OK);
     assert_int_equal(count_rejected(c, n, HANDS_TEST_FREE), 8);
     for (int i = 0; i < n; i++)
         assert_int_equal(c[i].rejected_by == HANDS_TEST_FREE, axis_of(&e, c[i].thumb_surface) == 2);
     hands_goal g;
     memset(&g, 0, sizeof g);
     g.keep_free = HANDS_SURFACE_SIDE;
-    hands_environment_apply_goal(&e, &g);
-    assert_int_equal(hands_plan_candidates(&e, &o, c, &n, NULL), HANDS_OK);
+    hands_environment_apply_goal(&part.env, &g);
+    assert_int_equal(candidates(&o, c, &n, NULL), HANDS_OK);
     assert_int_equal(count_rejected(c, n, HANDS_TEST_FREE), 8);
     assert_int_equal(count_rejected(c, n, HANDS_TEST_GOAL), 16);
 }
@@ -129,16 +136,16 @@ static void test_on_the_table_and_goal(void **state)
 static void test_bad_input(void **state)
 {
     (void)state;
-    hands_environment e = gather(v3_make(0.06, 0.05, 0.04), v3_make(0.4, 0, 0.3), NULL, v3_make(0, 0, 0.3));
+    gather(v3_make(0.06, 0.05, 0.04), v3_make(0.4, 0, 0.3), NULL, v3_make(0, 0, 0.3));
     hands_candidate c[HANDS_CANDIDATE_MAX];
     int n;
-    hands_candidate_options bad = {0, 0.09};
+    hands_candidate_options bad = {0, 0.09, NULL, NULL, NULL, 0, 0};
     hands_error err;
-    assert_int_equal(hands_plan_candidates(&e, &bad, c, &n, &err), HANDS_ERR_INVALID_ARGUMENT);
+    assert_int_equal(candidates(&bad, c, &n, &err), HANDS_ERR_INVALID_ARGUMENT);
     assert_non_null(strstr(err.message, "reach"));
     bad.reach = 0.7, bad.max_spread = NAN;
-    assert_int_equal(hands_plan_candidates(&e, &bad, c, &n, NULL), HANDS_ERR_INVALID_ARGUMENT);
-    assert_int_equal(hands_plan_candidates(NULL, &bad, c, &n, NULL), HANDS_ERR_INVALID_ARGUMENT);
+    assert_int_equal(candidates(&bad, c, &n, NULL), HANDS_ERR_INVALID_ARGUMENT);
+    assert_int_equal(hands_plan_candidates(NULL, 0, &bad, c, HANDS_CANDIDATE_MAX, &n, NULL), HANDS_ERR_INVALID_ARGUMENT);
     assert_string_equal(hands_plan_test_name(HANDS_TEST_SPREAD), "spread");
     assert_null(hands_plan_test_name(HANDS_TEST_COUNT));
 }

@@ -21,7 +21,7 @@ typedef struct world {
     hands_arm_ik_workspace *ws;
     hands_primitive block;
     hands_scene_support table;
-    hands_environment env;
+    hands_plan_part part;
     hands_plan_input in;
 } world;
 
@@ -38,8 +38,10 @@ static void make_world(world *w, hands_vec3 at, hands_vec3 dims)
     double q[HANDS_ARM_JOINTS];
     hands_arm_default_rest(q);
     assert_int_equal(hands_arm_fk(w->arm, q, &start, NULL), HANDS_OK);
-    assert_int_equal(hands_environment_gather(&w->block, &w->table, NULL, 0, start.shoulder, NULL, &w->env, NULL), HANDS_OK);
-    w->in = (hands_plan_input){w->hand, w->arm, &w->block, at, &w->env, &w->table, NULL, 0, NULL, NULL};
+    assert_int_equal(hands_plan_part_make("whole", &w->block, 0, at, true, &w->table, NULL, 0, start.shoulder, NULL,
+                                          &w->part, NULL),
+                     HANDS_OK);
+    w->in = (hands_plan_input){w->hand, w->arm, &w->part, 1, &w->table, NULL, 0, NULL, NULL, NULL};
 }
 
 static void free_world(world *w)
@@ -61,13 +63,28 @@ static void test_block_on_table(void **state)
     world w;
     /* a 4 x 4 x 6 cm block in front of the right shoulder */
     make_world(&w, v3_make(0.1, -0.2, 0.03), v3_make(0.04, 0.04, 0.06));
-    hands_plan p;
+    static hands_plan p, lazy;
     hands_error e;
-    hands_status st = hands_plan_make(&w.in, NULL, w.ws, &p, &e);
+    hands_plan_options all = hands_plan_options_defaults();
+    all.evaluate_all = true;
+    hands_status st = hands_plan_make(&w.in, &all, w.ws, &p, &e);
     if (st != HANDS_OK)
         print_error("%s\n", e.message);
     assert_int_equal(st, HANDS_OK);
     assert_int_equal(p.count, 24);
+    /* by default tests 5-6 stop at the first candidate that passes: one feasible, the others
+     * rejected or untested, and the rejections of tests 1-4 the same */
+    assert_int_equal(hands_plan_make(&w.in, NULL, w.ws, &lazy, NULL), HANDS_OK);
+    int feasible = 0, untested = 0;
+    for (int i = 0; i < lazy.count; i++) {
+        feasible += lazy.candidates[i].status == HANDS_CANDIDATE_FEASIBLE;
+        untested += lazy.candidates[i].status == HANDS_CANDIDATE_UNTESTED;
+    }
+    assert_int_equal(feasible, 1);
+    assert_int_equal(lazy.candidates[lazy.chosen].status, HANDS_CANDIDATE_FEASIBLE);
+    assert_int_equal(lazy.rejected[HANDS_TEST_FREE], p.rejected[HANDS_TEST_FREE]);
+    assert_true(untested + feasible + lazy.rejected[HANDS_TEST_WRIST] + lazy.rejected[HANDS_TEST_CLEAR] ==
+                24 - lazy.rejected[HANDS_TEST_FREE]);
     const hands_candidate *c = &p.candidates[p.chosen];
     assert_int_equal(c->status, HANDS_CANDIDATE_FEASIBLE);
     /* the bottom face's pair is blocked by the table: 8 candidates */
@@ -85,6 +102,12 @@ static void test_block_on_table(void **state)
         double cost = test_dist(k->wrist.pos, start.palm.pos) + 0.1 * quat_angle(k->wrist.rot, start.palm.rot);
         assert_near(k->cost, cost, 1e-9);
         assert_true(c->cost <= k->cost);
+        /* the rank: how many feasible ones are cheaper (ties to the lower index) */
+        int below = 0;
+        for (int j = 0; j < p.count; j++)
+            below += p.candidates[j].status == HANDS_CANDIDATE_FEASIBLE &&
+                     (p.candidates[j].cost < cost - 1e-12 || (fabs(p.candidates[j].cost - k->cost) <= 1e-12 && j < i));
+        assert_int_equal(k->rank, below);
         checked++;
     }
     assert_true(checked >= 3);
@@ -104,7 +127,7 @@ static void test_block_on_table(void **state)
     hands_vec3 o_rest = {off.x - o_along * side.x, off.y - o_along * side.y, off.z - o_along * side.z};
     assert_true(sqrt(o_rest.x * o_rest.x + o_rest.y * o_rest.y + o_rest.z * o_rest.z) < 1e-3);
     assert_true(o_along <= 1e-3 && o_along >= -0.03); /* the line lies on the palm's side of the centre */
-    hands_vec3 normal = w.env.surfaces[c->thumb_surface].normal;
+    hands_vec3 normal = w.part.env.surfaces[c->thumb_surface].normal;
     assert_true(acos(fmin(1, -(d.x * normal.x + d.y * normal.y + d.z * normal.z))) < 2 * 3.14159265358979 / 180);
     /* nothing inside the block or the table */
     hands_body b;
@@ -123,7 +146,7 @@ static void test_block_on_table(void **state)
         if (i != p.chosen && p.candidates[i].status == HANDS_CANDIDATE_FEASIBLE) {
             hands_plan_options o = hands_plan_options_defaults();
             o.pick = i;
-            hands_plan q2;
+            static hands_plan q2;
             assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &q2, NULL), HANDS_OK);
             assert_int_equal(q2.chosen, i);
             break;
@@ -133,7 +156,7 @@ static void test_block_on_table(void **state)
         if (p.candidates[i].rejected_by == HANDS_TEST_FREE) {
             hands_plan_options o = hands_plan_options_defaults();
             o.pick = i;
-            hands_plan q2;
+            static hands_plan q2;
             assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &q2, &e), HANDS_ERR_UNREACHABLE);
             assert_non_null(strstr(e.message, "free"));
             break;
@@ -147,7 +170,7 @@ static void test_beyond_reach(void **state)
     (void)state;
     world w;
     make_world(&w, v3_make(1.5, 0, 0.03), v3_make(0.05, 0.05, 0.06));
-    hands_plan p;
+    static hands_plan p;
     hands_error e;
     assert_int_equal(hands_plan_make(&w.in, NULL, w.ws, &p, &e), HANDS_ERR_UNREACHABLE);
     assert_int_equal(p.rejected[HANDS_TEST_REACH], 24);
@@ -163,7 +186,7 @@ static void test_forced_structure(void **state)
     make_world(&w, v3_make(0.1, -0.2, 0.03), v3_make(0.02, 0.02, 0.06));
     hands_plan_options o = hands_plan_options_defaults();
     o.structure = HANDS_STRUCTURE_FIVE_TIMRL;
-    hands_plan p;
+    static hands_plan p;
     hands_error e;
     hands_status st = hands_plan_make(&w.in, &o, w.ws, &p, &e);
     assert_int_equal(st, HANDS_ERR_INVALID_ARGUMENT);
@@ -182,7 +205,7 @@ static void test_power_by_weight(void **state)
     world w;
     make_world(&w, v3_make(0.1, -0.2, 0.03), v3_make(0.04, 0.04, 0.06));
     hands_plan_options o = hands_plan_options_defaults();
-    hands_plan p;
+    static hands_plan p;
     o.mass = 2;
     assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &p, NULL), HANDS_OK);
     assert_int_equal(p.mode, HANDS_GRASP_MODE_POWER);

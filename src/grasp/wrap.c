@@ -1,0 +1,123 @@
+/* The power grasp's wrap (plan.h): the palm brought against the object, then every digit
+ * closed onto it. */
+#include <math.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "core/vecmath.h"
+#include "hands/body.h"
+#include "hands/plan.h"
+
+/* Least distance of the links of digit f (f < 0: the palm) to the target. */
+static double digit_distance(const hands_hand_model *model, const hands_hand_state *s, const hands_transform *palm,
+                             const hands_primitive *target, int f)
+{
+    hands_body b;
+    if (hands_body_of_hand(model, s, palm, &b, NULL) != HANDS_OK)
+        return -INFINITY;
+    double least = INFINITY;
+    for (int i = 0; i < b.count; i++) {
+        const hands_body_part *p = &b.part[i];
+        int mine = f < 0 ? p->kind == HANDS_BODY_PALM : p->kind == HANDS_BODY_LINK && p->digit == f;
+        double d;
+        if (mine && hands_body_part_primitive_distance(p, target, &d, NULL) == HANDS_OK)
+            least = fmin(least, d);
+    }
+    return least;
+}
+
+/* Digit f at s on its path: s in [-1, 0] from its open end (a finger: flat; the thumb: its
+ * widest opposition, hands_hand_max_spread_posture) to `from`, s in [0, 1] from `from` to the
+ * fist. */
+static void along(const hands_hand_model *model, const hands_system_postures *sys, int f, const double *from, double s,
+                  hands_hand_state *st)
+{
+    int o = hands_finger_offset((hands_finger)f), n = hands_finger_dof((hands_finger)f);
+    double open[HANDS_THUMB_DOF], finger[HANDS_FINGER_DOF];
+    const double *to = sys->posture[HANDS_POSTURE_FIST].q + o;
+    if (s < 0 && f == HANDS_THUMB) {
+        hands_hand_max_spread_posture(model, HANDS_INDEX, open, finger);
+        to = open;
+    } else if (s < 0) {
+        to = sys->posture[HANDS_POSTURE_FLAT].q + o;
+    }
+    double a = fabs(s);
+    for (int j = 0; j < n; j++)
+        st->q[o + j] = from[j] + a * (to[j] - from[j]);
+}
+
+/* Closes digit f from its posture in *st toward the fist (or opens it toward flat when it cuts
+ * into the target already) to the last posture at least `keep` from the target. */
+static void close_digit(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
+                        const hands_transform *palm, int f, double keep, hands_hand_state *st)
+{
+    double from[HANDS_THUMB_DOF];
+    int o = hands_finger_offset((hands_finger)f), n = hands_finger_dof((hands_finger)f);
+    memcpy(from, st->q + o, n * sizeof(double));
+    double lo = NAN, hi = NAN; /* the last clear step before the first that is not */
+    for (int k = 0; k <= 20 && isnan(hi); k++) {
+        double s = -1 + 0.1 * k;
+        along(model, sys, f, from, s, st);
+        if (digit_distance(model, st, palm, target, f) >= keep)
+            lo = s;
+        else if (!isnan(lo))
+            hi = s;
+    }
+    if (isnan(lo)) { /* nowhere clear: leave it as it was */
+        along(model, sys, f, from, 0, st);
+        return;
+    }
+    for (int i = 0; i < 10 && !isnan(hi); i++) {
+        double mid = 0.5 * (lo + hi);
+        along(model, sys, f, from, mid, st);
+        if (digit_distance(model, st, palm, target, f) >= keep)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    along(model, sys, f, from, lo, st);
+}
+
+/* The palm frame with its back toward palm_side and the fingers along pinch (across palm_side),
+ * so that a cylinder's axis lies across the palm, at `center` in front of the distal half of
+ * the palm and `away` beyond the palm's surface. */
+static hands_transform wrap_frame(const hands_hand_model *model, const hands_hand_state *state, hands_vec3 center,
+                                  hands_vec3 pinch, hands_vec3 palm_side, double away)
+{
+    v3 z = palm_side, x = v3_normalize_or(v3_madd(pinch, z, -v3_dot(pinch, z)), v3_make(0, 0, 0)), y = v3_cross(z, x);
+    m3 r = {{{x.x, y.x, z.x}, {x.y, y.y, z.y}, {x.z, y.z, z.z}}};
+    hands_transform id = xform_make(quat_identity(), v3_make(0, 0, 0)), pose = xform_make(quat_from_m3(&r), center);
+    hands_body b;
+    v3 at = v3_make(0.06, 0, 0);
+    if (hands_body_of_hand(model, state, &id, &b, NULL) == HANDS_OK) {
+        int k = hands_body_find(&b, HANDS_BODY_PALM, -1, -1);
+        const hands_shape *palm = &b.part[k].shape;
+        at = v3_make(palm->pose.pos.x + palm->half_extents.x, palm->pose.pos.y,
+                     palm->pose.pos.z - palm->half_extents.z - away);
+    }
+    pose.pos = v3_sub(center, quat_rotate(pose.rot, at));
+    return pose;
+}
+
+hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
+                             hands_vec3 center, hands_vec3 pinch, hands_vec3 palm_side, double clearance,
+                             hands_hand_state *state, hands_transform *palm_pose, hands_error *err)
+{
+    if (!model || !sys || !target || !state || !palm_pose || !(clearance > 0) || !isfinite(clearance) ||
+        !(fabs(v3_norm(palm_side) - 1) < 1e-6) || !v3_isfinite(center) || !(v3_norm(v3_cross(pinch, palm_side)) > 0.1))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "wrap: NULL argument, bad clearance, palm side or pinch");
+    hands_status st = hands_primitive_validate(target, err);
+    if (st != HANDS_OK)
+        return st;
+    *state = sys->posture[HANDS_POSTURE_REST];
+    *palm_pose = wrap_frame(model, state, center, pinch, palm_side, 0.1);
+    for (int i = 0; i < 4; i++) { /* the palm to `clearance` from the object, along the palm side */
+        double d = digit_distance(model, state, palm_pose, target, -1);
+        if (!isfinite(d))
+            return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "wrap: the hand's pose is not finite");
+        palm_pose->pos = v3_madd(palm_pose->pos, palm_side, clearance - d);
+    }
+    for (int f = HANDS_FINGER_COUNT - 1; f >= 0; f--) /* the fingers first, then the thumb over them */
+        close_digit(model, sys, target, palm_pose, f, 0.5 * clearance, state);
+    return HANDS_OK;
+}
