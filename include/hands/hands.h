@@ -20,5 +20,6 @@
 #include "hands/plan.h"
 #include "hands/classify.h"
 #include "hands/environment.h"
+#include "hands/quality.h"
 
 #endif /* HANDS_H */
