@@ -44,8 +44,9 @@ typedef struct hands_quality_options {
     double tolerance;    /* force closure when q1 > tolerance (default 1e-9). q1 is in units of
                             the unit normal force, so primitive wrenches are of order 1 and
                             round-off of order 1e-15 */
-    bool volume;         /* compute gws_volume (default true; false saves qhull's area and
-                            volume pass, gws_volume is then 0) */
+    bool volume;         /* compute gws_volume (default true). false: Q1 and force closure
+                            alone, from a partial hull several times faster; gws_volume is
+                            then 0 */
 } hands_quality_options;
 
 hands_quality_options hands_quality_options_defaults(void);
@@ -75,10 +76,13 @@ typedef struct hands_quality {
                             wrenches span less than 6 dimensions or volume was not asked for */
     int wrench_count;    /* primitive wrenches: contact_count x cone_edges (contact_count when
                             frictionless) */
-    int rank;            /* 0 .. 6: the dimension of the space the wrenches span; < 6 is never
+    int rank;            /* 0 .. 6: the dimension of the space the wrenches span (Gram-Schmidt,
+                            tolerance 1e-9); < 6 is never
                             force closure (e.g. two contacts cannot resist the torque about the
                             line between them) */
-    int facet_count;     /* the hull's facets (simplices, qhull "Qt"); 0 when it has no volume */
+    int facet_count;     /* facets of the hull qhull built: the whole hull when volume is on,
+                            the hull grown toward the nearest facet when it is off (fewer); 0
+                            when no hull was built */
     double torque_scale; /* m: the one used */
     double weakest[6];   /* unit (fx, fy, fz, tx, ty, tz), torques divided by torque_scale: the
                             outward normal of the nearest facet, the direction of disturbing
@@ -99,8 +103,11 @@ hands_status hands_quality_wrenches(const hands_quality_input *in, const hands_q
                                     int capacity, int *count, double *torque_scale, hands_error *err);
 
 /* Force closure, Q1 and the grasp wrench space's volume (hands_quality) of the contacts in in.
- * opts NULL: defaults. The hull is qhull's (reentrant libqhull_r, options "Qt"; "QJ" once more
- * when that fails on precision), computed only when the wrenches span all 6 dimensions;
+ * opts NULL: defaults. The hull is qhull's (reentrant libqhull_r): with opts->volume the whole
+ * hull (options "Q0", then "Qt", then "QJ" when qhull meets precision problems), without it a
+ * hull grown from a few wrenches toward the origin's nearest facet (qh_addpoint), which gives
+ * the same Q1 and force closure much faster (docs/quality.md). Built only when the wrenches
+ * span all 6 dimensions;
  * otherwise, as for fewer than 7 wrenches or no contacts, the result is not force closure with
  * q1 = 0 and no volume, and no error. Allocates (the wrench array and qhull's own memory) and
  * frees it all before returning; qhull's messages go to a memory buffer, never to stdout or

@@ -284,8 +284,8 @@ static hands_status whole_hull(double *w, int n, const hands_quality_options *o,
  * whole hull; and if the whole set's support along the nearest facet's normal is no higher
  * than that facet, the whole hull has a facet there too and Q1(all) = Q1(S). So: start from
  * the wrenches extreme along the 12 axis directions, and while some wrench lies beyond the
- * nearest facet, add the one furthest beyond it (qh_addpoint). A grasp's hull then needs about
- * half the wrenches and a fraction of the facets (what an expanding-polytope search does). */
+ * nearest facet, add the one furthest beyond it (qh_addpoint), as an expanding-polytope search
+ * does. A five-finger grasp's grown hull has a fifth of the whole hull's facets or fewer. */
 typedef struct growth {
     double *w;      /* [6 n] all wrenches; qhull keeps pointers into it */
     int n;

@@ -532,6 +532,37 @@ static void test_degenerate(void **state)
     }
 }
 
+/* Each contact of the sphere grasp above doubled 1e-14 m away: qhull's fast options fail on
+ * such input (precision, topology, wide-facet errors), and the library falls back to merged
+ * facets and then joggled input, and from the grown hull to the whole one. The same Q1. */
+static void doubled_octahedron(grasp *g, double eps)
+{
+    grasp h;
+    octahedron(&h, 0.5, 8);
+    *g = h;
+    g->count = 0;
+    for (int i = 0; i < 6; i++) {
+        grasp_add(g, h.p[i], h.n[i]);
+        grasp_add(g, v(h.p[i].x + eps * (i + 1), h.p[i].y - eps * (2 * i + 1), h.p[i].z + eps * 0.5 * i), h.n[i]);
+    }
+}
+
+static void test_fallbacks(void **state)
+{
+    (void)state;
+    const double eps[3] = {1e-8, 1e-12, 1e-14};
+    for (int k = 0; k < 3; k++) {
+        grasp g;
+        doubled_octahedron(&g, eps[k]);
+        for (int volume = 0; volume < 2; volume++) {
+            hands_quality q = eval(&g, volume);
+            assert_true(q.force_closure);
+            assert_int_equal(q.wrench_count, 96);
+            assert_near(q.q1, 0.5 * sqrt(2.0 / 3), 1e-6);
+        }
+    }
+}
+
 /* Nothing reaches stdout or stderr, from degenerate and symmetric hulls (where qhull complains
  * and the library retries) alike. */
 static void test_silent(void **state)
@@ -549,6 +580,8 @@ static void test_silent(void **state)
     hands_quality q1 = eval(&g, true);
     octahedron(&g, 0.5, 8);
     hands_quality q2 = eval(&g, true), q3 = eval(&g, false);
+    doubled_octahedron(&g, 1e-14);
+    hands_quality q4 = eval(&g, true), q5 = eval(&g, false);
     grasp_init(&g, 0.5);
     for (int i = 0; i < 4; i++)
         grasp_add(&g, v(0, 0, i - 1.5), i % 2 ? v(1, 0, 0) : v(-1, 0, 0));
@@ -563,7 +596,7 @@ static void test_silent(void **state)
     long size = ftell(tmp);
     fclose(tmp);
     assert_int_equal(size, 0);
-    assert_true(q1.force_closure && q2.force_closure && q3.force_closure);
+    assert_true(q1.force_closure && q2.force_closure && q3.force_closure && q4.force_closure && q5.force_closure);
 }
 
 /* ---- bad input ------------------------------------------------------------------------------- */
@@ -645,7 +678,8 @@ int main(void)
         cmocka_unit_test(test_box_by_hand), cmocka_unit_test(test_sphere_by_hand),
         cmocka_unit_test(test_enumeration), cmocka_unit_test(test_paths_and_invariance),
         cmocka_unit_test(test_two_opposite), cmocka_unit_test(test_one_side),
-        cmocka_unit_test(test_degenerate),  cmocka_unit_test(test_silent),
+        cmocka_unit_test(test_degenerate),  cmocka_unit_test(test_fallbacks),
+        cmocka_unit_test(test_silent),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
