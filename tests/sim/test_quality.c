@@ -6,6 +6,7 @@
  * force closure, degenerate input, and bad input. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -441,6 +442,64 @@ static void test_paths_and_invariance(void **state)
     assert_true(closed > 5 && closed < 35); /* both kinds were tried */
 }
 
+/* Two threads evaluating the same grasps at once get what one thread got alone: each call has
+ * its own qhull state. */
+#define THREAD_GRASPS 12
+
+typedef struct thread_job {
+    grasp g[THREAD_GRASPS];
+    hands_quality q[THREAD_GRASPS][2];
+} thread_job;
+
+static void *thread_run(void *arg)
+{
+    thread_job *j = arg;
+    for (int i = 0; i < THREAD_GRASPS; i++)
+        for (int volume = 0; volume < 2; volume++) {
+            j->g[i].o.volume = volume;
+            hands_quality_evaluate(&j->g[i].in, &j->g[i].o, &j->q[i][volume], NULL);
+        }
+    return NULL;
+}
+
+static void test_threads(void **state)
+{
+    (void)state;
+    static thread_job jobs[2];
+    test_rng r;
+    test_rng_seed(&r, 5);
+    for (int i = 0; i < THREAD_GRASPS; i++) {
+        grasp *g = &jobs[0].g[i];
+        grasp_init(g, 0.5);
+        for (int c = 0; c < 5; c++) {
+            double u[6];
+            random_direction(&r, u);
+            double len = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+            sphere_add(g, v(u[0] / len, u[1] / len, u[2] / len));
+        }
+    }
+    jobs[1] = jobs[0];
+    for (int k = 0; k < 2; k++) /* the copies' inputs point at their own arrays */
+        for (int i = 0; i < THREAD_GRASPS; i++)
+            jobs[k].g[i].in.points = jobs[k].g[i].p, jobs[k].g[i].in.normals = jobs[k].g[i].n;
+    hands_quality alone[THREAD_GRASPS][2];
+    for (int i = 0; i < THREAD_GRASPS; i++)
+        for (int volume = 0; volume < 2; volume++)
+            alone[i][volume] = eval(&jobs[0].g[i], volume);
+    pthread_t th[2];
+    for (int k = 0; k < 2; k++)
+        assert_int_equal(pthread_create(&th[k], NULL, thread_run, &jobs[k]), 0);
+    for (int k = 0; k < 2; k++)
+        pthread_join(th[k], NULL);
+    for (int k = 0; k < 2; k++)
+        for (int i = 0; i < THREAD_GRASPS; i++)
+            for (int volume = 0; volume < 2; volume++) {
+                assert_int_equal(jobs[k].q[i][volume].force_closure, alone[i][volume].force_closure);
+                assert_near(jobs[k].q[i][volume].q1, alone[i][volume].q1, 1e-9);
+                assert_near(jobs[k].q[i][volume].gws_volume, alone[i][volume].gws_volume, 1e-9);
+            }
+}
+
 /* ---- not force closure, degenerate input ----------------------------------------------------- */
 
 /* Two opposite contacts: every wrench has no torque about the line between them (p x d is
@@ -679,7 +738,7 @@ int main(void)
         cmocka_unit_test(test_enumeration), cmocka_unit_test(test_paths_and_invariance),
         cmocka_unit_test(test_two_opposite), cmocka_unit_test(test_one_side),
         cmocka_unit_test(test_degenerate),  cmocka_unit_test(test_fallbacks),
-        cmocka_unit_test(test_silent),
+        cmocka_unit_test(test_threads),     cmocka_unit_test(test_silent),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
