@@ -93,7 +93,7 @@ typedef struct hands_quality {
  * the centre of mass divided by the torque scale), contact by contact and edge by edge.
  * Edge j of a contact with inward normal n is the force n + mu (cos a_j t1 + sin a_j t2),
  * a_j = 2 pi j / cone_edges, with GraspIt!'s tangent frame: t1 = n x X normalised (n x Z when
- * n is along X), t2 = n x t1. wrenches has room for capacity wrenches (6 capacity doubles);
+ * |n.x| > 1 - 1e-9), t2 = n x t1. wrenches has room for capacity wrenches (6 capacity doubles);
  * *count receives how many there are, *torque_scale (may be NULL) the scale used (m). No
  * allocation. HANDS_ERR_INVALID_ARGUMENT for NULL arguments, a non-finite value or a normal
  * that is not unit (the message names the contact and the value), bad options, or a torque

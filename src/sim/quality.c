@@ -94,7 +94,7 @@ static double largest_radius(const hands_quality_input *in)
  * 8-edge cone is not round, and turning it changes Q1 by a few percent. */
 static void tangent_frame(v3 n, v3 *t1, v3 *t2)
 {
-    v3 ref = fabs(n.x) > 1 - 1e-12 ? v3_make(0, 0, 1) : v3_make(1, 0, 0);
+    v3 ref = fabs(n.x) > 1 - 1e-9 ? v3_make(0, 0, 1) : v3_make(1, 0, 0); /* GraspIt!'s MACHINE_ZERO */
     *t1 = v3_normalize_or(v3_cross(n, ref), v3_make(0, 1, 0));
     *t2 = v3_cross(n, *t1);
 }
