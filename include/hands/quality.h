@@ -1,7 +1,7 @@
 /* HANDS grasp quality: force closure, the Ferrari-Canny epsilon quality (Q1) and the volume of
  * the grasp wrench space of a set of frictional point contacts on an object, normalised as
  * GraspIt! does so that the figures compare with its "Epsilon" and "Volume" measures
- * (docs/quality.md gives the definitions, where each choice comes from, and a worked example).
+ * (docs/quality.md gives the definitions, where each choice comes from, and worked examples).
  *
  * In short: each contact's Coulomb cone is linearised by cone_edges edges; each edge gives one
  * primitive wrench, the force n + mu d (a unit normal force plus the friction at the cone's
