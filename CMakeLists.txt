@@ -41,6 +41,9 @@ function(hands_embed name source)
   set(HANDS_GENERATED_SOURCES ${HANDS_GENERATED_SOURCES} ${PROJECT_BINARY_DIR}/generated/${name}.c PARENT_SCOPE)
 endfunction()
 hands_embed(hands__goals_json data/goals.json)
+# The WebXR generic hand (MIT, data/generic-hand) that the glTF exporter skins.
+hands_embed(hands__rig_right_glb data/generic-hand/right.glb)
+hands_embed(hands__rig_left_glb data/generic-hand/left.glb)
 
 # ---- the library: one object set, built static and shared under the name "hands" ----
 file(GLOB HANDS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*/*.c)

@@ -20,5 +20,7 @@
 #include "hands/plan.h"
 #include "hands/classify.h"
 #include "hands/environment.h"
+#include "hands/timeline.h"
+#include "hands/export.h"
 
 #endif /* HANDS_H */
