@@ -74,24 +74,6 @@ static void print_text(const hands_hand_model *m)
     }
 }
 
-/* The hand built from a rig's bind pose; NULL after printing the error (*rc = 1). */
-static hands_hand_model *model_from_rig(const char *path, const hand_cli *h, int *rc)
-{
-    hands_side side;
-    hands_rig_joints palm;
-    if ((*rc = rig_cli_load(path, h, NULL, &side, &palm)) != 0)
-        return NULL;
-    hands_hand_spec spec;
-    hands_hand_model *m = NULL;
-    hands_error err;
-    if (hands_hand_spec_from_rig(&palm, side, &spec, &err) != HANDS_OK ||
-        hands_hand_model_create_from_spec(&spec, &m, &err) != HANDS_OK) {
-        *rc = rig_cli_fail(path, &err);
-        return NULL;
-    }
-    return m;
-}
-
 int cli_cmd_model(int argc, char **argv)
 {
     hand_cli h;
@@ -119,7 +101,7 @@ int cli_cmd_model(int argc, char **argv)
     if (rig && (h.model_path || h.size_given))
         return cli_usage(USAGE, "--from-rig takes its sizes from the rig: no --model, --hand-length or --hand-breadth");
     int mrc = 0;
-    hands_hand_model *m = rig ? model_from_rig(rig, &h, &mrc) : hand_cli_model(&h, USAGE, &mrc);
+    hands_hand_model *m = rig ? rig_cli_model(rig, &h, &mrc) : hand_cli_model(&h, USAGE, &mrc);
     if (!m)
         return mrc;
     hands_error err;

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "posture_cli.h"
+#include "rig_cli.h"
 
 static const char *const USAGE =
     "hands posture [--library FILE] [--hand-length L] [--hand-breadth B] [--side left|right] [--preset P]"
@@ -12,6 +13,9 @@ static const char *const USAGE =
     "  delete NAME | rename OLD NEW [--overwrite]\n"
     "  close|open|spread --group LETTERS --amount A [--from POSTURE] [--save NAME]\n"
     "  paste POSTURE --group LETTERS [--from POSTURE] [--save NAME]\n"
+    "  export NAME -o FILE.glb|FILE.bvh [--from POSTURE] [--duration S] [--fps N] [--from-rig RIG]\n"
+    "    (an animation from --from (rest) to NAME, the arm at rest: glTF with the WebXR hand's skin\n"
+    "    when the model is the rig's (--from-rig data/generic-hand/right.glb), else its own joints)\n"
     "  import FILE [--name NAME] [--fit-size]   (a glTF .glb/.gltf rig with WebXR hand joint names, or\n"
     "    a joint list as 'show --json' writes it: fits the angles, --fit-size the hand's size too,\n"
     "    reports the residual of every joint (m); --name saves the posture)\n"
@@ -44,6 +48,11 @@ static int parse_option(int argc, char **argv, int *i, posture_args *a)
         return take_value(argc, argv, i, &a->group);
     if (!strcmp(o, "--name"))
         return take_value(argc, argv, i, &a->name);
+    if (!strcmp(o, "--from-rig"))
+        return take_value(argc, argv, i, &a->rig);
+    int x = posture_export_option(argc, argv, i, a, USAGE);
+    if (x)
+        return x == 1 ? 0 : x;
     if (!strcmp(o, "--fit-size")) {
         a->fit_size = 1;
         return 0;
@@ -86,7 +95,7 @@ static int parse(int argc, char **argv, posture_args *a)
             printf("usage: %s\n", USAGE);
             return -1;
         }
-        if (!strncmp(argv[i], "--", 2)) {
+        if (!strncmp(argv[i], "--", 2) || !strcmp(argv[i], "-o")) {
             int rc = parse_option(argc, argv, &i, a);
             if (rc)
                 return rc;
@@ -98,7 +107,9 @@ static int parse(int argc, char **argv, posture_args *a)
     }
     if (a->nwords == 0)
         return cli_usage(USAGE, "a command is required (list, show, save, delete, rename, close, open, spread,"
-                                " paste, pinch, spreads, import)");
+                                " paste, pinch, spreads, import, export)");
+    if (a->rig && (a->hand.model_path || a->hand.size_given))
+        return cli_usage(USAGE, "--from-rig takes its sizes from the rig: no --model, --hand-length or --hand-breadth");
     return 0;
 }
 
@@ -108,7 +119,7 @@ static int words_of(const char *cmd)
     static const struct { const char *name; int words; } table[] = {
         {"list", 1}, {"spreads", 1}, {"show", 2}, {"pinch", 2}, {"save", 2}, {"delete", 2},
         {"rename", 3}, {"close", 1}, {"open", 1}, {"spread", 1}, {"paste", 2},
-        {"import", 2}};
+        {"import", 2}, {"export", 2}};
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
         if (!strcmp(cmd, table[i].name))
             return table[i].words;
@@ -161,6 +172,11 @@ static int resolve(const posture_ctx *c, const char *name, posture_view *v, char
         return CLI_EXIT_FAIL;
     }
     return 0;
+}
+
+int posture_resolve(const posture_ctx *c, const char *name, posture_view *v, char *desc, size_t desc_cap)
+{
+    return resolve(c, name, v, desc, desc_cap);
 }
 
 int posture_check_new_name(const char *name)
@@ -431,6 +447,8 @@ static int run(posture_ctx *c)
         return cmd_rename(c, a->words[1], a->words[2]);
     if (!strcmp(cmd, "import"))
         return posture_cmd_import(c, a->words[1]);
+    if (!strcmp(cmd, "export"))
+        return posture_cmd_export(c, a->words[1]);
     return cmd_control(c, cmd, a->words[1]);
 }
 
@@ -451,7 +469,7 @@ int cli_cmd_posture(int argc, char **argv)
     } else if (hands_posture_library_default_path(c.library, sizeof c.library, &err) != HANDS_OK) {
         return cli_fail(&err);
     }
-    c.model = hand_cli_model(&a.hand, USAGE, &rc);
+    c.model = a.rig ? rig_cli_model(a.rig, &a.hand, &rc) : hand_cli_model(&a.hand, USAGE, &rc);
     if (!c.model)
         return rc;
     posture_system sys = {0};

@@ -18,6 +18,9 @@ typedef struct posture_args {
     double amount, angles[HANDS_HAND_DOF];
     int has_amount, has_angles, overwrite;
     int fit_size;               /* import --fit-size */
+    const char *output;         /* export -o FILE */
+    const char *rig;            /* --from-rig RIG: the hand model built from a rig */
+    double duration, fps;       /* export --duration S, --fps N (0: not given) */
 } posture_args;
 
 /* The system postures, computed on first use (list, delete, rename and save --angles need none). */
@@ -51,6 +54,17 @@ int posture_check_new_name(const char *name);
 /* Stores angles[21] under name in c's library as `posture save` does (lock, put, commit; with
  * --description and --overwrite); 0, or the exit code after printing the error. */
 int posture_store(const posture_ctx *c, const char *name, const double *angles);
+
+/* Resolves a posture name (system first, then c's library) into v's angles; desc[desc_cap]
+ * receives a user posture's description. 0, or the exit code after printing the error. */
+int posture_resolve(const posture_ctx *c, const char *name, posture_view *v, char *desc, size_t desc_cap);
+
+/* `hands posture export NAME -o FILE` (posture_export.c). */
+int posture_cmd_export(const posture_ctx *c, const char *name);
+
+/* Parses the options only export takes (-o, --duration, --fps): 1 when argv[*i] was one (and
+ * consumed), 0 when not, CLI_EXIT_USAGE after a usage error. */
+int posture_export_option(int argc, char **argv, int *i, posture_args *a, const char *usage);
 
 /* `hands posture import FILE` (posture_import.c). */
 int posture_cmd_import(const posture_ctx *c, const char *file);

@@ -39,3 +39,20 @@ int rig_cli_load(const char *path, const hand_cli *h, const hands_hand_model *mo
         return rig_cli_fail(path, &err);
     return 0;
 }
+
+hands_hand_model *rig_cli_model(const char *path, const hand_cli *h, int *rc)
+{
+    hands_side side;
+    hands_rig_joints palm;
+    if ((*rc = rig_cli_load(path, h, NULL, &side, &palm)) != 0)
+        return NULL;
+    hands_hand_spec spec;
+    hands_hand_model *m = NULL;
+    hands_error err;
+    if (hands_hand_spec_from_rig(&palm, side, &spec, &err) != HANDS_OK ||
+        hands_hand_model_create_from_spec(&spec, &m, &err) != HANDS_OK) {
+        *rc = rig_cli_fail(path, &err);
+        return NULL;
+    }
+    return m;
+}

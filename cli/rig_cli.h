@@ -13,6 +13,10 @@
 int rig_cli_load(const char *path, const hand_cli *h, const hands_hand_model *model, hands_side *side,
                  hands_rig_joints *palm);
 
+/* The hand built from the bind pose of the rig at path (hands_hand_spec_from_rig), of the side
+ * rig_cli_load reads it as; NULL after printing the error (*rc = 1). */
+hands_hand_model *rig_cli_model(const char *path, const hand_cli *h, int *rc);
+
 /* Prints "hands: PATH: message" (the path only when the message does not already start with
  * it); returns CLI_EXIT_FAIL. */
 int rig_cli_fail(const char *path, const hands_error *err);
