@@ -49,8 +49,9 @@ typedef struct hands_export_input {
 /* What hands_gltf_encode made, for callers and tests. */
 typedef struct hands_gltf_info {
     int skinned;          /* 1: the WebXR generic hand's skinned mesh (the model is the rig's);
-                             0: the model's own skeleton (nodes named as above, a small sphere
-                             on each joint) and no skin */
+                             0: the model's own skeleton (nodes named as above, each bone a
+                             rounded limb on the joint it starts at, a slab on the palm) and
+                             no skin */
     double rig_residual;  /* m: the fit residual that decided it */
     int node_count, mesh_count, accessor_count;
     int keyframes;        /* = the timeline's frame_count */

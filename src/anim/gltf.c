@@ -94,19 +94,26 @@ static void add_arm_meshes(glb *g, scene *s, const poses *p, const hands_export_
     cJSON_AddNumberToObject(s->node[s->bone[SKEL_FOREARM]], "mesh", mf);
 }
 
-/* A sphere on each hand joint (the model's own skeleton, with no skin), radius the joint's. */
-static void add_joint_spheres(glb *g, scene *s, const poses *p, int material)
+/* The model's own hand, without a skin: each bone a capsule-like limb on the joint it starts at
+ * (a joint's -Z points along its bone, hands_joint_pose), and a slab on the palm joint. */
+static void add_hand_bones(glb *g, scene *s, const poses *p, const hands_export_input *in, int material)
 {
-    int m = hands__mesh_sphere(g, "joint", material);
-    for (int j = 0; j < HANDS_JOINT_COUNT; j++) {
-        char name[64];
-        snprintf(name, sizeof name, "%s-sphere", hands_joint_name(j));
-        int k = add_node(s, name, s->bone[SKEL_HAND + j]);
-        float r = (float)(p->radius[j] > 0 ? p->radius[j] : 0.005);
-        float sc[3] = {r, r, r};
-        cJSON_AddNumberToObject(s->node[k], "mesh", m);
-        cJSON_AddItemToObject(s->node[k], "scale", glb_float_array(sc, 3));
+    const xform *w = p->bone + SKEL_HAND;
+    for (int j = 1; j < 25; j++) {
+        if (hands__skel_is_tip(SKEL_HAND + j))
+            continue;
+        double len = v3_dist(w[j].pos, w[j + 1].pos), r = p->radius[j] > 0 ? p->radius[j] : 0.006;
+        int m = hands__mesh_limb(g, hands_joint_name(j), v3_make(0, 0, -1), v3_make(1, 0, 0), len, r, r, 0.9 * r,
+                                 0.9 * r, material);
+        cJSON_AddNumberToObject(s->node[s->bone[SKEL_HAND + j]], "mesh", m);
     }
+    /* the palm joint sits on the middle metacarpal: -Z distal, -Y palmar, X across the hand; the
+     * slab runs from the wrist (behind it, +Z) to the middle knuckle (ahead, -Z) */
+    const hands_hand_spec *spec = hands_hand_model_spec(in->hand);
+    double back = v3_dist(w[25].pos, w[0].pos), ahead = v3_dist(w[25].pos, w[11].pos);
+    v3 h = v3_make(0.45 * spec->hand_breadth, 0.4 * spec->palm_thickness, 0.5 * (back + ahead));
+    v3 c = v3_make(0, 0, 0.5 * (back - ahead));
+    cJSON_AddNumberToObject(s->node[s->bone[SKEL_HAND + 25]], "mesh", hands__mesh_box(g, "palm", c, h, material));
 }
 
 /* The table: the support's box, or a table top under a plane support. */
@@ -126,7 +133,7 @@ static void add_table(glb *g, scene *s, const hands_export_input *in, const pose
         pose = xform_make(quat_identity(), v3_make(mid.x, mid.y, sup->height - h.z));
     }
     s->table = add_node(s, "table", s->world);
-    cJSON_AddNumberToObject(s->node[s->table], "mesh", hands__mesh_box(g, "table", h, material));
+    cJSON_AddNumberToObject(s->node[s->table], "mesh", hands__mesh_box(g, "table", v3_make(0, 0, 0), h, material));
     put_trs(s->node[s->table], pose);
 }
 
@@ -180,7 +187,7 @@ static void build_nodes(glb *g, scene *s, const hands_export_input *in, const gl
     if (rig->fits)
         add_skin(g, s, rig, skin);
     else
-        add_joint_spheres(g, s, p, skin);
+        add_hand_bones(g, s, p, in, skin);
     if (in->object)
         add_object(g, s, in, glb_material(g, "object", OBJECT, 0.4f));
     if (in->support && in->support->kind != HANDS_SUPPORT_NONE)

@@ -118,7 +118,7 @@ int hands__mesh_limb(glb *g, const char *name, v3 axis, v3 across, double length
     return add_mesh(g, name, pos, NV, idx, nt, material);
 }
 
-int hands__mesh_box(glb *g, const char *name, v3 h, int material)
+int hands__mesh_box(glb *g, const char *name, v3 centre, v3 h, int material)
 {
     /* 4 vertices per face, so that each face keeps its own normal */
     float pos[72];
@@ -134,32 +134,14 @@ int hands__mesh_box(glb *g, const char *name, v3 h, int material)
             p[axis] = sgn * e[axis];
             p[i1] = corner[c][0] * e[i1] * sgn;
             p[i2] = corner[c][1] * e[i2];
+            double o[3] = {centre.x, centre.y, centre.z};
             for (int d = 0; d < 3; d++)
-                pos[12 * f + 3 * c + d] = (float)p[d];
+                pos[12 * f + 3 * c + d] = (float)(p[d] + o[d]);
         }
         uint32_t b = (uint32_t)(4 * f), q[6] = {b, b + 1, b + 2, b, b + 2, b + 3};
         memcpy(idx + 6 * f, q, sizeof q);
     }
     return add_mesh(g, name, pos, 24, idx, 12, material);
-}
-
-int hands__mesh_sphere(glb *g, const char *name, int material)
-{
-    enum { RINGS = 7, SIDES = 12, NV = RINGS * SIDES + 2, NT = 2 * RINGS * SIDES };
-    float pos[3 * NV];
-    uint32_t idx[3 * NT];
-    for (int r = 0; r < RINGS; r++) {
-        double phi = HANDS_PI * (r + 1) / (RINGS + 1.0) - 0.5 * HANDS_PI;
-        for (int s = 0; s < SIDES; s++) {
-            double th = 2 * HANDS_PI * s / SIDES;
-            float *f = pos + 3 * (r * SIDES + s);
-            f[0] = (float)(cos(phi) * cos(th)), f[1] = (float)(cos(phi) * sin(th)), f[2] = (float)sin(phi);
-        }
-    }
-    float poles[6] = {0, 0, -1, 0, 0, 1};
-    memcpy(pos + 3 * RINGS * SIDES, poles, sizeof poles);
-    int nt = tube_triangles(RINGS, SIDES, idx);
-    return add_mesh(g, name, pos, NV, idx, nt, material);
 }
 
 int hands__mesh_object(glb *g, const hands_mesh *mesh, int material)

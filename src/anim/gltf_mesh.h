@@ -1,5 +1,5 @@
-/* Internal: the meshes the glTF exporter draws besides the rig: the arm's tapered limbs, boxes,
- * joint spheres and the object, each added to a glb with smooth normals. */
+/* Internal: the meshes the glTF exporter draws besides the rig: the arm's tapered limbs, boxes and
+ * the object, each added to a glb with smooth normals. */
 #ifndef HANDS_SRC_ANIM_GLTF_MESH_H
 #define HANDS_SRC_ANIM_GLTF_MESH_H
 
@@ -14,11 +14,8 @@
 int hands__mesh_limb(glb *g, const char *name, v3 axis, v3 across, double length, double u0, double w0, double u1,
                      double w1, int material);
 
-/* A box of half extents h centred on its node's origin. */
-int hands__mesh_box(glb *g, const char *name, v3 h, int material);
-
-/* A sphere of radius 1 at its node's origin (scale the node). */
-int hands__mesh_sphere(glb *g, const char *name, int material);
+/* A box of half extents h centred at `centre` in its node's frame. */
+int hands__mesh_box(glb *g, const char *name, v3 centre, v3 h, int material);
 
 /* The object's triangles in its own frame, m; Z up turned to Y up is left to the node above. */
 int hands__mesh_object(glb *g, const hands_mesh *mesh, int material);
