@@ -10,7 +10,8 @@
 #include "anim/skeleton.h"
 #include "core/error.h"
 
-#define MAX_NODES (4 + 2 * SKEL_BONES)
+/* world, the bones, object, table, skin: fixed by the scene's layout */
+#define MAX_NODES (SKEL_BONES + 4)
 
 /* Node indices of the scene, and each node's parent for the children lists. */
 typedef struct scene {
