@@ -23,7 +23,8 @@ extern "C" {
 typedef struct hands_timeline_frame {
     double time;                  /* s from the start of the motion */
     double arm[HANDS_ARM_JOINTS]; /* arm angles, rad, hands_arm_joint order (hands/arm.h) */
-    hands_hand_state hand;        /* the 21 hand angles, rad (hands/hand.h), in the palm frame */
+    hands_hand_state hand;        /* the 21 hand angles, rad (hands/hand.h); the hand hangs from
+                                     `palm` */
     hands_transform palm;         /* palm frame -> world */
     hands_transform object;       /* object frame -> world (the object's mesh coordinates are in
                                      its own frame; it moves when lifted) */
