@@ -29,6 +29,10 @@ pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 pkg_check_modules(QHULL REQUIRED IMPORTED_TARGET qhull_r)
 set(HANDS_PC_REQUIRES "libcjson lapacke assimp ccd qhull_r")
+# MuJoCo (libmujoco-dev 2.2.2) ships a CMake package but no pkg-config file: hands.pc names it
+# in Libs.private (HANDS_PC_LIBS_PRIVATE) instead of Requires.private.
+find_package(mujoco REQUIRED)
+set(HANDS_PC_LIBS_PRIVATE "-lmujoco -lm")
 
 # Data files compiled into the library, so it works without its data folder installed.
 function(hands_embed name source)
@@ -52,7 +56,7 @@ target_include_directories(hands_objects
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hands_objects PUBLIC PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::ASSIMP
-                      PkgConfig::CCD PkgConfig::QHULL m)
+                      PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco m)
 
 add_library(hands_static STATIC $<TARGET_OBJECTS:hands_objects>)
 add_library(hands_shared SHARED $<TARGET_OBJECTS:hands_objects>)
@@ -61,7 +65,7 @@ foreach(t hands_static hands_shared)
   target_include_directories(${t} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${t} PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::ASSIMP
-                        PkgConfig::CCD PkgConfig::QHULL m)
+                        PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco m)
 endforeach()
 set_target_properties(hands_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
@@ -71,7 +75,7 @@ add_executable(hands ${HANDS_CLI_SOURCES})
 target_compile_options(hands PRIVATE ${HANDS_C_WARNINGS})
 target_include_directories(hands PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/cli)
 target_link_libraries(hands PRIVATE hands_static PkgConfig::CJSON PkgConfig::LAPACKE
-                      PkgConfig::ASSIMP PkgConfig::CCD PkgConfig::QHULL m)
+                      PkgConfig::ASSIMP PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco m)
 
 if(HANDS_BUILD_TESTS)
   enable_testing()

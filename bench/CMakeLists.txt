@@ -21,7 +21,7 @@ foreach(src ${HANDS_BENCH_SOURCES})
   # the benchmarks' data (data/generic-hand/, ...) is read from the source tree
   target_compile_definitions(${name} PRIVATE HANDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE hands_static PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::ASSIMP
-                        PkgConfig::CCD PkgConfig::QHULL m)
+                        PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco m)
   if(src MATCHES "\\.cpp$")
     target_link_libraries(${name} PRIVATE PkgConfig::KDL PkgConfig::FCL)
     target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)

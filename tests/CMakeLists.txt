@@ -17,7 +17,7 @@ foreach(src ${HANDS_UNIT_TESTS})
   target_compile_options(${t} PRIVATE ${HANDS_C_WARNINGS})
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(${t} PRIVATE hands_static PkgConfig::CMOCKA PkgConfig::CJSON PkgConfig::LAPACKE
-                        PkgConfig::ASSIMP PkgConfig::CCD PkgConfig::QHULL m)
+                        PkgConfig::ASSIMP PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco m)
   # Count the library's allocations (testutil.c), so "no allocation" claims are tested.
   if(HANDS_TEST_COUNT_ALLOCATIONS)
     target_compile_definitions(${t} PRIVATE HANDS_TEST_COUNT_ALLOCATIONS)

@@ -1,0 +1,349 @@
+/* The MJCF text of a grasp (mjcf.h): validation of the input and the options, the hand's
+ * kinematic tree from the model's joint frames, the squeeze targets, the object's pieces. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "core/vecmath.h"
+#include "hands/body.h"
+#include "hands/pose.h"
+#include "sim/decompose.h"
+#include "sim/mjcf.h"
+
+/* ---- text ------------------------------------------------------------------------------ */
+
+typedef struct sbuf {
+    char *s;
+    size_t n, cap;
+    int failed;
+} sbuf;
+
+static void HANDS_PRINTF(2, 3) put(sbuf *b, const char *fmt, ...)
+{
+    if (b->failed)
+        return;
+    for (;;) {
+        va_list ap;
+        va_start(ap, fmt);
+        int k = vsnprintf(b->s ? b->s + b->n : NULL, b->s ? b->cap - b->n : 0, fmt, ap);
+        va_end(ap);
+        if (k < 0) {
+            b->failed = 1;
+            return;
+        }
+        if (b->s && b->n + (size_t)k < b->cap) {
+            b->n += (size_t)k;
+            return;
+        }
+        size_t cap = b->cap ? 2 * b->cap : 65536;
+        while (cap < b->n + (size_t)k + 1)
+            cap *= 2;
+        char *s = realloc(b->s, cap);
+        if (!s) {
+            b->failed = 1;
+            return;
+        }
+        b->s = s, b->cap = cap;
+    }
+}
+
+static void put_v3(sbuf *b, const char *name, v3 p)
+{
+    put(b, " %s='%.9g %.9g %.9g'", name, p.x, p.y, p.z);
+}
+
+/* ---- checks ----------------------------------------------------------------------------- */
+
+static int positive(double x)
+{
+    return isfinite(x) && x > 0;
+}
+
+static hands_status check_options(const hands_sim_options *o, hands_error *err)
+{
+    const struct {
+        const char *name;
+        double v;
+        int may_be_zero;
+    } f[] = {{"squeeze", o->squeeze, 1},         {"stiffness", o->stiffness, 0},
+             {"load_scale", o->load_scale, 1},   {"damping", o->damping, 1},
+             {"armature", o->armature, 1},       {"torsional_friction", o->torsional_friction, 1},
+             {"settle_time", o->settle_time, 1}, {"pull_time", o->pull_time, 0},
+             {"gravity", o->gravity, 0},         {"pull_factor", o->pull_factor, 1},
+             {"max_move", o->max_move, 0},       {"max_turn", o->max_turn, 0},
+             {"timestep", o->timestep, 0},       {"impratio", o->impratio, 0},
+             {"concavity", o->concavity, 1}};
+    for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
+        if (!(isfinite(f[i].v) && (f[i].v > 0 || (f[i].may_be_zero && f[i].v == 0))))
+            return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation options: %s = %g must be %s", f[i].name,
+                               f[i].v, f[i].may_be_zero ? "finite and >= 0" : "finite and > 0");
+    if (o->timestep > 0.01 || o->pull_time / o->timestep > 1e6 || o->settle_time / o->timestep > 1e6)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
+                           "simulation options: timestep %g s must be <= 0.01 s and take <= 1e6 steps per phase",
+                           o->timestep);
+    if (o->iterations < 1 || o->iterations > 1000 || o->noslip_iterations < 0 || o->noslip_iterations > 1000)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
+                           "simulation options: iterations %d must be in 1..1000, noslip_iterations %d in 0..1000",
+                           o->iterations, o->noslip_iterations);
+    if (o->max_hulls < 1 || o->max_hulls > 256)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation options: max_hulls %d must be in 1..256",
+                           o->max_hulls);
+    return HANDS_OK;
+}
+
+static hands_status check_input(const hands_sim_input *in, hands_error *err)
+{
+    if (!in || !in->hand || !in->state || !in->object)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation: NULL input, hand, state or object");
+    for (int i = 0; i < HANDS_HAND_DOF; i++)
+        if (!isfinite(in->state->q[i]))
+            return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation: hand angle %d is not finite", i);
+    hands_quat r = in->palm_pose.rot;
+    if (!v3_isfinite(in->palm_pose.pos) || !isfinite(r.w) || !isfinite(r.x) || !isfinite(r.y) || !isfinite(r.z) ||
+        fabs(quat_dot(r, r) - 1) > 1e-6)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation: the palm pose is not a finite unit rotation");
+    if (!positive(in->mass) || !positive(in->friction))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation: mass %g kg and friction %g must be > 0",
+                           in->mass, in->friction);
+    const hands_mesh *m = in->object;
+    if (m->vertex_count < 4 || m->triangle_count < 1 || !m->vertices || !m->triangles)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation: the object mesh has %d vertices, %d triangles",
+                           m->vertex_count, m->triangle_count);
+    for (int i = 0; i < 3 * m->vertex_count; i++)
+        if (!isfinite(m->vertices[i]))
+            return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation: object vertex %d is not finite", i / 3);
+    for (int i = 0; i < 3 * m->triangle_count; i++)
+        if (m->triangles[i] < 0 || m->triangles[i] >= m->vertex_count)
+            return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation: object triangle %d has a bad index", i / 3);
+    return HANDS_OK;
+}
+
+/* ---- the hand ------------------------------------------------------------------------------ */
+
+/* Joint j of digit f at the grasp: a point on its axis (the origin of the frame before its
+ * link) and the unit axis positive angles turn about, found from the distal frame's turn when
+ * the angle grows, so that mirrored (left) hands need no sign rule. */
+static hands_status joint_axes(const hands_sim_input *in, hands_finger f, v3 *point, v3 *axis, hands_error *err)
+{
+    int off = hands_finger_offset(f), dof = hands_finger_dof(f);
+    double q[HANDS_MAX_DOF];
+    memcpy(q, &in->state->q[off], sizeof(double) * (size_t)dof);
+    hands_digit_pose p, p2;
+    hands_status st = hands_digit_fk(in->hand, f, q, &in->palm_pose, &p, err);
+    for (int j = 0; j < dof && st == HANDS_OK; j++) {
+        const double h = 1e-6;
+        q[j] += h;
+        st = hands_digit_fk(in->hand, f, q, &in->palm_pose, &p2, err);
+        q[j] -= h;
+        quat d = quat_mul(p2.frame[dof - 1].rot, quat_conj(p.frame[dof - 1].rot));
+        v3 a = v3_make(d.x, d.y, d.z);
+        axis[j] = v3_normalize_or(d.w < 0 ? v3_neg(a) : a, v3_make(0, 0, 1));
+        point[j] = j == 0 ? p.base.pos : p.frame[j - 1].pos;
+    }
+    return st;
+}
+
+/* The squeeze: digit f's angles with its tip moved `squeeze` toward the object's centre (IK
+ * from the grasp's angles), as changes from the grasp's. */
+static void squeeze_delta(const hands_sim_input *in, double squeeze, v3 com, hands_finger f, double *delta)
+{
+    int off = hands_finger_offset(f), dof = hands_finger_dof(f);
+    memset(delta, 0, sizeof(double) * (size_t)dof);
+    hands_digit_pose p;
+    if (squeeze <= 0 || hands_digit_fk(in->hand, f, &in->state->q[off], &in->palm_pose, &p, NULL) != HANDS_OK)
+        return;
+    v3 u = v3_normalize_or(v3_sub(com, p.tip), v3_make(0, 0, 0));
+    v3 target = xform_apply(xform_inv(in->palm_pose), v3_madd(p.tip, u, squeeze));
+    hands_hand_state s = *in->state;
+    if (hands_pose_place_digit(in->hand, f, target, &s, NULL, NULL) != HANDS_OK)
+        return;
+    for (int j = 0; j < dof; j++)
+        delta[j] = s.q[off + j] - in->state->q[off + j];
+}
+
+static void put_capsule(sbuf *b, const char *name, const hands_capsule *c, v3 origin)
+{
+    put(b, "<geom name='%s' type='capsule' size='%.9g'", name, c->radius);
+    put(b, " fromto='%.9g %.9g %.9g %.9g %.9g %.9g'/>\n", c->p0.x - origin.x, c->p0.y - origin.y, c->p0.z - origin.z,
+        c->p1.x - origin.x, c->p1.y - origin.y, c->p1.z - origin.z);
+}
+
+/* Digit f as nested bodies, one per joint, each holding the capsule of its link. */
+static hands_status put_digit(sbuf *b, const hands_sim_input *in, const hands_sim_options *o, const hands_body *body,
+                              hands_finger f, sim_plan *plan, hands_error *err)
+{
+    v3 point[HANDS_MAX_DOF], axis[HANDS_MAX_DOF];
+    hands_status st = joint_axes(in, f, point, axis, err);
+    if (st != HANDS_OK)
+        return st;
+    int dof = hands_finger_dof(f), off = hands_finger_offset(f);
+    double delta[HANDS_MAX_DOF];
+    squeeze_delta(in, o->squeeze, plan->com, f, delta);
+    const char *name = hands_finger_name(f);
+    v3 parent = v3_make(0, 0, 0);
+    for (int j = 0; j < dof; j++) {
+        put(b, "<body name='%s%d'", name, j);
+        put_v3(b, "pos", v3_sub(point[j], parent));
+        put(b, ">\n<joint name='%s%d'", name, j);
+        put_v3(b, "axis", axis[j]);
+        put(b, "/>\n");
+        int k = hands_body_find(body, HANDS_BODY_LINK, f, j);
+        char gname[32];
+        snprintf(gname, sizeof gname, "%s%d", name, j);
+        if (k >= 0)
+            put_capsule(b, gname, &body->part[k].capsule, point[j]);
+        else /* a joint without a link of its own (the MCP abduction, the thumb's CMC axes) */
+            put(b, "<inertial pos='0 0 0' mass='0.001' diaginertia='1e-8 1e-8 1e-8'/>\n");
+        plan->state_index[plan->actuators] = off + j;
+        plan->ctrl[plan->actuators++] = delta[j];
+        parent = point[j];
+    }
+    for (int j = 0; j < dof; j++)
+        put(b, "</body>\n");
+    return HANDS_OK;
+}
+
+/* The parts fixed to the world: metacarpals, the palm box and the forearm. */
+static void put_fixed(sbuf *b, const hands_body *body)
+{
+    for (int i = 0; i < body->count; i++) {
+        const hands_body_part *p = &body->part[i];
+        char name[32];
+        if (p->kind == HANDS_BODY_METACARPAL) {
+            snprintf(name, sizeof name, "%s_metacarpal", hands_finger_name((hands_finger)p->digit));
+            put_capsule(b, name, &p->capsule, v3_make(0, 0, 0));
+        } else if (p->kind == HANDS_BODY_ARM && p->link == 1) {
+            put_capsule(b, "forearm", &p->capsule, v3_make(0, 0, 0));
+        } else if (p->kind == HANDS_BODY_PALM) {
+            const hands_shape *s = &p->shape;
+            put(b, "<geom name='palm' type='box'");
+            put_v3(b, "size", s->half_extents);
+            put_v3(b, "pos", s->pose.pos);
+            put(b, " quat='%.12g %.12g %.12g %.12g'/>\n", s->pose.rot.w, s->pose.rot.x, s->pose.rot.y, s->pose.rot.z);
+        }
+    }
+}
+
+/* ---- the object ------------------------------------------------------------------------------ */
+
+static void put_meshes(sbuf *b, const sim_hulls *h, v3 com)
+{
+    for (int i = 0; i < h->count; i++) {
+        const sim_hull *p = &h->hull[i];
+        put(b, "<mesh name='hull%d' vertex='", i);
+        for (int v = 0; v < p->vertex_count; v++)
+            put(b, "%s%.9g %.9g %.9g", v ? " " : "", p->vertices[3 * v] - com.x, p->vertices[3 * v + 1] - com.y,
+                p->vertices[3 * v + 2] - com.z);
+        put(b, "' face='");
+        for (int t = 0; t < p->triangle_count; t++)
+            put(b, "%s%d %d %d", t ? " " : "", p->triangles[3 * t], p->triangles[3 * t + 1], p->triangles[3 * t + 2]);
+        put(b, "'/>\n");
+    }
+}
+
+/* The free body at the centre of mass, with the mesh's own inertia (mass.h) and the pieces. */
+static void put_object(sbuf *b, const sim_hulls *h, const hands_mass_properties *mp)
+{
+    const double(*I)[3] = mp->inertia;
+    put(b, "<body name='object'");
+    put_v3(b, "pos", mp->center_of_mass);
+    put(b, ">\n<freejoint name='object'/>\n");
+    put(b, "<inertial pos='0 0 0' mass='%.9g' fullinertia='%.9g %.9g %.9g %.9g %.9g %.9g'/>\n", mp->mass, I[0][0],
+        I[1][1], I[2][2], I[0][1], I[0][2], I[1][2]);
+    for (int i = 0; i < h->count; i++)
+        put(b, "<geom name='object%d' type='mesh' mesh='hull%d' class='object'/>\n", i, i);
+    put(b, "</body>\n");
+}
+
+/* ---- the model --------------------------------------------------------------------------------- */
+
+static void put_header(sbuf *b, const hands_sim_input *in, const hands_sim_options *o, double kp)
+{
+    put(b, "<mujoco model='hands-hold'>\n<compiler angle='radian' autolimits='true'/>\n");
+    put(b, "<size nconmax='400' njmax='2400'/>\n");
+    put(b, "<option timestep='%.9g' gravity='0 0 0' cone='elliptic' impratio='%.9g' solver='Newton'"
+           " iterations='%d' tolerance='1e-10' noslip_iterations='%d'/>\n",
+        o->timestep, o->impratio, o->iterations, o->noslip_iterations);
+    /* hand geoms collide with the object only (contype 1 against its conaffinity 1), never with
+       each other: neighbouring fingers may touch in a grasp */
+    put(b, "<default>\n<geom contype='1' conaffinity='0' condim='4' density='1000' friction='%.9g %.9g 0.0001'/>\n",
+        in->friction, in->friction * o->torsional_friction);
+    put(b, "<joint type='hinge' damping='%.9g' armature='%.9g'/>\n<position kp='%.9g'/>\n", o->damping, o->armature,
+        kp);
+    put(b, "<default class='object'><geom contype='0' conaffinity='1'/></default>\n</default>\n");
+}
+
+static void put_actuators(sbuf *b, const sim_plan *plan)
+{
+    put(b, "<actuator>\n");
+    for (int i = 0; i < plan->actuators; i++) {
+        int s = plan->state_index[i];
+        hands_finger f = HANDS_THUMB;
+        while (f + 1 < HANDS_FINGER_COUNT && hands_finger_offset((hands_finger)(f + 1)) <= s)
+            f = (hands_finger)(f + 1);
+        put(b, "<position joint='%s%d'/>\n", hands_finger_name(f), s - hands_finger_offset(f));
+    }
+    put(b, "</actuator>\n</mujoco>\n");
+}
+
+static hands_status write_model(sbuf *b, const hands_sim_input *in, const hands_sim_options *o,
+                                const hands_mass_properties *mp, const sim_hulls *h, sim_plan *plan, hands_error *err)
+{
+    hands_body body;
+    hands_status st = hands_body_of_hand(in->hand, in->state, &in->palm_pose, &body, err);
+    if (st == HANDS_OK && in->arm)
+        st = hands_body_add_arm(&body, in->arm, NULL, err);
+    if (st != HANDS_OK)
+        return st;
+    put_header(b, in, o, plan->kp);
+    put(b, "<asset>\n");
+    put_meshes(b, h, mp->center_of_mass);
+    put(b, "</asset>\n<worldbody>\n");
+    put_fixed(b, &body);
+    for (int f = 0; f < HANDS_FINGER_COUNT && st == HANDS_OK; f++)
+        st = put_digit(b, in, o, &body, (hands_finger)f, plan, err);
+    put_object(b, h, mp);
+    put(b, "</worldbody>\n");
+    put_actuators(b, plan);
+    return st;
+}
+
+hands_status sim__mjcf(const hands_sim_input *in, const hands_sim_options *o, char **xml, sim_plan *plan,
+                       hands_error *err)
+{
+    if (!o || !xml || !plan)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation: NULL argument");
+    hands_status st = check_input(in, err);
+    if (st == HANDS_OK)
+        st = check_options(o, err);
+    if (st != HANDS_OK)
+        return st;
+    hands_mass_options mo = hands_mass_options_defaults();
+    mo.mass = in->mass;
+    hands_mass_properties mp;
+    st = hands_mesh_mass_properties(in->object, &mo, &mp, err);
+    if (st != HANDS_OK)
+        return st;
+    sim_hulls h;
+    st = sim__decompose(in->object, o->max_hulls, o->concavity, &h, err);
+    if (st != HANDS_OK)
+        return st;
+    memset(plan, 0, sizeof *plan);
+    plan->hulls = h.count;
+    plan->com = mp.center_of_mass;
+    plan->kp = o->stiffness * fmax(1, o->load_scale * in->mass * o->gravity);
+    sbuf b = {NULL, 0, 0, 0};
+    st = write_model(&b, in, o, &mp, &h, plan, err);
+    sim__hulls_free(&h);
+    if (st == HANDS_OK && b.failed)
+        st = hands__fail(err, HANDS_ERR_NO_MEMORY, "simulation: out of memory writing the model");
+    if (st != HANDS_OK) {
+        free(b.s);
+        return st;
+    }
+    *xml = b.s;
+    return HANDS_OK;
+}

@@ -1,0 +1,310 @@
+/* The six-direction hold test: a 5 cm block held by a five-finger palmar grasp (built here with
+ * the digit IK: four finger pads on one face, the thumb on the opposite one) holds in every
+ * direction; the same block touched by the fingers alone does not; the model text; the convex
+ * pieces of a convex and of a concave object; bad input. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+#include "core/vecmath.h"
+
+#include "hands/body.h"
+#include "hands/pose.h"
+#include "hands/primitive.h"
+#include "hands/simulate.h"
+#include "sim/decompose.h"
+
+#define HALF 0.025 /* the block's half size, m */
+
+/* The block's centre in the palm frame and where each digit presses on it: the fingers on its
+ * distal face (+x), spread across it, the short ring and little fingers higher up; the thumb on
+ * its proximal face (-x). Found by a search over centres for which every digit's closest link
+ * touches the middle of its face. */
+static const hands_vec3 centre = {0.085, -0.010, -0.060};
+static const double spread_y[HANDS_FINGER_COUNT] = {0, 0.018, 0.006, -0.006, -0.018};
+static const double raise_z[HANDS_FINGER_COUNT] = {0, 0, 0, 0.006, 0.014};
+
+typedef struct fixture {
+    hands_hand_model *hand;
+    hands_transform palm;      /* palm frame -> world */
+    hands_hand_state grasp;    /* five digits on the block */
+    hands_hand_state one_side; /* the fingers only, the thumb open */
+    hands_mesh *block;         /* world */
+    hands_shape box;           /* the same block as a shape, world */
+} fixture;
+
+/* The least distance from digit f's links (palm frame) to the box there, and its witness point
+ * on the box. */
+static double digit_gap(const hands_body *b, hands_finger f, const hands_shape *box, hands_vec3 *on_box)
+{
+    double best = INFINITY;
+    for (int i = 0; i < b->count; i++) {
+        if (b->part[i].kind != HANDS_BODY_LINK || b->part[i].digit != (int)f)
+            continue;
+        hands_convex_result r;
+        assert_int_equal(hands_convex_query(&b->part[i].shape, box, NULL, &r, NULL), HANDS_OK);
+        if (r.distance < best)
+            best = r.distance, *on_box = r.point_b;
+    }
+    return best;
+}
+
+/* Puts digit f's pad on its face: IK toward the face point, then the target moved along the
+ * face normal until the digit's nearest link is 0.1 mm into the block. */
+static void place_on_face(const hands_hand_model *h, hands_finger f, const hands_shape *box, hands_hand_state *st)
+{
+    const hands_hand_spec *sp = hands_hand_model_spec(h);
+    double n = f == HANDS_THUMB ? -1 : 1, r = sp->digit[f].radius[f == HANDS_THUMB ? 4 : 3];
+    hands_vec3 t = {centre.x + n * (HALF + r), centre.y + spread_y[f], centre.z + raise_z[f]}, at = {0, 0, 0};
+    double gap = INFINITY;
+    for (int it = 0; it < 30 && !(gap > -3e-4 && gap < 1e-4); it++) {
+        assert_int_equal(hands_pose_place_digit(h, f, t, st, NULL, NULL), HANDS_OK);
+        hands_body b;
+        assert_int_equal(hands_body_of_hand(h, st, NULL, &b, NULL), HANDS_OK);
+        gap = digit_gap(&b, f, box, &at);
+        t.x += n * (-1e-4 - gap);
+    }
+    /* touching the middle of the intended face, not an edge or another face */
+    assert_true(gap > -4e-4 && gap < 2e-4);
+    assert_near(at.x, centre.x + n * HALF, 2e-4);
+    assert_true(fabs(at.y - centre.y) < HALF - 0.002 && fabs(at.z - centre.z) < HALF - 0.002);
+}
+
+/* The deepest penetration of any part of the hand into the block (world), m. */
+static double max_penetration(const fixture *fx, const hands_hand_state *st)
+{
+    hands_body b;
+    assert_int_equal(hands_body_of_hand(fx->hand, st, &fx->palm, &b, NULL), HANDS_OK);
+    double depth = 0;
+    for (int i = 0; i < b.count; i++) {
+        hands_convex_result r;
+        assert_int_equal(hands_convex_query(&b.part[i].shape, &fx->box, NULL, &r, NULL), HANDS_OK);
+        depth = fmax(depth, -r.distance);
+    }
+    return depth;
+}
+
+static int setup(void **state)
+{
+    fixture *fx = calloc(1, sizeof *fx);
+    assert_non_null(fx);
+    fx->hand = test_hand_model(HANDS_RIGHT);
+    /* a palm turned 30 degrees about the vertical, facing down, so world and palm axes differ */
+    double a = 30 * 3.14159265358979323846 / 180;
+    fx->palm = (hands_transform){{cos(a / 2), 0, 0, sin(a / 2)}, {0.1, 0.2, 0.3}};
+    hands_shape local = hands_shape_box((hands_vec3){HALF, HALF, HALF}, (hands_transform){{1, 0, 0, 0}, centre});
+    hands_hand_state_rest(fx->hand, &fx->grasp);
+    for (int f = 0; f < HANDS_FINGER_COUNT; f++)
+        place_on_face(fx->hand, (hands_finger)f, &local, &fx->grasp);
+    /* the fingers as in the grasp, the thumb back at rest, well clear of the block */
+    hands_hand_state_rest(fx->hand, &fx->one_side);
+    memcpy(&fx->one_side.q[HANDS_THUMB_DOF], &fx->grasp.q[HANDS_THUMB_DOF],
+           sizeof(double) * (HANDS_HAND_DOF - HANDS_THUMB_DOF));
+    hands_transform world = xform_mul(fx->palm, local.pose); /* the block turns with the palm */
+    fx->box = hands_shape_box((hands_vec3){HALF, HALF, HALF}, world);
+    hands_primitive p = {HANDS_PRIMITIVE_BLOCK, {2 * HALF, 2 * HALF, 2 * HALF}, world};
+    assert_int_equal(hands_primitive_mesh(&p, 8, &fx->block, NULL), HANDS_OK);
+    *state = fx;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    fixture *fx = *state;
+    hands_mesh_destroy(fx->block);
+    hands_hand_model_destroy(fx->hand);
+    free(fx);
+    return 0;
+}
+
+static hands_sim_input input(const fixture *fx, const hands_hand_state *st)
+{
+    hands_sim_input in = {fx->hand, st, fx->palm, NULL, fx->block, 0.1, 0.5};
+    return in;
+}
+
+/* Five digits on opposite faces: stable in all six directions, nothing deep in the block. */
+static void test_block_grasp_holds(void **state)
+{
+    fixture *fx = *state;
+    assert_true(max_penetration(fx, &fx->grasp) <= 0.0005);
+    hands_sim_input in = input(fx, &fx->grasp);
+    hands_sim_result r;
+    hands_error err;
+    assert_int_equal(hands_sim_hold_test(&in, NULL, &r, &err), HANDS_OK);
+    for (int k = 0; k < HANDS_SIM_DIRECTIONS; k++)
+        print_message("%s moved %.2f mm turned %.2f deg %s\n", r.direction[k].axis, 1e3 * r.direction[k].moved,
+                      r.direction[k].turned * 180 / 3.14159265358979323846, r.direction[k].ok ? "ok" : "FAILED");
+    print_message("hulls %d contacts %d settle %.2f mm warnings %d, %.0f ms\n", r.hulls, r.contacts,
+                  1e3 * r.settle_moved, r.warnings, 1e3 * r.seconds);
+    assert_int_equal(r.hulls, 1);
+    assert_true(r.contacts >= 5);
+    assert_int_equal(r.warnings, 0);
+    assert_true(r.stable);
+    assert_int_equal(r.directions_ok, HANDS_SIM_DIRECTIONS);
+    const char *names[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+    for (int k = 0; k < HANDS_SIM_DIRECTIONS; k++) {
+        assert_string_equal(r.direction[k].axis, names[k]);
+        assert_true(r.direction[k].ok && r.direction[k].moved < 0.02 && r.direction[k].turned < 15 * 3.14159 / 180);
+    }
+}
+
+/* The fingers alone push the block away: it fails at least one direction. */
+static void test_one_side_fails(void **state)
+{
+    fixture *fx = *state;
+    hands_body b;
+    assert_int_equal(hands_body_of_hand(fx->hand, &fx->one_side, &fx->palm, &b, NULL), HANDS_OK);
+    for (int i = 0; i < b.count; i++)
+        if (b.part[i].digit == HANDS_THUMB) { /* the thumb is well away */
+            hands_convex_result r;
+            assert_int_equal(hands_convex_query(&b.part[i].shape, &fx->box, NULL, &r, NULL), HANDS_OK);
+            assert_true(r.distance > 0.01);
+        }
+    hands_sim_input in = input(fx, &fx->one_side);
+    hands_sim_result r;
+    assert_int_equal(hands_sim_hold_test(&in, NULL, &r, NULL), HANDS_OK);
+    int failed = 0;
+    for (int k = 0; k < HANDS_SIM_DIRECTIONS; k++) {
+        print_message("%s moved %.2f mm turned %.2f deg %s\n", r.direction[k].axis, 1e3 * r.direction[k].moved,
+                      r.direction[k].turned * 180 / 3.14159265358979323846, r.direction[k].ok ? "ok" : "FAILED");
+        failed += !r.direction[k].ok;
+        if (!r.direction[k].ok)
+            assert_true(r.direction[k].moved >= 0.02 || r.direction[k].turned >= 15 * 3.14159 / 180);
+    }
+    assert_false(r.stable);
+    assert_true(failed >= 1);
+    assert_int_equal(r.directions_ok, HANDS_SIM_DIRECTIONS - failed);
+}
+
+/* The model text: elliptic cones, no gravity, a free object, one actuator per hand joint. */
+static void test_mjcf_text(void **state)
+{
+    fixture *fx = *state;
+    hands_sim_input in = input(fx, &fx->grasp);
+    char *xml = NULL;
+    assert_int_equal(hands_sim_mjcf(&in, NULL, &xml, NULL), HANDS_OK);
+    assert_non_null(strstr(xml, "cone='elliptic'"));
+    assert_non_null(strstr(xml, "gravity='0 0 0'"));
+    assert_non_null(strstr(xml, "<freejoint name='object'/>"));
+    int actuators = 0;
+    for (const char *p = xml; (p = strstr(p, "<position joint=")); p++)
+        actuators++;
+    assert_int_equal(actuators, HANDS_HAND_DOF);
+    free(xml);
+}
+
+/* Hull volume of a piece, and whether p is inside it (within tol). */
+static int hull_contains(const sim_hull *h, const double *p, double tol)
+{
+    for (int t = 0; t < h->triangle_count; t++) {
+        const double *a = &h->vertices[3 * h->triangles[3 * t]], *b = &h->vertices[3 * h->triangles[3 * t + 1]],
+                     *c = &h->vertices[3 * h->triangles[3 * t + 2]];
+        double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+        double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (len > 0 && (n[0] * (p[0] - a[0]) + n[1] * (p[1] - a[1]) + n[2] * (p[2] - a[2])) / len > tol)
+            return 0;
+    }
+    return 1;
+}
+
+/* A block is one hull of its own volume; the mug (concave: its cup and handle) becomes several
+ * pieces that together cover every vertex of it and less space than its one hull. */
+static void test_pieces(void **state)
+{
+    fixture *fx = *state;
+    sim_hulls h;
+    assert_int_equal(sim__decompose(fx->block, 16, 0.15, &h, NULL), HANDS_OK);
+    assert_int_equal(h.count, 1);
+    assert_near(h.hull[0].volume, 8 * HALF * HALF * HALF, 1e-9);
+    sim__hulls_free(&h);
+
+    hands_import_options io = hands_import_options_defaults();
+    io.units = HANDS_UNIT_CM, io.up = HANDS_UP_Y;
+    hands_mesh *mug = NULL;
+    assert_int_equal(hands_mesh_import("/usr/share/mujoco/model/mug/mug.obj", &io, &mug, NULL, NULL), HANDS_OK);
+    sim_hulls one;
+    assert_int_equal(sim__decompose(mug, 1, 0.15, &one, NULL), HANDS_OK);
+    assert_int_equal(one.count, 1);
+    assert_int_equal(sim__decompose(mug, 16, 0.15, &h, NULL), HANDS_OK);
+    print_message("mug: %d pieces\n", h.count);
+    assert_true(h.count > 1 && h.count <= 16);
+    double total = 0;
+    for (int i = 0; i < h.count; i++)
+        total += h.hull[i].volume;
+    assert_true(total < one.hull[0].volume);
+    for (int v = 0; v < mug->vertex_count; v++) {
+        int in = 0;
+        for (int i = 0; i < h.count && !in; i++)
+            in = hull_contains(&h.hull[i], &mug->vertices[3 * v], 1e-7);
+        assert_true(in);
+    }
+    sim__hulls_free(&h);
+    sim__hulls_free(&one);
+    sim__hulls_free(NULL);
+    hands_mesh_destroy(mug);
+}
+
+/* Bad input: named errors, nothing written. */
+static void test_bad_input(void **state)
+{
+    fixture *fx = *state;
+    hands_sim_result r;
+    memset(&r, 0x5a, sizeof r);
+    hands_error err;
+    hands_sim_input in = input(fx, &fx->grasp);
+    assert_int_equal(hands_sim_hold_test(NULL, NULL, &r, &err), HANDS_ERR_INVALID_ARGUMENT);
+    assert_true(err.message[0] != '\0');
+    assert_int_equal(hands_sim_hold_test(&in, NULL, NULL, &err), HANDS_ERR_INVALID_ARGUMENT);
+    hands_sim_input bad = in;
+    bad.mass = 0;
+    assert_int_equal(hands_sim_hold_test(&bad, NULL, &r, &err), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(err.message, "mass"));
+    bad = in, bad.friction = NAN;
+    assert_int_equal(hands_sim_hold_test(&bad, NULL, &r, &err), HANDS_ERR_INVALID_ARGUMENT);
+    bad = in, bad.palm_pose.rot.w = 2;
+    assert_int_equal(hands_sim_hold_test(&bad, NULL, &r, &err), HANDS_ERR_INVALID_ARGUMENT);
+    hands_hand_state nan_state = fx->grasp;
+    nan_state.q[7] = NAN;
+    bad = in, bad.state = &nan_state;
+    assert_int_equal(hands_sim_hold_test(&bad, NULL, &r, &err), HANDS_ERR_INVALID_ARGUMENT);
+    bad = in, bad.object = NULL;
+    assert_int_equal(hands_sim_hold_test(&bad, NULL, &r, &err), HANDS_ERR_INVALID_ARGUMENT);
+    /* a flat object spans no volume */
+    double flat_v[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+    int flat_t[] = {0, 1, 2, 1, 3, 2};
+    hands_mesh *flat = NULL;
+    assert_int_equal(hands_mesh_create(4, flat_v, 2, flat_t, &flat, NULL), HANDS_OK);
+    bad = in, bad.object = flat;
+    assert_int_equal(hands_sim_hold_test(&bad, NULL, &r, &err), HANDS_ERR_BAD_MESH);
+    hands_mesh_destroy(flat);
+    /* options */
+    hands_sim_options o = hands_sim_options_defaults();
+    o.timestep = 0;
+    assert_int_equal(hands_sim_hold_test(&in, &o, &r, &err), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(err.message, "timestep"));
+    o = hands_sim_options_defaults(), o.max_hulls = 0;
+    assert_int_equal(hands_sim_hold_test(&in, &o, &r, &err), HANDS_ERR_INVALID_ARGUMENT);
+    o = hands_sim_options_defaults(), o.iterations = 0;
+    assert_int_equal(hands_sim_hold_test(&in, &o, &r, &err), HANDS_ERR_INVALID_ARGUMENT);
+    o = hands_sim_options_defaults(), o.max_turn = -1;
+    assert_int_equal(hands_sim_hold_test(&in, &o, &r, &err), HANDS_ERR_INVALID_ARGUMENT);
+    assert_int_equal(hands_sim_mjcf(&in, NULL, NULL, &err), HANDS_ERR_INVALID_ARGUMENT);
+    /* nothing was written on failure */
+    unsigned char pattern[sizeof r];
+    memset(pattern, 0x5a, sizeof pattern);
+    assert_memory_equal(&r, pattern, sizeof r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_block_grasp_holds), cmocka_unit_test(test_one_side_fails),
+        cmocka_unit_test(test_mjcf_text),         cmocka_unit_test(test_pieces),
+        cmocka_unit_test(test_bad_input),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
