@@ -263,7 +263,9 @@ static void put_object(sbuf *b, const sim_hulls *h, const hands_mass_properties 
 static void put_header(sbuf *b, const hands_sim_input *in, const hands_sim_options *o, double kp)
 {
     put(b, "<mujoco model='hands-hold'>\n<compiler angle='radian' autolimits='true'/>\n");
-    put(b, "<size nconmax='400' njmax='2400'/>\n");
+    /* MuJoCo 2.2 sizes its arena from njmax when nstack is not given: about 235 MB here, whose
+       zeroing and copying cost more than the simulation; a grasp uses a few thousand numbers */
+    put(b, "<size nconmax='250' njmax='1000' nstack='300000'/>\n");
     put(b, "<option timestep='%.9g' gravity='0 0 0' cone='elliptic' impratio='%.9g' solver='Newton'"
            " iterations='%d' tolerance='1e-10' noslip_iterations='%d'/>\n",
         o->timestep, o->impratio, o->iterations, o->noslip_iterations);

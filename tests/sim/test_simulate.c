@@ -245,6 +245,23 @@ static void test_pieces(void **state)
     sim__hulls_free(&h);
     sim__hulls_free(&one);
     sim__hulls_free(NULL);
+
+    /* MuJoCo takes the pieces; the mug, far from the hand, flies off with every pull (a free
+       0.3 kg body pulled by its weight moves 2 cm in 64 ms) */
+    for (int v = 0; v < mug->vertex_count; v++)
+        mug->vertices[3 * v] += 0.5;
+    hands_sim_input in = {fx->hand, &fx->grasp, fx->palm, NULL, mug, 0.3, 0.5};
+    hands_sim_options o = hands_sim_options_defaults();
+    o.settle_time = 0.01, o.pull_time = 0.1;
+    hands_sim_result r;
+    hands_error err;
+    assert_int_equal(hands_sim_hold_test(&in, &o, &r, &err), HANDS_OK);
+    assert_true(r.hulls > 1);
+    assert_int_equal(r.contacts, 0);
+    assert_false(r.stable);
+    assert_int_equal(r.directions_ok, 0);
+    for (int k = 0; k < HANDS_SIM_DIRECTIONS; k++)
+        assert_true(r.direction[k].moved >= 0.02 && r.direction[k].moved < 0.03);
     hands_mesh_destroy(mug);
 }
 
