@@ -108,7 +108,6 @@ typedef struct sim_run {
 static int load(sim_run *s)
 {
     int len = (int)strlen(s->xml);
-    mj_defaultVFS(s->vfs);
     if (mj_makeEmptyFileVFS(s->vfs, MODEL_FILE, len) != 0) {
         snprintf(s->load_error, sizeof s->load_error, "the virtual file system refused the model file");
         return -1;
@@ -234,6 +233,7 @@ static hands_status guarded(sim_run *s, hands_error *err)
         while ((nl = strchr(s->load_error, '\n')))
             *nl = ' ';
         st = hands__fail(err, HANDS_ERR_INTERNAL, "simulation: MuJoCo rejected the model: %s", s->load_error);
+    } else if (!s->plan) { /* sim__compile: the load was the test */
     } else if (s->object < 0 || s->m->nu != s->plan->actuators) {
         st = hands__fail(err, HANDS_ERR_INTERNAL, "simulation: the compiled model lacks its object or actuators");
     } else {
@@ -248,6 +248,18 @@ static double now(void)
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Frees what a run holds. */
+static void run_free(sim_run *s)
+{
+    mj_deleteData(s->d0);
+    mj_deleteData(s->d);
+    mj_deleteModel(s->m);
+    if (s->vfs)
+        mj_deleteVFS(s->vfs);
+    free(s->vfs);
+    free(s);
 }
 
 hands_status hands_sim_hold_test(const hands_sim_input *in, const hands_sim_options *opts, hands_sim_result *out,
@@ -268,6 +280,7 @@ hands_status hands_sim_hold_test(const hands_sim_input *in, const hands_sim_opti
         free(s), free(vfs), free(xml);
         return hands__fail(err, HANDS_ERR_NO_MEMORY, "simulation: out of memory");
     }
+    mj_defaultVFS(vfs);
     s->xml = xml, s->plan = &plan, s->o = &o, s->mass = in->mass, s->vfs = vfs;
     pthread_once(&handlers_once, install_handlers);
     inside_call = 1;
@@ -278,13 +291,25 @@ hands_status hands_sim_hold_test(const hands_sim_input *in, const hands_sim_opti
         s->r.seconds = now() - t0;
         *out = s->r;
     }
-    mj_deleteData(s->d0);
-    mj_deleteData(s->d);
-    mj_deleteModel(s->m);
-    mj_deleteVFS(vfs);
-    free(vfs);
-    free(s);
+    run_free(s);
     free(xml);
+    return st;
+}
+
+hands_status sim__compile(const char *xml, hands_error *err)
+{
+    sim_run *s = calloc(1, sizeof *s);
+    if (!s || !(s->vfs = malloc(sizeof *s->vfs))) {
+        free(s);
+        return hands__fail(err, HANDS_ERR_NO_MEMORY, "simulation: out of memory");
+    }
+    mj_defaultVFS(s->vfs);
+    s->xml = xml;
+    pthread_once(&handlers_once, install_handlers);
+    inside_call = 1;
+    hands_status st = guarded(s, err);
+    inside_call = 0;
+    run_free(s);
     return st;
 }
 

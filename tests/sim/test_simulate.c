@@ -3,6 +3,7 @@
  * direction; the same block touched by the fingers alone does not; the model text; the convex
  * pieces of a convex and of a concave object; bad input. */
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -15,6 +16,7 @@
 #include "hands/primitive.h"
 #include "hands/simulate.h"
 #include "sim/decompose.h"
+#include "sim/mjcf.h"
 
 #define HALF 0.025 /* the block's half size, m */
 
@@ -86,6 +88,16 @@ static double max_penetration(const fixture *fx, const hands_hand_state *st)
     return depth;
 }
 
+/* The block whose centre is c in the palm frame `palm`, turned with it, as a mesh (world). */
+static hands_mesh *block_at(hands_transform palm, hands_vec3 c)
+{
+    hands_primitive p = {HANDS_PRIMITIVE_BLOCK, {2 * HALF, 2 * HALF, 2 * HALF},
+                         xform_mul(palm, (hands_transform){{1, 0, 0, 0}, c})};
+    hands_mesh *m = NULL;
+    assert_int_equal(hands_primitive_mesh(&p, 8, &m, NULL), HANDS_OK);
+    return m;
+}
+
 static int setup(void **state)
 {
     fixture *fx = calloc(1, sizeof *fx);
@@ -104,8 +116,7 @@ static int setup(void **state)
            sizeof(double) * (HANDS_HAND_DOF - HANDS_THUMB_DOF));
     hands_transform world = xform_mul(fx->palm, local.pose); /* the block turns with the palm */
     fx->box = hands_shape_box((hands_vec3){HALF, HALF, HALF}, world);
-    hands_primitive p = {HANDS_PRIMITIVE_BLOCK, {2 * HALF, 2 * HALF, 2 * HALF}, world};
-    assert_int_equal(hands_primitive_mesh(&p, 8, &fx->block, NULL), HANDS_OK);
+    fx->block = block_at(fx->palm, centre);
     *state = fx;
     return 0;
 }
@@ -316,12 +327,99 @@ static void test_bad_input(void **state)
     assert_memory_equal(&r, pattern, sizeof r);
 }
 
+/* The mirror image: a left hand with the same angles holds the mirrored block. */
+static void test_left_hand_holds(void **state)
+{
+    fixture *fx = *state;
+    hands_hand_model *left = test_hand_model(HANDS_LEFT);
+    hands_transform palm = {{1, 0, 0, 0}, {-0.2, 0.1, 0.4}};
+    hands_mesh *block = block_at(palm, (hands_vec3){centre.x, -centre.y, centre.z});
+    hands_sim_input in = {left, &fx->grasp, palm, NULL, block, 0.1, 0.5};
+    hands_sim_result r;
+    hands_error err;
+    assert_int_equal(hands_sim_hold_test(&in, NULL, &r, &err), HANDS_OK);
+    assert_true(r.stable);
+    hands_mesh_destroy(block);
+    hands_hand_model_destroy(left);
+}
+
+/* With the arm: the forearm is a capsule fixed with the hand, clear of the block. */
+static void test_with_forearm(void **state)
+{
+    fixture *fx = *state;
+    hands_arm_params ap = hands_arm_params_defaults();
+    hands_arm_model *arm = NULL;
+    assert_int_equal(hands_arm_model_create(&ap, &arm, NULL), HANDS_OK);
+    double q[HANDS_ARM_JOINTS];
+    hands_arm_default_rest(q);
+    hands_arm_pose pose;
+    assert_int_equal(hands_arm_fk(arm, q, &pose, NULL), HANDS_OK);
+    hands_mesh *block = block_at(pose.palm, centre);
+    hands_sim_input in = {fx->hand, &fx->grasp, pose.palm, &pose, block, 0.1, 0.5};
+    char *xml = NULL;
+    assert_int_equal(hands_sim_mjcf(&in, NULL, &xml, NULL), HANDS_OK);
+    assert_non_null(strstr(xml, "name='forearm'"));
+    assert_null(strstr(xml, "upper")); /* the upper arm cannot reach the object */
+    free(xml);
+    hands_sim_result r;
+    assert_int_equal(hands_sim_hold_test(&in, NULL, &r, NULL), HANDS_OK);
+    assert_true(r.stable);
+    hands_mesh_destroy(block);
+    hands_arm_model_destroy(arm);
+}
+
+typedef struct job {
+    const fixture *fx;
+    hands_sim_result r;
+    hands_status st;
+} job;
+
+static void *run_job(void *arg)
+{
+    job *j = arg;
+    hands_sim_input in = input(j->fx, &j->fx->grasp);
+    j->st = hands_sim_hold_test(&in, NULL, &j->r, NULL);
+    return NULL;
+}
+
+/* Two threads at once give what one gives (MuJoCo is deterministic; the compile is serialised). */
+static void test_threads(void **state)
+{
+    fixture *fx = *state;
+    job a = {fx, {0}, HANDS_ERR_INTERNAL}, b = a;
+    pthread_t ta, tb;
+    assert_int_equal(pthread_create(&ta, NULL, run_job, &a), 0);
+    assert_int_equal(pthread_create(&tb, NULL, run_job, &b), 0);
+    pthread_join(ta, NULL);
+    pthread_join(tb, NULL);
+    assert_int_equal(a.st, HANDS_OK);
+    assert_int_equal(b.st, HANDS_OK);
+    assert_true(a.r.stable && b.r.stable);
+    for (int k = 0; k < HANDS_SIM_DIRECTIONS; k++)
+        assert_true(a.r.direction[k].moved == b.r.direction[k].moved);
+}
+
+/* MuJoCo's own complaint reaches the message; nothing is printed. */
+static void test_mujoco_error(void **state)
+{
+    (void)state;
+    hands_error err;
+    assert_int_equal(sim__compile("<mujoco><worldbody><geom type='box' size='-1'/></worldbody></mujoco>", &err),
+                     HANDS_ERR_INTERNAL);
+    assert_non_null(strstr(err.message, "MuJoCo rejected the model"));
+    assert_non_null(strstr(err.message, "size"));
+    assert_int_equal(sim__compile("<mujoco><worldbody>", &err), HANDS_ERR_INTERNAL);
+    assert_int_equal(sim__compile("<mujoco/>", &err), HANDS_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_block_grasp_holds), cmocka_unit_test(test_one_side_fails),
         cmocka_unit_test(test_mjcf_text),         cmocka_unit_test(test_pieces),
-        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_bad_input),         cmocka_unit_test(test_left_hand_holds),
+        cmocka_unit_test(test_with_forearm),      cmocka_unit_test(test_threads),
+        cmocka_unit_test(test_mujoco_error),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
