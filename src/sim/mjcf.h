@@ -20,8 +20,9 @@ typedef struct sim_plan {
 hands_status sim__mjcf(const hands_sim_input *in, const hands_sim_options *o, char **xml, sim_plan *plan,
                        hands_error *err);
 
-/* Compiles an MJCF text in MuJoCo and frees the model (simulate.c): HANDS_ERR_INTERNAL quoting
- * MuJoCo's message when it rejects it. For the tests of the error path. */
+/* Compiles an MJCF text in MuJoCo, runs 200 steps and frees it all (simulate.c):
+ * HANDS_ERR_INTERNAL quoting MuJoCo's message when it rejects the model or fails (its
+ * mju_error). For the tests of the error paths. */
 hands_status sim__compile(const char *xml, hands_error *err);
 
 #endif

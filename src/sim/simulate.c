@@ -233,7 +233,9 @@ static hands_status guarded(sim_run *s, hands_error *err)
         while ((nl = strchr(s->load_error, '\n')))
             *nl = ' ';
         st = hands__fail(err, HANDS_ERR_INTERNAL, "simulation: MuJoCo rejected the model: %s", s->load_error);
-    } else if (!s->plan) { /* sim__compile: the load was the test */
+    } else if (!s->plan) { /* sim__compile: the load and 200 steps are the test */
+        for (int k = 0; k < 200; k++)
+            mj_step(s->m, s->d);
     } else if (s->object < 0 || s->m->nu != s->plan->actuators) {
         st = hands__fail(err, HANDS_ERR_INTERNAL, "simulation: the compiled model lacks its object or actuators");
     } else {

@@ -410,6 +410,16 @@ static void test_mujoco_error(void **state)
     assert_non_null(strstr(err.message, "size"));
     assert_int_equal(sim__compile("<mujoco><worldbody>", &err), HANDS_ERR_INTERNAL);
     assert_int_equal(sim__compile("<mujoco/>", &err), HANDS_OK);
+    /* a fatal error inside the engine comes back as a status, twice: the arena is big enough to
+       compile, too small once the falling boxes land on the plane */
+    const char *tiny = "<mujoco><size nstack='500'/><worldbody><body><freejoint/>"
+                       "<geom type='box' size='0.1 0.1 0.1' pos='0 0 0.15'/><geom type='box' size='0.1 0.1 0.1' pos='1 0 0.15'/>"
+                       "<geom type='box' size='0.1 0.1 0.1' pos='2 0 0.15'/><geom type='box' size='0.1 0.1 0.1' pos='3 0 0.15'/>"
+                       "</body><geom type='plane' size='10 10 1'/></worldbody></mujoco>";
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(sim__compile(tiny, &err), HANDS_ERR_INTERNAL);
+        assert_non_null(strstr(err.message, "MuJoCo failed"));
+    }
 }
 
 int main(void)
