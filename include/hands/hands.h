@@ -20,5 +20,6 @@
 #include "hands/plan.h"
 #include "hands/classify.h"
 #include "hands/environment.h"
+#include "hands/simulate.h"
 
 #endif /* HANDS_H */

@@ -48,8 +48,12 @@ typedef struct hands_sim_input {
 /* Options; get them from hands_sim_options_defaults(), then change fields. */
 typedef struct hands_sim_options {
     /* the hold */
-    double squeeze;         /* m: each digit's position targets put its tip this much further
-                               toward the object's centre than the grasp (IK); default 0.006 */
+    double squeeze;         /* m: each touching digit's position targets put its tip this much
+                               further toward the object's centre than the grasp (IK); default
+                               0.006 */
+    double touch_distance;  /* m: a digit touches when one of its links is this close to the
+                               object's mesh; the others hold their angles without squeezing;
+                               default 0.002 */
     double stiffness;       /* N m/rad: position gain of every hand joint; default 2.5, scaled by
                                the load (below) */
     double load_scale;      /* the gain is stiffness x max(1, load_scale x m g / 1 N): a heavier
@@ -100,7 +104,9 @@ typedef struct hands_sim_result {
     int directions_ok;                            /* how many */
     hands_sim_direction direction[HANDS_SIM_DIRECTIONS]; /* in the order of axis above */
     int hulls;                                    /* convex pieces the object became */
+    int touching;                                 /* digits that touch the object (squeezed) */
     int contacts;                                 /* hand-object contacts after settling */
+    double grip_force;                            /* N: the sum of those contacts' normal forces */
     double settle_moved;                          /* m: the centre's displacement by settling */
     int warnings;                                 /* MuJoCo warnings raised (too many contacts,
                                                      unstable simulation, ...) */

@@ -10,6 +10,7 @@
 #include "core/vecmath.h"
 #include "hands/body.h"
 #include "hands/pose.h"
+#include "hands/query.h"
 #include "sim/decompose.h"
 #include "sim/mjcf.h"
 
@@ -146,6 +147,18 @@ static hands_status joint_axes(const hands_sim_input *in, hands_finger f, v3 *po
     return st;
 }
 
+/* Whether a link of digit f is within d of the object's mesh. */
+static int touches(const hands_body *body, const hands_bvh *bvh, hands_finger f, double d)
+{
+    for (int i = 0; i < body->count; i++) {
+        hands_capsule_result r;
+        if (body->part[i].kind == HANDS_BODY_LINK && body->part[i].digit == (int)f &&
+            hands_mesh_capsule_query(bvh, &body->part[i].capsule, &r, NULL) == HANDS_OK && r.distance <= d)
+            return 1;
+    }
+    return 0;
+}
+
 /* The squeeze: digit f's angles with its tip moved `squeeze` toward the object's centre (IK
  * from the grasp's angles), as changes from the grasp's. */
 static void squeeze_delta(const hands_sim_input *in, double squeeze, v3 com, hands_finger f, double *delta)
@@ -173,7 +186,7 @@ static void put_capsule(sbuf *b, const char *name, const hands_capsule *c, v3 or
 
 /* Digit f as nested bodies, one per joint, each holding the capsule of its link. */
 static hands_status put_digit(sbuf *b, const hands_sim_input *in, const hands_sim_options *o, const hands_body *body,
-                              hands_finger f, sim_plan *plan, hands_error *err)
+                              const hands_bvh *bvh, hands_finger f, sim_plan *plan, hands_error *err)
 {
     v3 point[HANDS_MAX_DOF], axis[HANDS_MAX_DOF];
     hands_status st = joint_axes(in, f, point, axis, err);
@@ -181,7 +194,9 @@ static hands_status put_digit(sbuf *b, const hands_sim_input *in, const hands_si
         return st;
     int dof = hands_finger_dof(f), off = hands_finger_offset(f);
     double delta[HANDS_MAX_DOF];
-    squeeze_delta(in, o->squeeze, plan->com, f, delta);
+    int touching = touches(body, bvh, f, o->touch_distance);
+    squeeze_delta(in, touching ? o->squeeze : 0, plan->com, f, delta);
+    plan->touching += touching;
     const char *name = hands_finger_name(f);
     v3 parent = v3_make(0, 0, 0);
     for (int j = 0; j < dof; j++) {
@@ -295,9 +310,12 @@ static hands_status write_model(sbuf *b, const hands_sim_input *in, const hands_
                                 const hands_mass_properties *mp, const sim_hulls *h, sim_plan *plan, hands_error *err)
 {
     hands_body body;
+    hands_bvh *bvh = NULL;
     hands_status st = hands_body_of_hand(in->hand, in->state, &in->palm_pose, &body, err);
     if (st == HANDS_OK && in->arm)
         st = hands_body_add_arm(&body, in->arm, NULL, err);
+    if (st == HANDS_OK)
+        st = hands_bvh_build(in->object, NULL, &bvh, err);
     if (st != HANDS_OK)
         return st;
     put_header(b, in, o, plan->kp);
@@ -306,7 +324,8 @@ static hands_status write_model(sbuf *b, const hands_sim_input *in, const hands_
     put(b, "</asset>\n<worldbody>\n");
     put_fixed(b, &body);
     for (int f = 0; f < HANDS_FINGER_COUNT && st == HANDS_OK; f++)
-        st = put_digit(b, in, o, &body, (hands_finger)f, plan, err);
+        st = put_digit(b, in, o, &body, bvh, (hands_finger)f, plan, err);
+    hands_bvh_destroy(bvh);
     put_object(b, h, mp);
     put(b, "</worldbody>\n");
     put_actuators(b, plan);

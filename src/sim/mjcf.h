@@ -11,6 +11,7 @@ typedef struct sim_plan {
     int state_index[HANDS_HAND_DOF];
     double ctrl[HANDS_HAND_DOF];
     int hulls;             /* the object's convex pieces */
+    int touching;          /* digits squeezed */
     double kp;             /* N m/rad, the position gain used */
     hands_vec3 com;        /* the object's centre of mass, world */
 } sim_plan;

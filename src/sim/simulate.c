@@ -20,6 +20,7 @@ hands_sim_options hands_sim_options_defaults(void)
     hands_sim_options o;
     memset(&o, 0, sizeof o);
     o.squeeze = 0.006;
+    o.touch_distance = 0.002;
     o.stiffness = 2.5;
     o.load_scale = 1;
     o.damping = 0.05;
@@ -168,6 +169,11 @@ static void settle(sim_run *s, v3 *com0, quat *rot0)
     for (int k = 0; k < steps; k++)
         mj_step(s->m, s->d);
     s->r.contacts = s->d->ncon;
+    for (int i = 0; i < s->d->ncon; i++) {
+        mjtNum f[6];
+        mj_contactForce(s->m, s->d, i, f);
+        s->r.grip_force += f[0]; /* the normal component, in the contact's frame */
+    }
     s->r.settle_moved = v3_dist(body_com(s, s->d), *com0);
     s->r.warnings = warnings(s->d);
     mj_copyData(s->d0, s->m, s->d);
@@ -290,6 +296,7 @@ hands_status hands_sim_hold_test(const hands_sim_input *in, const hands_sim_opti
     inside_call = 0;
     if (st == HANDS_OK) {
         s->r.hulls = plan.hulls;
+        s->r.touching = plan.touching;
         s->r.seconds = now() - t0;
         *out = s->r;
     }

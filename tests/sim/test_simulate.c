@@ -148,9 +148,11 @@ static void test_block_grasp_holds(void **state)
     for (int k = 0; k < HANDS_SIM_DIRECTIONS; k++)
         print_message("%s moved %.2f mm turned %.2f deg %s\n", r.direction[k].axis, 1e3 * r.direction[k].moved,
                       r.direction[k].turned * 180 / 3.14159265358979323846, r.direction[k].ok ? "ok" : "FAILED");
-    print_message("hulls %d contacts %d settle %.2f mm warnings %d, %.0f ms\n", r.hulls, r.contacts,
-                  1e3 * r.settle_moved, r.warnings, 1e3 * r.seconds);
+    print_message("hulls %d touching %d contacts %d grip %.2f N settle %.2f mm warnings %d, %.0f ms\n", r.hulls,
+                  r.touching, r.contacts, r.grip_force, 1e3 * r.settle_moved, r.warnings, 1e3 * r.seconds);
     assert_int_equal(r.hulls, 1);
+    assert_int_equal(r.touching, HANDS_FINGER_COUNT);
+    assert_true(r.grip_force > 0.98); /* the block's weight: friction 0.5 needs at least that */
     assert_true(r.contacts >= 5);
     assert_int_equal(r.warnings, 0);
     assert_true(r.stable);
@@ -177,6 +179,7 @@ static void test_one_side_fails(void **state)
     hands_sim_input in = input(fx, &fx->one_side);
     hands_sim_result r;
     assert_int_equal(hands_sim_hold_test(&in, NULL, &r, NULL), HANDS_OK);
+    assert_int_equal(r.touching, 4);
     int failed = 0;
     for (int k = 0; k < HANDS_SIM_DIRECTIONS; k++) {
         print_message("%s moved %.2f mm turned %.2f deg %s\n", r.direction[k].axis, 1e3 * r.direction[k].moved,
@@ -268,6 +271,7 @@ static void test_pieces(void **state)
     hands_error err;
     assert_int_equal(hands_sim_hold_test(&in, &o, &r, &err), HANDS_OK);
     assert_true(r.hulls > 1);
+    assert_int_equal(r.touching, 0);
     assert_int_equal(r.contacts, 0);
     assert_false(r.stable);
     assert_int_equal(r.directions_ok, 0);
