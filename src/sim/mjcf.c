@@ -279,8 +279,9 @@ static void put_header(sbuf *b, const hands_sim_input *in, const hands_sim_optio
 {
     put(b, "<mujoco model='hands-hold'>\n<compiler angle='radian' autolimits='true'/>\n");
     /* MuJoCo 2.2 sizes its arena from njmax when nstack is not given: about 235 MB here, whose
-       zeroing and copying cost more than the simulation; a grasp uses a few thousand numbers */
-    put(b, "<size nconmax='250' njmax='1000' nstack='300000'/>\n");
+       zeroing cost more than the simulation; a grasp uses a few thousand numbers of it. Its
+       dense constraint matrices are njmax^2: 500 rows (125 elliptic contacts) is ample. */
+    put(b, "<size nconmax='120' njmax='500' nstack='300000'/>\n");
     put(b, "<option timestep='%.9g' gravity='0 0 0' cone='elliptic' impratio='%.9g' solver='Newton'"
            " iterations='%d' tolerance='1e-10' noslip_iterations='%d'/>\n",
         o->timestep, o->impratio, o->iterations, o->noslip_iterations);
@@ -303,7 +304,11 @@ static void put_actuators(sbuf *b, const sim_plan *plan)
             f = (hands_finger)(f + 1);
         put(b, "<position joint='%s%d'/>\n", hands_finger_name(f), s - hands_finger_offset(f));
     }
-    put(b, "</actuator>\n</mujoco>\n");
+    /* the squeeze as a keyframe, so that the text alone shows the test in MuJoCo's viewer */
+    put(b, "</actuator>\n<keyframe><key name='squeeze' ctrl='");
+    for (int i = 0; i < plan->actuators; i++)
+        put(b, "%s%.9g", i ? " " : "", plan->ctrl[i]);
+    put(b, "'/></keyframe>\n</mujoco>\n");
 }
 
 static hands_status write_model(sbuf *b, const hands_sim_input *in, const hands_sim_options *o,

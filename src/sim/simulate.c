@@ -95,7 +95,11 @@ typedef struct sim_run {
     double mass;
     mjVFS *vfs;
     mjModel *m;
-    mjData *d, *d0; /* d0 keeps the settled grasp each direction starts from */
+    mjData *d;
+    mjtNum *saved;  /* the settled state each direction starts from: qpos, qvel, the solver's
+                       warm start, ctrl (all that mj_step reads besides the applied forces);
+                       restoring these is exact and much cheaper than mj_copyData */
+    int saved_warnings;
     int locked;
     int object;     /* body id */
     char load_error[512];
@@ -122,8 +126,8 @@ static int load(sim_run *s)
     if (!s->m)
         return -1;
     s->d = mj_makeData(s->m);
-    s->d0 = mj_makeData(s->m);
-    if (!s->d || !s->d0) {
+    s->saved = malloc(sizeof(mjtNum) * (size_t)(s->m->nq + 2 * s->m->nv + s->m->nu));
+    if (!s->d || !s->saved) {
         snprintf(s->load_error, sizeof s->load_error, "out of memory for its data");
         return -1;
     }
@@ -157,7 +161,23 @@ static double turn_angle(quat a, quat b)
     return 2 * acos(c > 1 ? 1 : c);
 }
 
-/* The grasp with its squeeze, settled: into d0. */
+/* Copies the state into or out of s->saved. */
+static void state_copy(sim_run *s, int restore)
+{
+    const mjModel *m = s->m;
+    mjtNum *parts[4] = {s->d->qpos, s->d->qvel, s->d->qacc_warmstart, s->d->ctrl};
+    int sizes[4] = {m->nq, m->nv, m->nv, m->nu};
+    mjtNum *at = s->saved;
+    for (int i = 0; i < 4; i++) {
+        if (restore)
+            memcpy(parts[i], at, sizeof(mjtNum) * (size_t)sizes[i]);
+        else
+            memcpy(at, parts[i], sizeof(mjtNum) * (size_t)sizes[i]);
+        at += sizes[i];
+    }
+}
+
+/* The grasp with its squeeze, settled: into s->saved. */
 static void settle(sim_run *s, v3 *com0, quat *rot0)
 {
     mj_resetData(s->m, s->d);
@@ -176,7 +196,8 @@ static void settle(sim_run *s, v3 *com0, quat *rot0)
     }
     s->r.settle_moved = v3_dist(body_com(s, s->d), *com0);
     s->r.warnings = warnings(s->d);
-    mj_copyData(s->d0, s->m, s->d);
+    s->saved_warnings = warnings(s->d);
+    state_copy(s, 0);
 }
 
 static const char *const axis_names[HANDS_SIM_DIRECTIONS] = {"+x", "-x", "+y", "-y", "+z", "-z"};
@@ -189,7 +210,7 @@ static void pull(sim_run *s, int k, v3 com0, quat rot0)
     dir.x = k == 0 ? 1 : k == 1 ? -1 : 0, dir.y = k == 2 ? 1 : k == 3 ? -1 : 0, dir.z = k == 4 ? 1 : k == 5 ? -1 : 0;
     snprintf(out->axis, sizeof out->axis, "%s", axis_names[k]);
     out->direction = dir;
-    mj_copyData(s->d, s->m, s->d0);
+    state_copy(s, 1);
     double force = s->mass * s->o->gravity * s->o->pull_factor;
     mjtNum *f = s->d->xfrc_applied + 6 * s->object;
     f[0] = force * dir.x, f[1] = force * dir.y, f[2] = force * dir.z;
@@ -204,7 +225,8 @@ static void pull(sim_run *s, int k, v3 com0, quat rot0)
         out->ok = out->moved < s->o->max_move && out->turned < s->o->max_turn &&
                   s->d->warning[mjWARN_BADQACC].number == bad;
     }
-    s->r.warnings += warnings(s->d) - warnings(s->d0);
+    s->r.warnings += warnings(s->d) - s->saved_warnings;
+    s->saved_warnings = warnings(s->d);
 }
 
 static void protocol(sim_run *s)
@@ -261,7 +283,7 @@ static double now(void)
 /* Frees what a run holds. */
 static void run_free(sim_run *s)
 {
-    mj_deleteData(s->d0);
+    free(s->saved);
     mj_deleteData(s->d);
     mj_deleteModel(s->m);
     if (s->vfs)
