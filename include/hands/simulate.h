@@ -114,9 +114,11 @@ typedef struct hands_sim_result {
 } hands_sim_result;
 
 /* Runs the six-direction test of a grasp. opts NULL: defaults. HANDS_ERR_INVALID_ARGUMENT for
- * NULL or non-finite input, a mass or friction <= 0, a bad option, a mesh without volume;
- * HANDS_ERR_NO_MEMORY; HANDS_ERR_INTERNAL when MuJoCo rejects the model or fails (its message
- * is quoted). out is written only on success. MuJoCo prints nothing. */
+ * NULL or non-finite input, a palm rotation that is not unit, a mass or friction <= 0, a mesh
+ * with fewer than 4 vertices or bad indices, an option out of range (the message names it);
+ * HANDS_ERR_BAD_MESH for a mesh that spans no volume; HANDS_ERR_NO_MEMORY; HANDS_ERR_INTERNAL
+ * when MuJoCo rejects the model or fails while running it (its message is quoted). out is
+ * written only on success. MuJoCo prints nothing. */
 hands_status hands_sim_hold_test(const hands_sim_input *in, const hands_sim_options *opts, hands_sim_result *out,
                                  hands_error *err);
 

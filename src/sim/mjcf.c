@@ -124,6 +124,8 @@ static hands_status check_input(const hands_sim_input *in, hands_error *err)
 
 /* ---- the hand ------------------------------------------------------------------------------ */
 
+#define SQUEEZE_MAX_ANGLE 0.3 /* rad: the largest joint offset a squeeze may ask for */
+
 /* Joint j of digit f at the grasp: a point on its axis (the origin of the frame before its
  * link) and the unit axis positive angles turn about, found from the distal frame's turn when
  * the angle grows, so that mirrored (left) hands need no sign rule. */
@@ -173,8 +175,16 @@ static void squeeze_delta(const hands_sim_input *in, double squeeze, v3 com, han
     hands_hand_state s = *in->state;
     if (hands_pose_place_digit(in->hand, f, target, &s, NULL, NULL) != HANDS_OK)
         return;
-    for (int j = 0; j < dof; j++)
+    double largest = 0;
+    for (int j = 0; j < dof; j++) {
         delta[j] = s.q[off + j] - in->state->q[off + j];
+        largest = fmax(largest, fabs(delta[j]));
+    }
+    /* a redundant thumb's IK may answer a small move with another posture: keep the squeeze a
+       small move, in the same joint-space direction */
+    if (largest > SQUEEZE_MAX_ANGLE)
+        for (int j = 0; j < dof; j++)
+            delta[j] *= SQUEEZE_MAX_ANGLE / largest;
 }
 
 static void put_capsule(sbuf *b, const char *name, const hands_capsule *c, v3 origin)
