@@ -10,7 +10,7 @@ add_library(hands_fuzz_objects OBJECT ${HANDS_SOURCES})
 target_compile_options(hands_fuzz_objects PRIVATE ${HANDS_FUZZ_FLAGS})
 target_include_directories(hands_fuzz_objects PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hands_fuzz_objects PUBLIC PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::ASSIMP
-                      PkgConfig::CCD PkgConfig::QHULL m)
+                      PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco m)
 
 add_executable(fuzz_import fuzz_import.c $<TARGET_OBJECTS:hands_fuzz_objects>)
 target_compile_options(fuzz_import PRIVATE -fsanitize=fuzzer,address,undefined -g)

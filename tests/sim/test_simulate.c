@@ -14,6 +14,7 @@
 #include "hands/body.h"
 #include "hands/pose.h"
 #include "hands/primitive.h"
+#include "hands/scene.h"
 #include "hands/simulate.h"
 #include "sim/decompose.h"
 #include "sim/mjcf.h"
@@ -130,9 +131,12 @@ static int teardown(void **state)
     return 0;
 }
 
+/* 100 g, with the scene's default friction between skin and object. */
 static hands_sim_input input(const fixture *fx, const hands_hand_state *st)
 {
-    hands_sim_input in = {fx->hand, st, fx->palm, NULL, fx->block, 0.1, 0.5};
+    hands_scene_object obj;
+    hands_scene_object_defaults(&obj);
+    hands_sim_input in = {fx->hand, st, fx->palm, NULL, fx->block, 0.1, obj.friction};
     return in;
 }
 
