@@ -116,37 +116,68 @@ static v3 vertex(const hands_mesh *m, int i)
     return v3_make(m->vertices[3 * i], m->vertices[3 * i + 1], m->vertices[3 * i + 2]);
 }
 
-/* Adds the parts of the triangles inside b to s. */
-static int add_clipped(const hands_mesh *m, box b, points *s)
+static int in_box(v3 p, box b)
+{
+    return p.x >= b.lo.x && p.x <= b.hi.x && p.y >= b.lo.y && p.y <= b.hi.y && p.z >= b.lo.z && p.z <= b.hi.z;
+}
+
+/* Adds the parts of the triangles inside b to s: each mesh vertex inside once (seen[] marks
+ * them with stamp), and the points where the box's planes cut the triangles. Without the
+ * marks every vertex would enter once per triangle around it, which made qhull the cost. */
+static int add_clipped(const hands_mesh *m, box b, int *seen, int stamp, points *s)
 {
     for (int t = 0; t < m->triangle_count; t++) {
-        v3 poly[POLY_MAX], tmp[POLY_MAX];
+        const int *tri = &m->triangles[3 * t];
+        v3 poly[POLY_MAX], tmp[POLY_MAX], c[3];
         for (int k = 0; k < 3; k++)
-            poly[k] = vertex(m, m->triangles[3 * t + k]);
-        v3 tlo = v3_min(v3_min(poly[0], poly[1]), poly[2]), thi = v3_max(v3_max(poly[0], poly[1]), poly[2]);
+            c[k] = poly[k] = vertex(m, tri[k]);
+        v3 tlo = v3_min(v3_min(c[0], c[1]), c[2]), thi = v3_max(v3_max(c[0], c[1]), c[2]);
         if (tlo.x > b.hi.x || tlo.y > b.hi.y || tlo.z > b.hi.z || thi.x < b.lo.x || thi.y < b.lo.y || thi.z < b.lo.z)
             continue;
+        for (int k = 0; k < 3; k++)
+            if (seen[tri[k]] != stamp && in_box(c[k], b)) {
+                seen[tri[k]] = stamp;
+                if (points_push(s, c[k]))
+                    return -1;
+            }
+        if (in_box(tlo, b) && in_box(thi, b))
+            continue; /* wholly inside: no cut points */
         int n = 3;
         for (int a = 0; a < 3 && n > 0; a++) {
             n = clip(poly, n, a, v3_get(b.lo, a), -1, tmp);
             n = clip(tmp, n, a, v3_get(b.hi, a), 1, poly);
         }
-        for (int k = 0; k < n; k++)
-            if (points_push(s, poly[k]))
+        for (int k = 0; k < n; k++) {
+            int corner = 0; /* the clip copies kept corners exactly */
+            for (int j = 0; j < 3; j++)
+                corner |= poly[k].x == c[j].x && poly[k].y == c[j].y && poly[k].z == c[j].z;
+            if (!corner && points_push(s, poly[k]))
                 return -1;
+        }
     }
     return 0;
 }
 
+/* What every piece is made from. */
+typedef struct source {
+    const hands_mesh *m;
+    const hands_bvh *bvh;
+    hands__voxels vox;
+    int *seen; /* [vertex_count]: the stamp of the last piece that took the vertex */
+    int stamp;
+} source;
+
 /* Makes the piece of box b: 1 made, 0 empty, -1 no memory. */
-static int piece_make(const hands_mesh *m, const hands_bvh *bvh, const hands__voxels *vox, box b, piece *out)
+static int piece_make(source *src, box b, piece *out)
 {
+    const hands_mesh *m = src->m;
+    const hands__voxels *vox = &src->vox;
     points s = {NULL, 0, 0};
-    int r = add_clipped(m, b, &s);
+    int r = add_clipped(m, b, src->seen, ++src->stamp, &s);
     for (int c = 0; c < 8 && r == 0; c++) {
         v3 p = v3_make(c & 1 ? b.hi.x : b.lo.x, c & 2 ? b.hi.y : b.lo.y, c & 4 ? b.hi.z : b.lo.z);
         bool inside = false;
-        if (hands_mesh_contains(bvh, p, &inside, NULL) == HANDS_OK && inside)
+        if (hands_mesh_contains(src->bvh, p, &inside, NULL) == HANDS_OK && inside)
             r = points_push(&s, p);
     }
     if (r == 0)
@@ -181,7 +212,7 @@ static int worst_piece(const piece *p, int n, double concavity, double cell)
 
 /* Halves piece *p across its longest side: the halves replace it (*p and p[*n], *n grows); an
  * empty half is dropped. Returns -1 on no memory. */
-static int split(const hands_mesh *m, const hands_bvh *bvh, const hands__voxels *vox, piece *all, int at, int *n)
+static int split(source *src, piece *all, int at, int *n)
 {
     box b = all[at].b;
     v3 size = v3_sub(b.hi, b.lo);
@@ -192,8 +223,8 @@ static int split(const hands_mesh *m, const hands_bvh *bvh, const hands__voxels 
     double *cut_hi = axis == 0 ? &hi.lo.x : axis == 1 ? &hi.lo.y : &hi.lo.z;
     *cut_lo = mid, *cut_hi = mid;
     piece a, c;
-    int ra = piece_make(m, bvh, vox, lo, &a);
-    int rc = ra < 0 ? -1 : piece_make(m, bvh, vox, hi, &c);
+    int ra = piece_make(src, lo, &a);
+    int rc = ra < 0 ? -1 : piece_make(src, hi, &c);
     if (ra < 0 || rc < 0) {
         if (ra == 1)
             hull_free(&a.hull);
@@ -215,26 +246,30 @@ static int split(const hands_mesh *m, const hands_bvh *bvh, const hands__voxels 
 static hands_status decompose_concave(const hands_mesh *m, int max, double concavity, piece *pieces, int *count,
                                       hands_error *err)
 {
+    source src;
+    memset(&src, 0, sizeof src);
+    src.m = m;
     hands_bvh *bvh = NULL;
-    hands__voxels vox;
-    memset(&vox, 0, sizeof vox);
     hands_status st = hands_bvh_build(m, NULL, &bvh, err);
+    src.bvh = bvh;
     if (st == HANDS_OK)
-        st = hands__voxelize(m, 0, m->triangle_count, VOXEL_CELLS, &vox, err);
+        st = hands__voxelize(m, 0, m->triangle_count, VOXEL_CELLS, &src.vox, err);
+    if (st == HANDS_OK && !(src.seen = calloc((size_t)m->vertex_count, sizeof(int))))
+        st = hands__fail(err, HANDS_ERR_NO_MEMORY, "object: out of memory");
     int n = 0;
     if (st == HANDS_OK) {
         hands_vec3 lo, hi;
         hands_mesh_bounds(m, &lo, &hi);
         double pad = 1e-6 * (1 + v3_dist(lo, hi));
         box all = {v3_sub(lo, v3_make(pad, pad, pad)), v3_add(hi, v3_make(pad, pad, pad))};
-        int r = piece_make(m, bvh, &vox, all, &pieces[0]);
+        int r = piece_make(&src, all, &pieces[0]);
         if (r == 1)
             n = 1;
         else
             st = hands__fail(err, r == 0 ? HANDS_ERR_BAD_MESH : HANDS_ERR_NO_MEMORY,
                              r == 0 ? "object: the mesh spans no volume" : "object: out of memory");
-        for (int at; st == HANDS_OK && n < max && (at = worst_piece(pieces, n, concavity, vox.cell)) >= 0;)
-            if (split(m, bvh, &vox, pieces, at, &n) < 0)
+        for (int at; st == HANDS_OK && n < max && (at = worst_piece(pieces, n, concavity, src.vox.cell)) >= 0;)
+            if (split(&src, pieces, at, &n) < 0)
                 st = hands__fail(err, HANDS_ERR_NO_MEMORY, "object: out of memory");
         if (st != HANDS_OK) {
             for (int i = 0; i < n; i++)
@@ -242,7 +277,8 @@ static hands_status decompose_concave(const hands_mesh *m, int max, double conca
             n = 0;
         }
     }
-    hands__voxels_free(&vox);
+    free(src.seen);
+    hands__voxels_free(&src.vox);
     hands_bvh_destroy(bvh);
     *count = n;
     return st;
