@@ -9,8 +9,9 @@
  * bounded by those points), so the union of the hulls covers the whole solid. The solid volume
  * of a box is counted on a voxel grid of the mesh (48 cells across). Limits: the cuts are
  * axis-aligned and halve the box, so a concavity at an angle takes more pieces, and the hulls
- * still bridge any concavity smaller than the final pieces (a mug's handle hole closes with 16
- * pieces or fewer; the inside of the cup is kept open down to the piece size). */
+ * still bridge any concavity smaller than the final pieces (the sample mug in 16 pieces keeps
+ * its cup open and most of its handle's hole; the hulls fill the corners where wall meets
+ * floor and the inside of the handle's bends). */
 #ifndef HANDS_SRC_SIM_DECOMPOSE_H
 #define HANDS_SRC_SIM_DECOMPOSE_H
 
