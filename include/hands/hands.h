@@ -21,6 +21,7 @@
 #include "hands/classify.h"
 #include "hands/environment.h"
 #include "hands/quality.h"
+#include "hands/simulate.h"
 #include "hands/timeline.h"
 #include "hands/export.h"
 
