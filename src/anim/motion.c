@@ -1,0 +1,368 @@
+/* The motion of a planned grasp (motion.h): transport with the preshape, closing on the mesh,
+ * hold and lift, sampled into a timeline. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "anim/motion_internal.h"
+#include "core/error.h"
+#include "core/vecmath.h"
+
+const char *hands_motion_phase_name(hands_motion_phase p)
+{
+    static const char *const names[HANDS_MOTION_PHASES] = {"approach", "close", "lift", "timeline"};
+    return (unsigned)p < HANDS_MOTION_PHASES ? names[p] : NULL;
+}
+
+hands_motion_options hands_motion_options_defaults(void)
+{
+    hands_motion_options o;
+    o.fps = 30;
+    o.duration = 0;
+    o.approach_distance = 0.06;
+    o.close_duration = 0.35;
+    o.hold = 0.4;
+    o.lift = 0;
+    o.lift_duration = 0.8;
+    o.start_closure = 0.5;
+    o.joint_speed = 4;
+    o.close = hands_close_options_defaults();
+    return o;
+}
+
+static double now_ms(void)
+{
+    struct timespec t;
+    timespec_get(&t, TIME_UTC);
+    return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
+}
+
+typedef struct build {
+    const hands_motion_input *in;
+    hands_motion_options o;
+    hands_arm_ik_workspace *ws;
+    const hands_candidate *c;
+    hands_finger pinch;
+    hands_arm_pose start;
+    hands_transform grasp; /* the palm at the grasp position */
+    hands__schedule sched;
+    hands__path path;
+    int n_transport, n_close, n_hold, n_lift;
+    hands_timeline *t;
+    hands_motion_report rep;
+} build;
+
+static int frames_of(double seconds, double fps)
+{
+    return seconds > 0 ? (int)lround(seconds * fps) : 0;
+}
+
+/* The arm's IK for a palm pose, from the previous frame's angles: continuous; a jump beyond the
+ * joint speed is refused. Fills the frame's arm angles and palm (the pose reached). */
+static int follow(build *b, const hands_transform *target, const double *prev, hands_timeline_frame *f, hands_error *err,
+                  hands_status *st)
+{
+    hands_arm_ik_options io = hands_arm_ik_options_defaults();
+    io.analytic_seed = 0;
+    io.start = prev;
+    io.extra_starts = 0;
+    hands_arm_ik_result r;
+    if ((*st = hands_arm_ik_solve(b->in->arm, b->ws, target, &io, &r, err)) != HANDS_OK)
+        return 0;
+    if (r.status != HANDS_ARM_IK_REACHED) {
+        io = hands_arm_ik_options_defaults();
+        io.start = prev;
+        if ((*st = hands_arm_ik_solve(b->in->arm, b->ws, target, &io, &r, err)) != HANDS_OK)
+            return 0;
+    }
+    if (r.status != HANDS_ARM_IK_REACHED)
+        return 0;
+    double step = 0;
+    for (int j = 0; j < HANDS_ARM_JOINTS; j++)
+        step = fmax(step, fabs(r.q[j] - prev[j]));
+    if (step > b->o.joint_speed / b->o.fps)
+        return 0;
+    b->rep.max_joint_step = fmax(b->rep.max_joint_step, step);
+    memcpy(f->arm, r.q, sizeof r.q);
+    f->palm = r.palm;
+    return 1;
+}
+
+/* The transport through approach position `approach`: 1 when every frame is reachable and
+ * clear; *who names what it ran into. */
+static hands_status transport(build *b, hands_vec3 approach, int *ok, const char **who, hands_error *err)
+{
+    hands__path_make(&b->path, b->start.palm.pos, approach, b->grasp.pos);
+    hands_status st = HANDS_OK;
+    *ok = 0;
+    *who = "the arm's reach";
+    double q[HANDS_ARM_JOINTS];
+    memcpy(q, b->t->frames[0].arm, sizeof q);
+    for (int i = 1; i <= b->n_transport; i++) {
+        double tau = (double)i / b->n_transport;
+        hands_timeline_frame *f = &b->t->frames[i];
+        hands_transform target = xform_make(quat_slerp(b->start.palm.rot, b->grasp.rot, hands__minjerk(tau / 0.85)),
+                                            hands__path_at(&b->path, hands__minjerk(tau)));
+        if (i == b->n_transport)
+            target = b->grasp;
+        if (!follow(b, &target, q, f, err, &st))
+            return st;
+        memcpy(q, f->arm, sizeof q);
+        hands__hand_schedule(&b->sched, tau, &f->hand);
+        hands_arm_pose ap;
+        hands_body body;
+        double world, object;
+        if ((st = hands_arm_fk(b->in->arm, f->arm, &ap, err)) != HANDS_OK ||
+            (st = hands_body_of_hand(b->in->hand, &f->hand, &f->palm, &body, err)) != HANDS_OK ||
+            (st = hands_body_add_arm(&body, &ap, NULL, err)) != HANDS_OK ||
+            (st = hands__body_clearance(b->in, &body, &world, &object, who, err)) != HANDS_OK)
+            return st;
+        /* the primitives circumscribe the mesh: a few mm into one is not yet into the object */
+        if (world < -1e-4)
+            return HANDS_OK;
+        if (i < b->n_transport && object < -0.003) {
+            *who = "the object itself";
+            return HANDS_OK;
+        }
+    }
+    *ok = 1;
+    return HANDS_OK;
+}
+
+/* The hand's start, a little closed (start_closure), its widest posture and the preshape. */
+static hands_status schedule(build *b, hands_error *err)
+{
+    const hands_motion_input *in = b->in;
+    hands_hand_state start;
+    if (in->hand_start)
+        start = *in->hand_start;
+    else
+        hands_hand_state_rest(in->hand, &start);
+    hands__hand_blend(&start, &in->postures->posture[hands_pinch_posture(b->pinch)], b->o.start_closure, &b->sched.start);
+    b->sched.preshape = in->plan->preshape;
+    double gap = b->c->gap, want = fmin(gap + 0.04, fmax(gap + 0.01, 0.8 * gap + 0.035));
+    hands_preshape wide;
+    if (hands_plan_preshape(in->hand, in->postures, b->c->structure, want, &wide, NULL) != HANDS_OK &&
+        hands_plan_preshape(in->hand, in->postures, b->c->structure, gap + 0.01, &wide, NULL) != HANDS_OK) {
+        b->sched.peak = b->sched.preshape;
+        return HANDS_OK;
+    }
+    b->sched.peak = wide.state;
+    (void)err;
+    return HANDS_OK;
+}
+
+/* What the closing aims at: the completed pinch of the thumb and the structure's fingers (each
+ * its relaxed pinch), or the fist in a power grasp. */
+static unsigned closing_target(const build *b, hands_hand_state *to)
+{
+    const hands_system_postures *sys = b->in->postures;
+    const hands_plan *p = b->in->plan;
+    unsigned digits = hands_structure_fingers(p->structure) | HANDS_FINGER_BIT_THUMB;
+    *to = p->preshape;
+    if (p->mode == HANDS_GRASP_MODE_POWER) {
+        *to = sys->posture[HANDS_POSTURE_FIST];
+        return 0x1f;
+    }
+    memcpy(to->q, sys->posture[hands_pinch_posture(p->pinch_finger)].q, HANDS_THUMB_DOF * sizeof(double));
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
+        if (digits & (1u << f)) {
+            int o = hands_finger_offset((hands_finger)f);
+            memcpy(to->q + o, sys->posture[hands_pinch_posture((hands_finger)f)].q + o, HANDS_FINGER_DOF * sizeof(double));
+        }
+    return digits;
+}
+
+static hands_status close_on_mesh(build *b, hands_error *err)
+{
+    hands_hand_state to;
+    unsigned digits = closing_target(b, &to);
+    hands_close_options co = b->o.close;
+    co.palm = b->in->plan->mode == HANDS_GRASP_MODE_POWER;
+    static _Thread_local hands_close_result r;
+    hands_status st = hands_close(b->in->hand, b->in->postures, b->in->object, &b->grasp, &b->in->plan->preshape, &to,
+                                  digits, &co, &r, err);
+    if (st != HANDS_OK)
+        return st;
+    int first = b->n_transport;
+    for (int i = 1; i <= b->n_close; i++) { /* the closing's steps spread over its duration */
+        double x = (double)i / b->n_close * (r.path_count - 1);
+        int k = (int)x < r.path_count - 1 ? (int)x : r.path_count - 2;
+        hands_timeline_frame *f = &b->t->frames[first + i];
+        *f = b->t->frames[first];
+        f->time = (first + i) / b->o.fps;
+        if (r.path_count < 2)
+            f->hand = r.state;
+        else
+            hands__hand_blend(&r.path[k], &r.path[k + 1], x - k, &f->hand);
+    }
+    b->t->frames[first + b->n_close].hand = r.state;
+    for (int i = 0; i < r.contact_count && st == HANDS_OK; i++)
+        st = hands_timeline_add_contact(b->t, &r.contacts[i], err);
+    b->rep.max_penetration = r.max_penetration;
+    b->rep.contact_count = r.contact_count;
+    b->rep.touching = r.touching;
+    return st;
+}
+
+/* Hold, then the lift: the wrist rises with the object. */
+static hands_status hold_and_lift(build *b, hands_error *err)
+{
+    int k = b->n_transport + b->n_close;
+    const hands_timeline_frame *closed = &b->t->frames[k];
+    for (int i = 1; i <= b->n_hold + b->n_lift; i++) {
+        hands_timeline_frame *f = &b->t->frames[k + i];
+        double time = (k + i) / b->o.fps;
+        *f = *closed;
+        f->time = time;
+    }
+    hands_status st = HANDS_OK;
+    for (int i = 1; i <= b->n_lift; i++) {
+        hands_timeline_frame *f = &b->t->frames[k + b->n_hold + i];
+        hands_transform target = closed->palm;
+        target.pos.z += b->o.lift * hands__minjerk((double)i / b->n_lift);
+        if (!follow(b, &target, b->t->frames[k + b->n_hold + i - 1].arm, f, err, &st))
+            return st != HANDS_OK ? st : hands__fail(err, HANDS_ERR_UNREACHABLE, "motion: the arm cannot lift %g m", b->o.lift);
+        f->object.pos = v3_sub(f->palm.pos, closed->palm.pos);
+    }
+    return st;
+}
+
+static hands_status phases(build *b, hands_error *err)
+{
+    double fps = b->o.fps, t0 = b->n_transport / fps, t1 = (b->n_transport + b->n_close) / fps;
+    double t2 = t1 + b->n_hold / fps, t3 = t2 + b->n_lift / fps;
+    hands_status st = hands_timeline_add_phase(b->t, "approach", 0, t0, err);
+    if (st == HANDS_OK)
+        st = hands_timeline_add_phase(b->t, "preshape", 0, t0, err);
+    if (st == HANDS_OK)
+        st = hands_timeline_add_phase(b->t, "close", t0, t1, err);
+    if (st == HANDS_OK && b->n_hold > 0)
+        st = hands_timeline_add_phase(b->t, "hold", t1, t2, err);
+    if (st == HANDS_OK && b->n_lift > 0)
+        st = hands_timeline_add_phase(b->t, "lift", t2, t3, err);
+    return st;
+}
+
+static hands_status check(const hands_motion_input *in, const hands_motion_options *o, hands_arm_ik_workspace *ws,
+                          hands_timeline **out, hands_error *err)
+{
+    if (!in || !in->hand || !in->arm || !in->postures || !in->plan || !in->parts || in->part_count < 1 || !in->object ||
+        !ws || !out || (in->obstacle_count > 0 && !in->obstacles))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "motion: NULL or bad input");
+    if (in->plan->chosen < 0 || in->plan->chosen >= in->plan->count)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "motion: the plan has no chosen candidate");
+    if (!(o->fps > 0 && o->fps <= 1000) || !isfinite(o->duration) || !(o->approach_distance >= 0) ||
+        !(o->close_duration > 0) || !(o->hold >= 0) || !(o->lift >= 0) || !(o->lift_duration > 0) ||
+        !(o->start_closure >= 0 && o->start_closure <= 1) || !(o->joint_speed > 0) || o->duration > 60 ||
+        o->hold > 60 || o->lift > 1 || o->close_duration > 10 || o->lift_duration > 60)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
+                           "motion: options out of range (fps %g, duration %g s, hold %g s, lift %g m)", o->fps,
+                           o->duration, o->hold, o->lift);
+    return HANDS_OK;
+}
+
+/* Fills b's sizes, allocates the timeline and its first frame. */
+static hands_status begin(build *b, hands_error *err)
+{
+    const hands_motion_input *in = b->in;
+    double q0[HANDS_ARM_JOINTS];
+    if (in->arm_start)
+        memcpy(q0, in->arm_start, sizeof q0);
+    else
+        hands_arm_default_rest(q0);
+    hands_status st = hands_arm_fk(in->arm, q0, &b->start, err);
+    if (st != HANDS_OK || (st = schedule(b, err)) != HANDS_OK)
+        return st;
+    hands__path_make(&b->path, b->start.palm.pos, v3_madd(b->grasp.pos, b->c->palm, b->o.approach_distance),
+                     b->grasp.pos);
+    double T = b->o.duration > 0 ? b->o.duration : 0.4 + b->path.length;
+    b->n_transport = frames_of(T, b->o.fps) < 2 ? 2 : frames_of(T, b->o.fps);
+    b->n_close = frames_of(b->o.close_duration, b->o.fps) < 1 ? 1 : frames_of(b->o.close_duration, b->o.fps);
+    b->n_hold = frames_of(b->o.hold, b->o.fps);
+    b->n_lift = b->o.lift > 0 ? (frames_of(b->o.lift_duration, b->o.fps) < 1 ? 1 : frames_of(b->o.lift_duration, b->o.fps)) : 0;
+    if ((st = hands_timeline_create(b->n_transport + b->n_close + b->n_hold + b->n_lift + 1, b->o.fps, &b->t, err)) !=
+        HANDS_OK)
+        return st;
+    hands_timeline_frame *f = &b->t->frames[0];
+    memcpy(f->arm, q0, sizeof q0);
+    f->palm = b->start.palm;
+    f->hand = b->sched.start;
+    return HANDS_OK;
+}
+
+/* The transport, trying approach positions raised and moved back until one is clear. */
+static hands_status approach(build *b, hands_error *err)
+{
+    const char *who = "";
+    for (int k = 0; k < 4; k++) {
+        v3 dir = v3_normalize_or(v3_madd(b->c->palm, v3_make(0, 0, 1), 0.3 + 0.4 * k), b->c->palm);
+        v3 at = v3_madd(b->grasp.pos, dir, b->o.approach_distance * (1 + 0.5 * k));
+        int ok;
+        b->rep.approach_tries = k + 1;
+        hands_status st = transport(b, at, &ok, &who, err);
+        if (st != HANDS_OK || ok)
+            return st;
+    }
+    return hands__fail(err, HANDS_ERR_UNREACHABLE, "motion: no approach to the grasp works: the last one runs into %s", who);
+}
+
+static void finish_report(build *b)
+{
+    double best = -1;
+    for (int i = 0; i < b->t->frame_count; i++) {
+        hands_timeline_frame *f = &b->t->frames[i];
+        f->aperture = hands__aperture(b->in->hand, &f->hand, b->pinch);
+        if (i <= b->n_transport && f->aperture > best)
+            best = f->aperture, b->rep.aperture_peak_time = f->time;
+    }
+    b->rep.aperture_peak = best;
+    b->rep.transport = b->n_transport / b->o.fps;
+    b->rep.contact_distance = b->c->gap;
+    b->rep.wrist_travel = b->path.length;
+}
+
+hands_status hands_motion_make(const hands_motion_input *in, const hands_motion_options *opts, hands_arm_ik_workspace *ws,
+                               hands_timeline **out, hands_motion_report *report, hands_error *err)
+{
+    hands_motion_options o = opts ? *opts : hands_motion_options_defaults();
+    hands_status st = check(in, &o, ws, out, err);
+    if (st != HANDS_OK)
+        return st;
+    static _Thread_local build b;
+    memset(&b, 0, sizeof b);
+    b.in = in, b.o = o, b.ws = ws;
+    b.c = &in->plan->candidates[in->plan->chosen];
+    b.pinch = in->plan->pinch_finger;
+    b.grasp = b.c->wrist;
+    double t0 = now_ms();
+    if ((st = begin(&b, err)) == HANDS_OK)
+        st = approach(&b, err);
+    double t1 = now_ms();
+    if (st == HANDS_OK)
+        st = close_on_mesh(&b, err);
+    double t2 = now_ms();
+    if (st == HANDS_OK)
+        st = hold_and_lift(&b, err);
+    double t25 = now_ms();
+    if (st == HANDS_OK)
+        st = phases(&b, err);
+    if (st == HANDS_OK) {
+        finish_report(&b);
+        st = hands_timeline_validate(b.t, err);
+    }
+    double t3 = now_ms();
+    if (st != HANDS_OK) {
+        hands_timeline_destroy(b.t);
+        return st;
+    }
+    b.rep.timings_ms[HANDS_MOTION_APPROACH] = t1 - t0;
+    b.rep.timings_ms[HANDS_MOTION_CLOSE] = t2 - t1;
+    b.rep.timings_ms[HANDS_MOTION_LIFT] = t25 - t2;
+    b.rep.timings_ms[HANDS_MOTION_TIMELINE] = t3 - t25;
+    *out = b.t;
+    if (report)
+        *report = b.rep;
+    return HANDS_OK;
+}
