@@ -1,0 +1,269 @@
+/* The task options, the scene and the plan shared by `hands plan` and `hands grasp`. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "plan_cli.h"
+
+void cli_task_defaults(cli_task *t)
+{
+    memset(t, 0, sizeof *t);
+    hands_scene_object_defaults(&t->object);
+    t->mode = HANDS_GRASP_MODE_AUTO;
+    t->structure = HANDS_STRUCTURE_AUTO;
+    t->pick = -1;
+    t->weight_translation = t->weight_rotation = NAN;
+    t->side = -1;
+}
+
+int cli_task_option(int argc, char **argv, int *i, cli_task *t, const char *usage)
+{
+    const char *o = argv[*i], *v = NULL;
+    double d;
+    int k;
+    if (!strcmp(o, "--scene")) {
+        if (!(t->scene = cli_take_string(argc, argv, i)))
+            return cli_usage(usage, "--scene needs a file");
+    } else if (!strcmp(o, "--goal")) {
+        if (!(t->goal = cli_take_string(argc, argv, i)))
+            return cli_usage(usage, "--goal needs a goal's name");
+    } else if ((k = cli_object_option(argc, argv, i, &t->object, usage)) != 0) {
+        return k;
+    } else if (!strcmp(o, "--mode")) {
+        if (!hands_grasp_mode_parse(v = cli_take_string(argc, argv, i), &t->mode) || t->mode == HANDS_GRASP_MODE_AUTO)
+            return cli_usage(usage, "--mode takes lateral, palmar or power, not '%s'", v ? v : "");
+    } else if (!strcmp(o, "--structure")) {
+        if (!hands_structure_parse(v = cli_take_string(argc, argv, i), &t->structure))
+            return cli_usage(usage, "--structure takes pinch-TI .. five-TIMRL or auto, not '%s'", v ? v : "");
+    } else if (!strcmp(o, "--first")) {
+        t->first = true;
+    } else if (!strcmp(o, "--side")) {
+        v = cli_take_string(argc, argv, i);
+        if (!v || (strcmp(v, "left") && strcmp(v, "right")))
+            return cli_usage(usage, "--side takes left or right, not '%s'", v ? v : "");
+        t->side = !strcmp(v, "left") ? HANDS_LEFT : HANDS_RIGHT;
+    } else if (!strcmp(o, "--weight-translation") || !strcmp(o, "--weight-rotation")) {
+        if (cli_parse_double(v = cli_take_string(argc, argv, i), &d) || !(d >= 0))
+            return cli_usage(usage, "%s takes a weight >= 0, not '%s'", o, v ? v : "");
+        *(!strcmp(o, "--weight-translation") ? &t->weight_translation : &t->weight_rotation) = d;
+    } else if (!strcmp(o, "--pick")) {
+        if (cli_parse_double(v = cli_take_string(argc, argv, i), &d) || d != (int)d || d < 0)
+            return cli_usage(usage, "--pick takes a candidate's index, not '%s'", v ? v : "");
+        t->pick = (int)d;
+    } else if (o[0] == '-' && o[1]) {
+        return 0;
+    } else if (t->file) {
+        return cli_usage(usage, "one FILE only ('%s' and '%s')", t->file, o);
+    } else {
+        t->file = o;
+    }
+    return 1;
+}
+
+int cli_task_check(cli_task *t, const char *usage)
+{
+    size_t n = t->file ? strlen(t->file) : 0;
+    if (t->file && !t->scene && n > 5 && !strcmp(t->file + n - 5, ".json"))
+        t->scene = t->file, t->file = NULL;
+    if (!t->file == !t->scene)
+        return cli_usage(usage, t->file ? "give FILE or --scene, not both" : "no FILE given");
+    return -1;
+}
+
+/* The scene: the file's, or the default one with FILE as its target; the flags override its
+ * task. */
+static int load_scene(const cli_task *a, hands_scene *s, hands_error *err)
+{
+    if (a->scene) {
+        if (hands_scene_load(a->scene, s, err) != HANDS_OK)
+            return cli_fail(err);
+    } else {
+        hands_scene_defaults(s);
+        s->target = a->object;
+        s->target.is_mesh = true;
+        if (strlen(a->file) >= sizeof s->target.mesh_path) {
+            fprintf(stderr, "hands: %s: path too long\n", a->file);
+            return CLI_EXIT_FAIL;
+        }
+        strcpy(s->target.mesh_path, a->file);
+        snprintf(s->target.name, sizeof s->target.name, "object");
+    }
+    if (a->goal) {
+        if (strlen(a->goal) >= sizeof s->task.goal) {
+            fprintf(stderr, "hands: --goal: the name '%s' is too long\n", a->goal);
+            return CLI_EXIT_USAGE;
+        }
+        strcpy(s->task.goal, a->goal);
+    }
+    if (a->mode != HANDS_GRASP_MODE_AUTO)
+        s->task.mode = a->mode;
+    if (a->structure != HANDS_STRUCTURE_AUTO)
+        s->task.structure = a->structure;
+    if (a->pick >= 0)
+        s->task.candidate = a->pick;
+    if (a->side >= 0)
+        s->hand.left = a->side == HANDS_LEFT;
+    return -1;
+}
+
+static hands_plan_options plan_options(const cli_task *a, const cli_planned *p, bool evaluate_all)
+{
+    const hands_scene *s = &p->scene;
+    hands_plan_options po = hands_plan_options_defaults();
+    po.reach = hands_arm_fingertip_reach(p->world->arm);
+    po.mode = s->task.mode;
+    po.preferred = p->world->goal.modes[0];
+    po.structure = s->task.structure;
+    po.pick = s->task.candidate;
+    po.friction = s->target.friction;
+    po.evaluate_all = evaluate_all;
+    if (isfinite(a->weight_translation))
+        po.weight_translation = a->weight_translation;
+    if (isfinite(a->weight_rotation))
+        po.weight_rotation = a->weight_rotation;
+    hands_mass_options mo = hands_mass_options_defaults();
+    mo.density = s->target.density, mo.mass = s->target.mass;
+    hands_mass_properties mp;
+    if (hands_mesh_mass_properties(p->world->target, &mo, &mp, NULL) == HANDS_OK)
+        po.mass = mp.mass;
+    return po;
+}
+
+int cli_plan_make(const cli_task *t, bool evaluate_all, cli_planned *p, hands_error *err)
+{
+    memset(p, 0, sizeof *p);
+    int rc = load_scene(t, &p->scene, err);
+    if (rc >= 0)
+        return rc;
+    p->name = t->scene ? t->scene : t->file;
+    if (hands_scene_world_create(&p->scene, NULL, &p->world, err) != HANDS_OK)
+        return cli_fail(err);
+    hands_scene_world *w = p->world;
+    hands_classify_options co = hands_classify_options_defaults();
+    co.override = w->classify;
+    hands_status st = hands_classify(w->target, &co, &p->cls, err);
+    if (st == HANDS_OK)
+        st = hands_plan_parts_from_classification(&p->cls, &w->support, w->obstacles, w->obstacle_count, w->shoulder,
+                                                  &w->goal, p->parts, HANDS_CLASSIFY_MAX_PARTS, &p->part_count, err);
+    if (st == HANDS_OK)
+        st = hands_system_postures_compute(w->hand, &p->postures, err);
+    if (st == HANDS_OK)
+        st = hands_arm_ik_workspace_create(&p->ws, err);
+    if (st != HANDS_OK) {
+        fprintf(stderr, "hands: %s: %s\n", p->name, err->message);
+        return CLI_EXIT_FAIL;
+    }
+    hands_plan_options po = plan_options(t, p, evaluate_all && !t->first);
+    hands_plan_input in = {w->hand, w->arm, p->parts, p->part_count, &w->support, w->obstacles, w->obstacle_count,
+                           w->arm_start.q, &p->postures, &w->goal};
+    p->status = hands_plan_make(&in, &po, p->ws, &p->plan, err);
+    if (p->status != HANDS_OK && p->status != HANDS_ERR_UNREACHABLE) {
+        fprintf(stderr, "hands: %s: %s\n", p->name, err->message);
+        return p->status == HANDS_ERR_INVALID_ARGUMENT ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
+    }
+    return -1;
+}
+
+void cli_planned_free(cli_planned *p)
+{
+    if (!p)
+        return;
+    hands_arm_ik_workspace_destroy(p->ws);
+    hands_scene_world_destroy(p->world);
+    p->ws = NULL, p->world = NULL;
+}
+
+/* ---- JSON ---- */
+
+static cJSON *json_primitive(const hands_primitive *p)
+{
+    cJSON *o = cJSON_CreateObject(), *at = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "type", hands_primitive_type_name(p->type));
+    for (int i = 0; i < hands_primitive_attribute_count(p->type); i++)
+        cJSON_AddNumberToObject(at, hands_primitive_attribute_name(p->type, i), p->dims[i]);
+    cJSON_AddItemToObject(o, "attributes", at);
+    cJSON_AddItemToObject(o, "pose", cli_json_pose(p->pose));
+    return o;
+}
+
+static cJSON *json_candidate(const hands_plan_part *parts, const hands_candidate *c)
+{
+    const hands_environment *env = &parts[c->part].env;
+    cJSON *o = cJSON_CreateObject(), *s = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "index", c->index);
+    cJSON_AddStringToObject(o, "part", parts[c->part].name);
+    cJSON_AddStringToObject(o, "family", hands_candidate_family_name(c->family));
+    cJSON_AddStringToObject(s, "thumb", env->surfaces[c->thumb_surface].name);
+    cJSON_AddStringToObject(s, "fingers", env->surfaces[c->finger_surface].name);
+    cJSON_AddItemToObject(s, "palm_side", cli_json_vec3(c->palm));
+    cJSON_AddItemToObject(s, "thumb_point", cli_json_vec3(c->thumb_point));
+    cJSON_AddItemToObject(s, "finger_point", cli_json_vec3(c->finger_point));
+    cJSON_AddItemToObject(o, "surfaces", s);
+    bool ok = c->status == HANDS_CANDIDATE_FEASIBLE, tried = c->status != HANDS_CANDIDATE_REJECTED;
+    cJSON_AddStringToObject(o, "status", hands_candidate_status_name(c->status));
+    if (tried)
+        cJSON_AddNullToObject(o, "rejected_by");
+    else
+        cJSON_AddStringToObject(o, "rejected_by", hands_plan_test_name(c->rejected_by));
+    cJSON *nums = cJSON_CreateArray();
+    for (int i = 0; i < HANDS_CANDIDATE_NUMBERS; i++)
+        cJSON_AddItemToArray(nums, isfinite(c->numbers[i]) ? cJSON_CreateNumber(c->numbers[i]) : cJSON_CreateNull());
+    cJSON_AddItemToObject(o, "numbers", nums);
+    cJSON_AddNumberToObject(o, "gap", c->gap);
+    if (tried && isfinite(c->cost)) {
+        cJSON_AddNumberToObject(o, "cost", c->cost);
+        cJSON_AddItemToObject(o, "wrist", cli_json_pose(c->wrist));
+        cJSON_AddStringToObject(o, "structure", hands_structure_name(c->structure));
+    } else {
+        cJSON_AddNullToObject(o, "cost");
+        cJSON_AddNullToObject(o, "wrist");
+    }
+    if (ok)
+        cJSON_AddNumberToObject(o, "rank", c->rank);
+    else
+        cJSON_AddNullToObject(o, "rank");
+    return o;
+}
+
+cJSON *cli_plan_json(const cli_planned *pl)
+{
+    const hands_classification *cls = &pl->cls;
+    const hands_plan_part *parts = pl->parts;
+    int part_count = pl->part_count;
+    const hands_plan *p = &pl->plan;
+    bool chosen = pl->status == HANDS_OK;
+    cJSON *o = cJSON_CreateObject(), *arr = cJSON_CreateArray(), *pa = cJSON_CreateArray();
+    cJSON_AddItemToObject(o, "primitive", json_primitive(&cls->primitive));
+    if (chosen)
+        cJSON_AddStringToObject(o, "part", parts[p->candidates[p->chosen].part].name);
+    else
+        cJSON_AddNullToObject(o, "part");
+    for (int i = 0; i < part_count; i++) {
+        cJSON *q = cJSON_CreateObject();
+        cJSON_AddStringToObject(q, "name", parts[i].name);
+        cJSON_AddItemToObject(q, "primitive", json_primitive(&parts[i].primitive));
+        cJSON_AddItemToArray(pa, q);
+    }
+    cJSON_AddItemToObject(o, "parts", pa);
+    for (int i = 0; i < p->count; i++)
+        cJSON_AddItemToArray(arr, json_candidate(parts, &p->candidates[i]));
+    cJSON_AddItemToObject(o, "candidates", arr);
+    cJSON *rej = cJSON_CreateObject();
+    for (int t = HANDS_TEST_REACH; t < HANDS_TEST_COUNT; t++)
+        cJSON_AddNumberToObject(rej, hands_plan_test_name((hands_plan_test)t), p->rejected[t]);
+    cJSON_AddItemToObject(o, "rejected", rej);
+    if (chosen) {
+        cJSON_AddNumberToObject(o, "chosen", p->chosen);
+        cJSON_AddStringToObject(o, "mode", hands_grasp_mode_name(p->mode));
+        cJSON_AddNumberToObject(o, "grip_force", p->grip_force);
+        cJSON_AddNumberToObject(o, "grip_strength", p->grip_strength);
+        cJSON_AddStringToObject(o, "structure", hands_structure_name(p->structure));
+        cJSON_AddStringToObject(o, "pinch_finger", hands_finger_name(p->pinch_finger));
+        cJSON_AddItemToObject(o, "preshape", cli_json_doubles(p->preshape.q, HANDS_HAND_DOF));
+        cJSON_AddItemToObject(o, "arm", cli_json_doubles(p->arm, HANDS_ARM_JOINTS));
+    } else {
+        cJSON_AddNullToObject(o, "chosen");
+    }
+    return o;
+}
+

@@ -1,0 +1,60 @@
+/* What `hands plan` and `hands grasp` share: their task options, the scene they build, the plan
+ * they make and its JSON. */
+#ifndef HANDS_CLI_PLAN_CLI_H
+#define HANDS_CLI_PLAN_CLI_H
+
+#include <stdbool.h>
+
+#include "cli.h"
+#include "hands/classify.h"
+#include "hands/plan.h"
+#include "hands/scene.h"
+
+/* The object and the task, from the command line. */
+typedef struct cli_task {
+    const char *file, *scene, *goal;
+    hands_scene_object object;
+    hands_grasp_mode mode;
+    hands_structure structure;
+    int pick;
+    double weight_translation, weight_rotation; /* NAN: the defaults */
+    bool first;                                 /* stop testing at the first that passes */
+    int side;                                   /* -1: the scene's; else hands_side */
+} cli_task;
+
+void cli_task_defaults(cli_task *t);
+
+/* Takes argv[*i] when it is a task option (FILE, --scene, --goal, --mode, --structure, --pick,
+ * --weight-translation, --weight-rotation, --first, --side, --units, --up, --scale): 1 taken,
+ * 0 not a task option, else an exit status (bad usage, already reported). */
+int cli_task_option(int argc, char **argv, int *i, cli_task *t, const char *usage);
+
+/* After the options: FILE or --scene, not both; -1 when fine, else an exit status. */
+int cli_task_check(cli_task *t, const char *usage);
+
+/* Everything a plan was made from, and the plan. */
+typedef struct cli_planned {
+    hands_scene scene;
+    hands_scene_world *world;
+    hands_classification cls;
+    hands_plan_part parts[HANDS_CLASSIFY_MAX_PARTS];
+    int part_count;
+    hands_system_postures postures;
+    hands_arm_ik_workspace *ws;
+    hands_plan plan;
+    hands_status status; /* of hands_plan_make: HANDS_OK or HANDS_ERR_UNREACHABLE */
+    const char *name;    /* the scene's or the file's */
+} cli_planned;
+
+/* Loads the scene (the file's, or the default one with FILE as its target), classifies the
+ * target, gathers its parts and plans. Returns -1 when a plan was made (p->status says whether
+ * a candidate was chosen), else an exit status (the error reported). evaluate_all: test every
+ * candidate (else as --first asks). */
+int cli_plan_make(const cli_task *t, bool evaluate_all, cli_planned *p, hands_error *err);
+
+void cli_planned_free(cli_planned *p);
+
+/* The `hands plan --json` object. */
+cJSON *cli_plan_json(const cli_planned *p);
+
+#endif
