@@ -19,6 +19,7 @@ static const command commands[] = {
     {"mesh-info", cli_cmd_mesh_info, "import a mesh and report its geometry"},
     {"posture", cli_cmd_posture, "system postures, the posture library, group control, rig import"},
     {"classify", cli_cmd_classify, "classify an object as a primitive; with a scene, its surfaces"},
+    {"grasp", cli_cmd_grasp, "the main job: plan, approach, preshape, close on the mesh, hold; glTF, BVH and JSON"},
     {"plan", cli_cmd_plan, "the grasp candidates, the tests that reject them, the chosen grasp and preshape"},
 };
 

@@ -87,7 +87,8 @@ typedef struct hands_motion_options {
     double start_closure;     /* the hand starts this far from its start posture toward the
                                  relaxed pinch (default 0.5: thumb and fingers loosely together,
                                  as a hand at rest on the table and as in prehension studies) */
-    double joint_speed;       /* rad/s: no arm joint moves faster (default 4) */
+    double joint_speed;       /* rad/s: no arm joint moves faster (default 8: a brisk reach; the
+                                 forearm's and the wrist's turns are the quickest) */
     hands_close_options close;
 } hands_motion_options;
 
@@ -120,10 +121,10 @@ typedef struct hands_motion_report {
 } hands_motion_report;
 
 /* The motion of a planned grasp as a timeline (*out, the caller's: hands_timeline_destroy):
- * - approach: the wrist from the arm's start to the approach key position and on to the grasp
- *   position along one cubic Bezier curve whose control points lie in one plane (straight seen
- *   edge-on, curved seen from the side, paper fig. 17), arriving along the palm side's
- *   direction; timed by the minimum-jerk profile on its arc length (one bell-shaped speed
+ * - approach: the wrist from the arm's start along a cubic Bezier curve to the approach key
+ *   position, arriving along the approach direction, then straight on to the grasp position;
+ *   the control points lie in one plane (the path is straight seen edge-on, curved seen from
+ *   the side, paper fig. 17); timed by the minimum-jerk profile on its arc length (one bell-shaped speed
  *   peak); the orientation turned by slerp, complete at 85% of the way; the arm following by
  *   its IK from the previous frame (continuous, inside the limits, the swivel of the previous
  *   frame pulled toward rest);

@@ -23,9 +23,13 @@ static v3 bezier(const hands__path *w, double s)
 
 void hands__path_make(hands__path *w, hands_vec3 start, hands_vec3 approach, hands_vec3 grasp)
 {
-    /* all four control points lie in the plane of start, approach and grasp: the curve is flat
-     * (straight seen edge-on) and arrives along approach -> grasp */
-    w->p[0] = start, w->p[1] = v3_lerp(start, approach, 0.5), w->p[2] = approach, w->p[3] = grasp;
+    /* a cubic from the start to the approach position, arriving along the approach direction,
+     * then straight on to the grasp: every control point lies in the plane of start, approach
+     * and grasp, so the path is flat (straight seen edge-on) and curved seen from the side */
+    v3 d = v3_normalize_or(v3_sub(grasp, approach), v3_make(0, 0, 0));
+    double third = v3_dist(start, approach) / 3;
+    w->p[0] = start, w->p[1] = v3_lerp(start, approach, 1.0 / 3), w->p[2] = v3_madd(approach, d, -third);
+    w->p[3] = approach, w->grasp = grasp;
     w->len[0] = 0;
     v3 prev = start;
     for (int i = 1; i <= HANDS__PATH_SAMPLES; i++) {
@@ -33,12 +37,17 @@ void hands__path_make(hands__path *w, hands_vec3 start, hands_vec3 approach, han
         w->len[i] = w->len[i - 1] + v3_dist(prev, p);
         prev = p;
     }
-    w->length = w->len[HANDS__PATH_SAMPLES];
+    w->curve = w->len[HANDS__PATH_SAMPLES];
+    w->length = w->curve + v3_dist(approach, grasp);
 }
 
 hands_vec3 hands__path_at(const hands__path *w, double f)
 {
     double want = fmax(0, fmin(1, f)) * w->length;
+    if (want >= w->curve) { /* the straight approach */
+        double line = w->length - w->curve;
+        return line > 0 ? v3_lerp(w->p[3], w->grasp, (want - w->curve) / line) : w->grasp;
+    }
     int i = 1;
     while (i < HANDS__PATH_SAMPLES && w->len[i] < want)
         i++;

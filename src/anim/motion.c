@@ -26,7 +26,7 @@ hands_motion_options hands_motion_options_defaults(void)
     o.lift = 0;
     o.lift_duration = 0.8;
     o.start_closure = 0.5;
-    o.joint_speed = 4;
+    o.joint_speed = 8;
     o.close = hands_close_options_defaults();
     return o;
 }
@@ -51,6 +51,7 @@ typedef struct build {
     int n_transport, n_close, n_hold, n_lift;
     hands_timeline *t;
     hands_motion_report rep;
+    double start_clearance; /* m: of the start pose from the support and the obstacles */
 } build;
 
 static int frames_of(double seconds, double fps)
@@ -96,7 +97,6 @@ static hands_status transport(build *b, hands_vec3 approach, int *ok, const char
     hands__path_make(&b->path, b->start.palm.pos, approach, b->grasp.pos);
     hands_status st = HANDS_OK;
     *ok = 0;
-    *who = "the arm's reach";
     double q[HANDS_ARM_JOINTS];
     memcpy(q, b->t->frames[0].arm, sizeof q);
     for (int i = 1; i <= b->n_transport; i++) {
@@ -106,8 +106,10 @@ static hands_status transport(build *b, hands_vec3 approach, int *ok, const char
                                             hands__path_at(&b->path, hands__minjerk(tau)));
         if (i == b->n_transport)
             target = b->grasp;
-        if (!follow(b, &target, q, f, err, &st))
+        if (!follow(b, &target, q, f, err, &st)) {
+            *who = "the arm's limits (it cannot follow the path)";
             return st;
+        }
         memcpy(q, f->arm, sizeof q);
         hands__hand_schedule(&b->sched, tau, &f->hand);
         hands_arm_pose ap;
@@ -119,7 +121,8 @@ static hands_status transport(build *b, hands_vec3 approach, int *ok, const char
             (st = hands__body_clearance(b->in, &body, &world, &object, who, err)) != HANDS_OK)
             return st;
         /* the primitives circumscribe the mesh: a few mm into one is not yet into the object */
-        if (world < -1e-4)
+        /* an arm resting on the table at the start may stay on it, with 3 mm of give */
+        if (world < (b->start_clearance < 0 ? b->start_clearance - 0.003 : -1e-4))
             return HANDS_OK;
         if (i < b->n_transport && object < -0.003) {
             *who = "the object itself";
@@ -139,9 +142,26 @@ static hands_status schedule(build *b, hands_error *err)
         start = *in->hand_start;
     else
         hands_hand_state_rest(in->hand, &start);
-    hands__hand_blend(&start, &in->postures->posture[hands_pinch_posture(b->pinch)], b->o.start_closure, &b->sched.start);
+    /* closed as far as the table lets the hand at its start */
+    const hands_hand_state *pinch = &in->postures->posture[hands_pinch_posture(b->pinch)];
+    for (double k = b->o.start_closure;; k *= 0.5) {
+        hands__hand_blend(&start, pinch, k, &b->sched.start);
+        hands_body body;
+        double world = INFINITY, object;
+        const char *who;
+        if (k < 0.01 || (hands_body_of_hand(in->hand, &b->sched.start, &b->start.palm, &body, NULL) == HANDS_OK &&
+                         hands__body_clearance(in, &body, &world, &object, &who, NULL) == HANDS_OK && world >= 0)) {
+            if (k < 0.01)
+                b->sched.start = start;
+            break;
+        }
+    }
     b->sched.preshape = in->plan->preshape;
+    /* the widest: the reach-to-grasp rule, and always wider than the preshape it closes to */
+    const hands_hand_spec *sp = hands_hand_model_spec(in->hand);
+    double pads = sp->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1] + sp->digit[b->pinch].radius[HANDS_FINGER_DOF - 1];
     double gap = b->c->gap, want = fmin(gap + 0.04, fmax(gap + 0.01, 0.8 * gap + 0.035));
+    want = fmax(want, hands__aperture(in->hand, &in->plan->preshape, b->pinch) - pads + 0.008);
     hands_preshape wide;
     if (hands_plan_preshape(in->hand, in->postures, b->c->structure, want, &wide, NULL) != HANDS_OK &&
         hands_plan_preshape(in->hand, in->postures, b->c->structure, gap + 0.01, &wide, NULL) != HANDS_OK) {
@@ -149,28 +169,49 @@ static hands_status schedule(build *b, hands_error *err)
         return HANDS_OK;
     }
     b->sched.peak = wide.state;
+    /* a wrap is the closed hand: the hand arrives open, a little closed from its widest, and
+     * the closing wraps it */
+    if (in->plan->mode == HANDS_GRASP_MODE_POWER)
+        hands__hand_blend(&b->sched.peak, &in->plan->preshape, 0.4, &b->sched.preshape);
     (void)err;
     return HANDS_OK;
 }
 
-/* What the closing aims at: the completed pinch of the thumb and the structure's fingers (each
- * its relaxed pinch), or the fist in a power grasp. */
+/* Digit f's angles that put its tip at world point `at` (IK from its angles in *to). */
+static void aim(const build *b, int f, hands_vec3 at, hands_hand_state *to)
+{
+    v3 local = xform_apply(xform_inv(b->grasp), at);
+    double *q = to->q + hands_finger_offset((hands_finger)f), out[HANDS_THUMB_DOF];
+    hands_ik_result r;
+    hands_status st = f == HANDS_THUMB ? hands_thumb_ik(b->in->hand, local, q, NULL, out, &r, NULL)
+                                       : hands_finger_ik(b->in->hand, (hands_finger)f, local, out, &r, NULL);
+    if (st == HANDS_OK)
+        memcpy(q, out, hands_finger_dof((hands_finger)f) * sizeof(double));
+}
+
+/* What the closing aims at (the completed pinch, 4.6): the thumb's tip at the fingers' contact
+ * and the pinch finger's at the thumb's, so that each closes along the pinch line through the
+ * object and meets its own surface on the way; the structure's other fingers as far through
+ * the object toward the thumb. A power grasp closes to the fist. */
 static unsigned closing_target(const build *b, hands_hand_state *to)
 {
-    const hands_system_postures *sys = b->in->postures;
     const hands_plan *p = b->in->plan;
     unsigned digits = hands_structure_fingers(p->structure) | HANDS_FINGER_BIT_THUMB;
-    *to = p->preshape;
+    *to = b->sched.preshape;
     if (p->mode == HANDS_GRASP_MODE_POWER) {
-        *to = sys->posture[HANDS_POSTURE_FIST];
+        *to = b->in->postures->posture[HANDS_POSTURE_FIST];
         return 0x1f;
     }
-    memcpy(to->q, sys->posture[hands_pinch_posture(p->pinch_finger)].q, HANDS_THUMB_DOF * sizeof(double));
-    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
-        if (digits & (1u << f)) {
-            int o = hands_finger_offset((hands_finger)f);
-            memcpy(to->q + o, sys->posture[hands_pinch_posture((hands_finger)f)].q + o, HANDS_FINGER_DOF * sizeof(double));
-        }
+    aim(b, HANDS_THUMB, b->c->finger_point, to);
+    aim(b, p->pinch_finger, b->c->thumb_point, to);
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+        if (!(digits & (1u << f)) || f == (int)p->pinch_finger)
+            continue;
+        hands_digit_pose dp;
+        int o = hands_finger_offset((hands_finger)f);
+        if (hands_digit_fk(b->in->hand, (hands_finger)f, b->sched.preshape.q + o, &b->grasp, &dp, NULL) == HANDS_OK)
+            aim(b, f, v3_madd(dp.tip, b->c->pinch, -(b->c->gap + 0.03)), to);
+    }
     return digits;
 }
 
@@ -181,7 +222,7 @@ static hands_status close_on_mesh(build *b, hands_error *err)
     hands_close_options co = b->o.close;
     co.palm = b->in->plan->mode == HANDS_GRASP_MODE_POWER;
     static _Thread_local hands_close_result r;
-    hands_status st = hands_close(b->in->hand, b->in->postures, b->in->object, &b->grasp, &b->in->plan->preshape, &to,
+    hands_status st = hands_close(b->in->hand, b->in->postures, b->in->object, &b->grasp, &b->sched.preshape, &to,
                                   digits, &co, &r, err);
     if (st != HANDS_OK)
         return st;
@@ -289,7 +330,13 @@ static hands_status begin(build *b, hands_error *err)
     memcpy(f->arm, q0, sizeof q0);
     f->palm = b->start.palm;
     f->hand = b->sched.start;
-    return HANDS_OK;
+    hands_body body;
+    double object;
+    const char *who;
+    if ((st = hands_body_of_hand(in->hand, &f->hand, &f->palm, &body, err)) == HANDS_OK &&
+        (st = hands_body_add_arm(&body, &b->start, NULL, err)) == HANDS_OK)
+        st = hands__body_clearance(in, &body, &b->start_clearance, &object, &who, err);
+    return st;
 }
 
 /* The transport, trying approach positions raised and moved back until one is clear. */

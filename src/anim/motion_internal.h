@@ -10,11 +10,13 @@
 /* The minimum-jerk position profile 10 t^3 - 15 t^4 + 6 t^5 on [0, 1] (clamped). */
 double hands__minjerk(double t);
 
-/* A cubic Bezier wrist path with its arc length table. */
+/* The wrist path: a cubic Bezier to the approach position p[3], then straight to the grasp
+ * position, with the curve's arc length table. */
 typedef struct hands__path {
-    hands_vec3 p[4];
+    hands_vec3 p[4], grasp;
     double len[HANDS__PATH_SAMPLES + 1];
-    double length; /* m */
+    double curve;  /* m: the curve's length */
+    double length; /* m: the whole path's */
 } hands__path;
 
 void hands__path_make(hands__path *w, hands_vec3 start, hands_vec3 approach, hands_vec3 grasp);

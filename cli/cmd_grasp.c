@@ -1,0 +1,272 @@
+/* hands grasp: the main job. Plan the grasp of an object (hands plan), move the arm and hand to
+ * it with the preshape, close on the real mesh, hold (and lift), and write the motion as glTF,
+ * BVH and a JSON report. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "hands/export.h"
+#include "hands/motion.h"
+#include "plan_cli.h"
+
+static const char *const USAGE =
+    "hands grasp FILE|--scene SCENE [-o out.glb] [--bvh out.bvh] [--json report.json]\n"
+    "            [--units m|cm|mm|in] [--scale S] [--up y|z] [--goal G] [--mode lateral|palmar|power]\n"
+    "            [--structure NAME] [--pick N] [--fps N] [--duration S] [--lift H] [--side left|right]\n"
+    "            [--quiet]\n"
+    "  plans the grasp (hands plan), then approaches, preshapes, closes on the real mesh and holds;\n"
+    "  --lift H raises the object H metres; --duration S sets the transport time (default from\n"
+    "  the distance); progress goes to stderr, --quiet silences it";
+
+typedef struct args {
+    cli_task task;
+    const char *glb, *bvh, *json;
+    hands_motion_options motion;
+    bool quiet;
+} args;
+
+static int parse_args(int argc, char **argv, args *a)
+{
+    memset(a, 0, sizeof *a);
+    cli_task_defaults(&a->task);
+    a->motion = hands_motion_options_defaults();
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = NULL;
+        double d;
+        int k;
+        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            printf("usage: %s\n", USAGE);
+            return CLI_EXIT_OK;
+        } else if (!strcmp(o, "-o") || !strcmp(o, "--bvh") || !strcmp(o, "--json")) {
+            if (!(v = cli_take_string(argc, argv, &i)))
+                return cli_usage(USAGE, "%s needs a file", o);
+            *(!strcmp(o, "-o") ? &a->glb : !strcmp(o, "--bvh") ? &a->bvh : &a->json) = v;
+        } else if (!strcmp(o, "--quiet")) {
+            a->quiet = true;
+        } else if (!strcmp(o, "--fps") || !strcmp(o, "--duration") || !strcmp(o, "--lift")) {
+            if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || !(d >= 0))
+                return cli_usage(USAGE, "%s takes a number >= 0, not '%s'", o, v ? v : "");
+            if (!strcmp(o, "--fps") && !(d >= 1 && d <= 240))
+                return cli_usage(USAGE, "--fps takes 1 .. 240, not '%s'", v);
+            *(!strcmp(o, "--fps") ? &a->motion.fps : !strcmp(o, "--duration") ? &a->motion.duration : &a->motion.lift) = d;
+        } else if ((k = cli_task_option(argc, argv, &i, &a->task, USAGE)) != 0) {
+            if (k != 1)
+                return k;
+        } else {
+            return cli_usage(USAGE, "unknown option '%s'", o);
+        }
+    }
+    return cli_task_check(&a->task, USAGE);
+}
+
+static double now_ms(void)
+{
+    struct timespec t;
+    timespec_get(&t, TIME_UTC);
+    return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
+}
+
+static void progress(const args *a, const char *fmt, double ms)
+{
+    if (!a->quiet)
+        fprintf(stderr, "hands grasp: %-34s %8.1f ms\n", fmt, ms);
+}
+
+/* ---- the report ---- */
+
+static cJSON *json_frames(const hands_timeline *t, int what)
+{
+    cJSON *arr = cJSON_CreateArray();
+    for (int i = 0; i < t->frame_count; i++) {
+        const hands_timeline_frame *f = &t->frames[i];
+        if (what == 0)
+            cJSON_AddItemToArray(arr, cli_json_doubles(f->arm, HANDS_ARM_JOINTS));
+        else if (what == 1)
+            cJSON_AddItemToArray(arr, cli_json_doubles(f->hand.q, HANDS_HAND_DOF));
+        else if (what == 2)
+            cJSON_AddItemToArray(arr, cli_json_pose(f->palm));
+        else if (what == 3)
+            cJSON_AddItemToArray(arr, cJSON_CreateNumber(f->aperture));
+        else
+            cJSON_AddItemToArray(arr, cli_json_pose(f->object));
+    }
+    return arr;
+}
+
+static cJSON *json_contacts(const hands_timeline *t)
+{
+    cJSON *arr = cJSON_CreateArray();
+    for (int i = 0; i < t->contact_count; i++) {
+        const hands_timeline_contact *c = &t->contacts[i];
+        cJSON *o = cJSON_CreateObject();
+        if (c->digit < 0)
+            cJSON_AddStringToObject(o, "digit", "palm");
+        else
+            cJSON_AddStringToObject(o, "digit", hands_finger_name((hands_finger)c->digit));
+        cJSON_AddNumberToObject(o, "link", c->link);
+        cJSON_AddItemToObject(o, "point", cli_json_vec3(c->point));
+        cJSON_AddItemToObject(o, "normal", cli_json_vec3(c->normal));
+        cJSON_AddNumberToObject(o, "depth", c->depth);
+        cJSON_AddItemToArray(arr, o);
+    }
+    return arr;
+}
+
+static cJSON *json_report(const cli_planned *p, const hands_timeline *t, const hands_motion_report *r,
+                          const double *ms, int phases)
+{
+    static const char *const phase_names[] = {"plan", "approach", "close", "lift", "timeline", "export"};
+    cJSON *o = cJSON_CreateObject(), *ph = cJSON_CreateArray(), *tracks = cJSON_CreateObject(), *tm = cJSON_CreateObject();
+    cJSON_AddItemToObject(o, "plan", cli_plan_json(p));
+    cJSON_AddNumberToObject(o, "fps", t->fps);
+    cJSON_AddNumberToObject(o, "duration", hands_timeline_duration(t));
+    for (int i = 0; i < t->phase_count; i++) {
+        cJSON *q = cJSON_CreateObject();
+        cJSON_AddStringToObject(q, "name", t->phases[i].name);
+        cJSON_AddNumberToObject(q, "start", t->phases[i].start);
+        cJSON_AddNumberToObject(q, "end", t->phases[i].end);
+        cJSON_AddItemToArray(ph, q);
+    }
+    cJSON_AddItemToObject(o, "phases", ph);
+    cJSON *names = cJSON_CreateArray();
+    for (int f = 0; f < HANDS_FINGER_COUNT; f++)
+        for (int k = 0; k < hands_finger_dof((hands_finger)f); k++) { /* "thumb.q1" .. "little.q4" */
+            char name[32];
+            snprintf(name, sizeof name, "%s.q%d", hands_finger_name((hands_finger)f), k + 1);
+            cJSON_AddItemToArray(names, cJSON_CreateString(name));
+        }
+    cJSON_AddItemToObject(tracks, "hand_joints", names);
+    cJSON_AddItemToObject(tracks, "arm", json_frames(t, 0));
+    cJSON_AddItemToObject(tracks, "hand", json_frames(t, 1));
+    cJSON_AddItemToObject(o, "tracks", tracks);
+    cJSON_AddItemToObject(o, "wrist", json_frames(t, 2));
+    cJSON_AddItemToObject(o, "object", json_frames(t, 4));
+    cJSON_AddItemToObject(o, "aperture", json_frames(t, 3));
+    cJSON_AddItemToObject(o, "contacts", json_contacts(t));
+    cJSON_AddNumberToObject(o, "max_penetration", r->max_penetration);
+    cJSON_AddNumberToObject(o, "transport", r->transport);
+    cJSON_AddNumberToObject(o, "aperture_peak", r->aperture_peak);
+    cJSON_AddNumberToObject(o, "aperture_peak_time", r->aperture_peak_time);
+    cJSON_AddNumberToObject(o, "contact_distance", r->contact_distance);
+    cJSON_AddNumberToObject(o, "max_joint_step", r->max_joint_step);
+    for (int i = 0; i < phases; i++)
+        cJSON_AddNumberToObject(tm, phase_names[i], ms[i]);
+    cJSON_AddItemToObject(o, "timings_ms", tm);
+    return o;
+}
+
+/* ---- the job ---- */
+
+typedef struct job {
+    const args *a;
+    cli_planned *p;
+    hands_bvh *bvh;
+    hands_timeline *t;
+    hands_motion_report rep;
+    double ms[6];
+} job;
+
+static int fail(const job *j, const hands_error *err)
+{
+    fprintf(stderr, "hands: %s: %s\n", j->p->name, err->message);
+    return CLI_EXIT_FAIL;
+}
+
+static int write_outputs(job *j, hands_error *err)
+{
+    const args *a = j->a;
+    hands_scene_world *w = j->p->world;
+    hands_export_input ex = {j->t, w->hand, w->arm, w->target, &w->support};
+    double t0 = now_ms();
+    if (a->glb && hands_gltf_write(&ex, a->glb, NULL, err) != HANDS_OK)
+        return fail(j, err);
+    if (a->bvh && hands_bvh_write(&ex, a->bvh, err) != HANDS_OK)
+        return fail(j, err);
+    j->ms[5] = now_ms() - t0;
+    if (a->json) {
+        cJSON *o = json_report(j->p, j->t, &j->rep, j->ms, 6);
+        char *text = cJSON_PrintUnformatted(o);
+        cJSON_Delete(o);
+        hands_status st = text ? hands_file_write_atomic(a->json, text, strlen(text), err) : HANDS_ERR_NO_MEMORY;
+        free(text);
+        if (st != HANDS_OK)
+            return fail(j, err);
+    }
+    progress(a, "export", j->ms[5]);
+    return CLI_EXIT_OK;
+}
+
+static void summary(const job *j)
+{
+    if (j->a->quiet)
+        return;
+    const hands_plan *pl = &j->p->plan;
+    int feasible = 0;
+    for (int i = 0; i < pl->count; i++)
+        feasible += pl->candidates[i].status == HANDS_CANDIDATE_FEASIBLE;
+    const hands_candidate *c = &pl->candidates[pl->chosen];
+    fprintf(stderr,
+            "hands grasp: %s: %s (%s), %d feasible of %d tested candidates, chose %d (%s %s): %s, %s grasp;\n"
+            "  %d contacts, max penetration %.2f mm, transport %.2f s, aperture peak %.1f cm at %.0f%%, %.2f s in all\n",
+            j->p->name, hands_primitive_type_name(j->p->cls.primitive.type), j->p->parts[c->part].name, feasible,
+            pl->count, pl->chosen, j->p->parts[c->part].name, hands_candidate_family_name(c->family),
+            hands_structure_name(pl->structure), hands_grasp_mode_name(pl->mode), j->rep.contact_count,
+            1e3 * j->rep.max_penetration, j->rep.transport, 1e2 * j->rep.aperture_peak,
+            1e2 * j->rep.aperture_peak_time / j->rep.transport, hands_timeline_duration(j->t));
+    if (j->a->glb)
+        fprintf(stderr, "  wrote %s (open in Blender: File > Import > glTF 2.0)\n", j->a->glb);
+    if (j->a->bvh)
+        fprintf(stderr, "  wrote %s\n", j->a->bvh);
+    if (j->a->json)
+        fprintf(stderr, "  wrote %s\n", j->a->json);
+}
+
+static int run(job *j, hands_error *err)
+{
+    const args *a = j->a;
+    double t0 = now_ms();
+    int rc = cli_plan_make(&a->task, false, j->p, err);
+    if (rc >= 0)
+        return rc;
+    j->ms[0] = now_ms() - t0;
+    progress(a, "plan", j->ms[0]);
+    if (j->p->status != HANDS_OK)
+        return fail(j, err);
+    hands_scene_world *w = j->p->world;
+    if (hands_bvh_build(w->target, NULL, &j->bvh, err) != HANDS_OK)
+        return fail(j, err);
+    hands_motion_input in = {w->hand,    w->arm,           &j->p->postures,   &j->p->plan, j->p->parts,
+                             j->p->part_count, j->bvh,     &w->support,       w->obstacles, w->obstacle_count,
+                             w->arm_start.q,   &w->hand_start};
+    if (hands_motion_make(&in, &a->motion, j->p->ws, &j->t, &j->rep, err) != HANDS_OK)
+        return fail(j, err);
+    for (int i = 0; i < 4; i++) {
+        j->ms[1 + i] = j->rep.timings_ms[i];
+        progress(a, hands_motion_phase_name((hands_motion_phase)i), j->ms[1 + i]);
+    }
+    rc = write_outputs(j, err);
+    if (rc == CLI_EXIT_OK)
+        summary(j);
+    return rc;
+}
+
+int cli_cmd_grasp(int argc, char **argv)
+{
+    static args a;
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    hands_error err;
+    hands_error_clear(&err);
+    static cli_planned p;
+    static job j;
+    memset(&j, 0, sizeof j);
+    j.a = &a, j.p = &p;
+    rc = run(&j, &err);
+    hands_timeline_destroy(j.t);
+    hands_bvh_destroy(j.bvh);
+    cli_planned_free(&p);
+    return rc;
+}
