@@ -38,6 +38,8 @@ static double now_ms(void)
     return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
 }
 
+static const char ARM_LIMITS[] = "the arm's limits (it cannot follow the path)";
+
 typedef struct build {
     const hands_motion_input *in;
     hands_motion_options o;
@@ -59,20 +61,21 @@ static int frames_of(double seconds, double fps)
     return seconds > 0 ? (int)lround(seconds * fps) : 0;
 }
 
-/* The arm's IK for a palm pose, from the previous frame's angles: continuous; a jump beyond the
- * joint speed is refused. Fills the frame's arm angles and palm (the pose reached). */
-static int follow(build *b, const hands_transform *target, const double *prev, hands_timeline_frame *f, hands_error *err,
-                  hands_status *st)
+/* The arm's IK for a palm pose, seeded at `seed` (on the way to the grasp: the joint-space
+ * blend of the start and the plan's arm, so that the arm ends in the plan's posture), else from
+ * the previous frame's angles: continuous; a jump beyond the joint speed is refused. Fills the
+ * frame's arm angles and palm (the pose reached). */
+static int follow(build *b, const hands_transform *target, const double *seed, const double *prev,
+                  hands_timeline_frame *f, hands_error *err, hands_status *st)
 {
     hands_arm_ik_options io = hands_arm_ik_options_defaults();
     io.analytic_seed = 0;
-    io.start = prev;
+    io.start = seed;
     io.extra_starts = 0;
     hands_arm_ik_result r;
     if ((*st = hands_arm_ik_solve(b->in->arm, b->ws, target, &io, &r, err)) != HANDS_OK)
         return 0;
-    if (r.status != HANDS_ARM_IK_REACHED) {
-        io = hands_arm_ik_options_defaults();
+    if (r.status != HANDS_ARM_IK_REACHED && seed != prev) {
         io.start = prev;
         if ((*st = hands_arm_ik_solve(b->in->arm, b->ws, target, &io, &r, err)) != HANDS_OK)
             return 0;
@@ -104,10 +107,13 @@ static hands_status transport(build *b, hands_vec3 approach, int *ok, const char
         hands_timeline_frame *f = &b->t->frames[i];
         hands_transform target = xform_make(quat_slerp(b->start.palm.rot, b->grasp.rot, hands__minjerk(tau / 0.85)),
                                             hands__path_at(&b->path, hands__minjerk(tau)));
+        double seed[HANDS_ARM_JOINTS];
+        for (int j = 0; j < HANDS_ARM_JOINTS; j++)
+            seed[j] = b->t->frames[0].arm[j] + hands__minjerk(tau) * (b->in->plan->arm[j] - b->t->frames[0].arm[j]);
         if (i == b->n_transport)
             target = b->grasp;
-        if (!follow(b, &target, q, f, err, &st)) {
-            *who = "the arm's limits (it cannot follow the path)";
+        if (!follow(b, &target, seed, q, f, err, &st)) {
+            *who = ARM_LIMITS;
             return st;
         }
         memcpy(q, f->arm, sizeof q);
@@ -263,7 +269,8 @@ static hands_status hold_and_lift(build *b, hands_error *err)
         hands_timeline_frame *f = &b->t->frames[k + b->n_hold + i];
         hands_transform target = closed->palm;
         target.pos.z += b->o.lift * hands__minjerk((double)i / b->n_lift);
-        if (!follow(b, &target, b->t->frames[k + b->n_hold + i - 1].arm, f, err, &st))
+        const double *prev = b->t->frames[k + b->n_hold + i - 1].arm;
+        if (!follow(b, &target, prev, prev, f, err, &st))
             return st != HANDS_OK ? st : hands__fail(err, HANDS_ERR_UNREACHABLE, "motion: the arm cannot lift %g m", b->o.lift);
         f->object.pos = v3_sub(f->palm.pos, closed->palm.pos);
     }
@@ -304,6 +311,28 @@ static hands_status check(const hands_motion_input *in, const hands_motion_optio
     return HANDS_OK;
 }
 
+/* (Re)allocates the timeline for b's sizes, with its first frame; measures the start's
+ * clearance. */
+static hands_status start_timeline(build *b, const double *q0, hands_error *err)
+{
+    hands_timeline_destroy(b->t);
+    b->t = NULL;
+    hands_status st = hands_timeline_create(b->n_transport + b->n_close + b->n_hold + b->n_lift + 1, b->o.fps, &b->t, err);
+    if (st != HANDS_OK)
+        return st;
+    hands_timeline_frame *f = &b->t->frames[0];
+    memcpy(f->arm, q0, HANDS_ARM_JOINTS * sizeof(double));
+    f->palm = b->start.palm;
+    f->hand = b->sched.start;
+    hands_body body;
+    double object;
+    const char *who;
+    if ((st = hands_body_of_hand(b->in->hand, &f->hand, &f->palm, &body, err)) == HANDS_OK &&
+        (st = hands_body_add_arm(&body, &b->start, NULL, err)) == HANDS_OK)
+        st = hands__body_clearance(b->in, &body, &b->start_clearance, &object, &who, err);
+    return st;
+}
+
 /* Fills b's sizes, allocates the timeline and its first frame. */
 static hands_status begin(build *b, hands_error *err)
 {
@@ -323,34 +352,37 @@ static hands_status begin(build *b, hands_error *err)
     b->n_close = frames_of(b->o.close_duration, b->o.fps) < 1 ? 1 : frames_of(b->o.close_duration, b->o.fps);
     b->n_hold = frames_of(b->o.hold, b->o.fps);
     b->n_lift = b->o.lift > 0 ? (frames_of(b->o.lift_duration, b->o.fps) < 1 ? 1 : frames_of(b->o.lift_duration, b->o.fps)) : 0;
-    if ((st = hands_timeline_create(b->n_transport + b->n_close + b->n_hold + b->n_lift + 1, b->o.fps, &b->t, err)) !=
-        HANDS_OK)
-        return st;
-    hands_timeline_frame *f = &b->t->frames[0];
-    memcpy(f->arm, q0, sizeof q0);
-    f->palm = b->start.palm;
-    f->hand = b->sched.start;
-    hands_body body;
-    double object;
-    const char *who;
-    if ((st = hands_body_of_hand(in->hand, &f->hand, &f->palm, &body, err)) == HANDS_OK &&
-        (st = hands_body_add_arm(&body, &b->start, NULL, err)) == HANDS_OK)
-        st = hands__body_clearance(in, &body, &b->start_clearance, &object, &who, err);
+    return start_timeline(b, q0, err);
     return st;
 }
 
-/* The transport, trying approach positions raised and moved back until one is clear. */
+/* The transport, trying approach positions raised and moved back until one is clear; a path
+ * the arm cannot follow so fast is tried again slower (up to 2.25 times the time). */
 static hands_status approach(build *b, hands_error *err)
 {
     const char *who = "";
-    for (int k = 0; k < 4; k++) {
-        v3 dir = v3_normalize_or(v3_madd(b->c->palm, v3_make(0, 0, 1), 0.3 + 0.4 * k), b->c->palm);
-        v3 at = v3_madd(b->grasp.pos, dir, b->o.approach_distance * (1 + 0.5 * k));
-        int ok;
-        b->rep.approach_tries = k + 1;
-        hands_status st = transport(b, at, &ok, &who, err);
-        if (st != HANDS_OK || ok)
-            return st;
+    double q0[HANDS_ARM_JOINTS];
+    for (int slow = 0; slow < 3; slow++) {
+        if (slow > 0) {
+            memcpy(q0, b->t->frames[0].arm, sizeof q0);
+            b->n_transport = (int)ceil(1.5 * b->n_transport);
+            hands_status st = start_timeline(b, q0, err);
+            if (st != HANDS_OK)
+                return st;
+        }
+        int arm_failed = 0;
+        for (int k = 0; k < 4; k++) {
+            v3 dir = v3_normalize_or(v3_madd(b->c->palm, v3_make(0, 0, 1), 0.3 + 0.4 * k), b->c->palm);
+            v3 at = v3_madd(b->grasp.pos, dir, b->o.approach_distance * (1 + 0.5 * k));
+            int ok;
+            b->rep.approach_tries++;
+            hands_status st = transport(b, at, &ok, &who, err);
+            if (st != HANDS_OK || ok)
+                return st;
+            arm_failed |= who == ARM_LIMITS;
+        }
+        if (!arm_failed || b->o.duration > 0)
+            break;
     }
     return hands__fail(err, HANDS_ERR_UNREACHABLE, "motion: no approach to the grasp works: the last one runs into %s", who);
 }

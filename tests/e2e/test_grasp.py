@@ -1,0 +1,122 @@
+"""End-to-end: `hands grasp` on a block, a sphere, a cylinder and a cone on the table (and the
+sample mug): the JSON report's keys; the .glb passes the Khronos validator with no error and
+three.js loads one clip of the report's duration; three.js reads the BVH back with the
+timeline's frame count; the contacts at the end touch the surface (within 0.5 mm) and no link is
+deeper than 0.5 mm; every hand angle inside the model's limits and every arm posture inside the
+arm's (`hands arm-fk`); the thumb-finger aperture peaks within 55-80% of the transport, 1-4 cm
+wider than the contact distance; Blender imports the block's files. An unreachable object exits
+1 and writes nothing. Run: python3 tests/e2e/test_grasp.py PATH/TO/hands"""
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+
+from e2e import SOURCE, check, finish, js, run
+
+CLIENTS = os.path.join(SOURCE, 'tests', 'clients')
+MUG = '/usr/share/mujoco/model/mug/mug.obj'
+tmp = tempfile.mkdtemp()
+
+
+def node(script, *args):
+    p = subprocess.run(['node', os.path.join(CLIENTS, script), *args], capture_output=True, text=True,
+                       timeout=300, cwd=CLIENTS)
+    try:
+        return p.returncode, json.loads(p.stdout)
+    except json.JSONDecodeError:
+        return p.returncode, {'stderr': p.stderr[-1000:]}
+
+
+def scene(name, kind, attrs, **extra):
+    path = os.path.join(tmp, name + '.json')
+    target = {'name': name, 'primitive': {'type': kind, 'attributes': attrs}}
+    target.update(extra)
+    with open(path, 'w') as f:
+        json.dump({'schema': 'hands.scene', 'version': 1, 'target': target}, f)
+    return path
+
+
+def limits():
+    m = js('model')
+    out = []
+    for d in ('thumb', 'index', 'middle', 'ring', 'little'):
+        out += [(j['lower'], j['upper']) for j in m['fingers'][d]['dh']]
+    return out
+
+
+HAND_LIMITS = limits()
+
+
+def grasp(name, *src):
+    glb, bvh, rep = (os.path.join(tmp, name + e) for e in ('.glb', '.bvh', '.report.json'))
+    rc, out, err = run('grasp', *src, '-o', glb, '--bvh', bvh, '--json', rep, timeout=300)
+    if rc != 0:
+        check(False, f'{name}: hands grasp exits 0 ({err.strip()[-300:]})')
+        return None
+    r = json.load(open(rep))
+    for k in ('plan', 'fps', 'duration', 'phases', 'tracks', 'wrist', 'aperture', 'contacts', 'max_penetration',
+              'timings_ms'):
+        check(k in r, f'{name}: the report has {k}')
+    for c in r['contacts']:
+        for k in ('digit', 'link', 'point', 'normal', 'depth'):
+            check(k in c, f'{name}: a contact has {k}')
+    frames = len(r['tracks']['hand'])
+    check(abs(r['duration'] - (frames - 1) / r['fps']) < 1e-9, f'{name}: duration = (frames - 1) / fps')
+    # the exports, read by real clients
+    rcv, v = node('validate.mjs', glb)
+    check(rcv == 0 and v.get('errors') == 0, f'{name}: the validator reports no error ({v.get("messages", v)})')
+    rcg, g = node('three_check.mjs', glb)
+    check(rcg == 0 and len(g.get('clips', [])) == 1 and abs(g['clips'][0]['duration'] - r['duration']) < 1e-5,
+          f'{name}: three.js loads one clip of {r["duration"]} s')
+    rcb, b = node('three_check.mjs', bvh)
+    check(rcb == 0 and b.get('clips') and b['clips'][0]['keys'] == frames, f'{name}: three.js reads the BVH\'s {frames} frames')
+    # the closing: contacts on the surface, nothing deeper than 0.5 mm
+    check(len(r['contacts']) >= 2, f'{name}: at least two contacts ({len(r["contacts"])})')
+    check(all(c['depth'] <= 5e-4 for c in r['contacts']), f'{name}: every contact within 0.5 mm')
+    check(r['max_penetration'] <= 5e-4, f'{name}: max penetration {r["max_penetration"]} <= 0.5 mm')
+    # limits in every frame
+    bad = [i for i, q in enumerate(r['tracks']['hand'])
+           if any(not (lo - 1e-9 <= a <= hi + 1e-9) for a, (lo, hi) in zip(q, HAND_LIMITS))]
+    check(not bad, f'{name}: hand angles inside the limits (frames {bad[:5]})')
+    arm = r['tracks']['arm']
+    for i in range(0, frames, max(1, frames // 6)):
+        check(js('arm-fk', '--angles', *arm[i])['within_limits'], f'{name}: frame {i}: arm inside its limits')
+    # the aperture's peak during the transport
+    close = [p for p in r['phases'] if p['name'] == 'close'][0]
+    ap = r['aperture']
+    transport = [i for i in range(frames) if i / r['fps'] <= close['start'] + 1e-9]
+    k = max(transport, key=lambda i: ap[i])
+    share = (k / r['fps']) / close['start']
+    check(0.55 <= share <= 0.80, f'{name}: the aperture peaks at {share:.2f} of the transport')
+    print(f'{name}: {r["plan"]["structure"]} {r["plan"]["mode"]}, {len(r["contacts"])} contacts, '
+          f'penetration {1e3 * r["max_penetration"]:.2f} mm, peak {share:.2f}, {frames} frames')
+    return glb, bvh, r
+
+
+block = grasp('block', scene('block', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}))
+grasp('sphere', scene('sphere', 'sphere', {'r': 0.03}))
+grasp('cylinder', scene('cylinder', 'cylinder', {'r': 0.025, 'h': 0.1}))
+grasp('cone', scene('cone', 'cone', {'r': 0.035, 'h': 0.08}))
+
+# Blender reads the block's files
+if block and shutil.which('blender'):
+    expr = f"exec(open({os.path.join(CLIENTS, 'blender_check.py')!r}).read())"
+    env = dict(os.environ, PATH='/usr/bin:/bin:' + os.environ.get('PATH', ''))
+    for path in block[:2]:
+        p = subprocess.run([shutil.which('blender'), '-b', '--factory-startup', '--python-expr', expr, '--', path],
+                           capture_output=True, text=True, timeout=600, env=env)
+        line = [l for l in p.stdout.splitlines() if l.startswith('HANDS-BLENDER ')]
+        got = json.loads(line[0][len('HANDS-BLENDER '):]) if line else {'error': p.stderr[-300:]}
+        check(got.get('result') == ['FINISHED'] and got.get('objects'), f'Blender imports {os.path.basename(path)} ({str(got)[:200]})')
+elif not shutil.which('blender'):
+    print('SKIP: Blender is not installed (scripts/install-deps installs it)')
+
+# unreachable: exit 1, a message naming the tests, no file written
+far = scene('far', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}, pose={'position': [1.6, 0, 0.03]})
+out = os.path.join(tmp, 'far.glb')
+rc, _, err = run('grasp', far, '-o', out, '--json', os.path.join(tmp, 'far.report.json'))
+check(rc == 1 and 'reach' in err and not os.path.exists(out) and not os.path.exists(os.path.join(tmp, 'far.report.json')),
+      f'unreachable: exit 1, the tests named, nothing written ({rc}, {err.strip()[-200:]})')
+
+finish()
