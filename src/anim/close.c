@@ -147,7 +147,7 @@ static hands_status step_digit(closing *c, int f, hands_error *err)
         set_progress(c, f, base, hi);
         if ((st = rebuild(c, err)) != HANDS_OK || (st = digit_depth(c, f, &depth, err)) != HANDS_OK)
             return st;
-        if (depth <= c->o.tolerance)
+        if (depth <= 0.8 * c->o.tolerance) /* a margin for the rounding of the depth */
             break;
         double mid = 0.5 * (lo + hi);
         set_progress(c, f, base, mid);

@@ -4,7 +4,7 @@
 
 #include "hands/motion.h"
 
-#define HANDS__PATH_SAMPLES 64
+#define HANDS__PATH_SAMPLES 512
 #define HANDS__PEAK_AT 0.7 /* share of the transport at which the aperture peaks */
 
 /* The minimum-jerk position profile 10 t^3 - 15 t^4 + 6 t^5 on [0, 1] (clamped). */
