@@ -5,11 +5,16 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "geom/tri_dist.h"
 #include "kin/chain.h"
 #include "kin/small_solve.h"
 #include "pose/rig_internal.h"
 
 #define MIN_BONE 1e-4 /* m */
+/* x B: the least clearance between the sphere of the thumb's metacarpal capsule around the CMC
+ * and a finger's metacarpal capsule (0.85 mm at B 0.085 m; the default hand has 2.3 mm, the
+ * left generic hand 1.3 mm with the default radii) */
+#define CMC_CLEARANCE 0.01
 
 hands_status hands__rig_check_joints(const hands_rig_joints *j, const char *what, hands_error *err)
 {
@@ -147,6 +152,42 @@ static hands_status bone(const v3 *p, int a, int b, double *len, hands_error *er
     return HANDS_OK;
 }
 
+/* The thumb's first capsule (the metacarpal) and whether it starts at the CMC in every posture:
+ * the links before it have no length, so their joints turn about the CMC itself. -1 if not. */
+static int thumb_cmc_capsule(const hands_digit_spec *t)
+{
+    for (int i = 0; i < t->dof; i++) {
+        if (t->radius[i] > 0)
+            return i;
+        if (t->link[i].a != 0 || t->link[i].d != 0)
+            return -1;
+    }
+    return -1;
+}
+
+/* Thins the thumb's metacarpal capsule where a rig puts a finger's metacarpal closer to the
+ * thumb's CMC than the default radii allow. The capsule's end at the CMC is a sphere that no
+ * thumb angle moves, as fixed in the palm as the finger metacarpals: an overlap there is in
+ * every posture, and every pinch and fist would fail the overlap test for the rig's bone
+ * layout rather than for anything the posture does. The right generic hand's index metacarpal
+ * passes 20.0 mm from the CMC, against radii of 11.9 + 9.4 mm (the left one's 22.6 mm, the
+ * default hand's 23.6 mm). The finger metacarpals keep their radii: their gaps to the fingers
+ * and the palm's width stay the default's. */
+static void fit_thumb_metacarpal(hands_hand_spec *s)
+{
+    hands_digit_spec *t = &s->digit[HANDS_THUMB];
+    int c = thumb_cmc_capsule(t);
+    if (c < 0)
+        return;
+    double r = t->radius[c];
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+        const hands_digit_spec *d = &s->digit[f];
+        double at, dist = sqrt(hands__point_segment(t->base.pos, d->metacarpal, d->base.pos, &at));
+        r = fmin(r, dist - d->metacarpal_radius - CMC_CLEARANCE * s->hand_breadth);
+    }
+    t->radius[c] = r;
+}
+
 hands_status hands_hand_spec_from_rig(const hands_rig_joints *joints, hands_side side, hands_hand_spec *spec,
                                       hands_error *err)
 {
@@ -200,6 +241,7 @@ hands_status hands_hand_spec_from_rig(const hands_rig_joints *joints, hands_side
         (st = scale_links(t, 3, 3, len[1], "thumb proximal phalanx", err)) != HANDS_OK ||
         (st = scale_links(t, 4, 4, len[2], "thumb distal phalanx", err)) != HANDS_OK)
         return st;
+    fit_thumb_metacarpal(&s);
     /* validate as a model would */
     hands_hand_model *m = NULL;
     hands_error e;

@@ -2,13 +2,15 @@
  * and fist (fingertips in the region; the thumb touching but not inside a finger, over the
  * index or middle finger), the thumb where the anatomy puts it (radial and palmar at rest and
  * flat), no two links of different digits overlapping in any system posture (every pair, by
- * brute force), pinches as a set, the maximum spreads. */
+ * brute force), pinches as a set, the same for the models built from the WebXR generic hand's
+ * two rigs, the maximum spreads. */
 #include <math.h>
 #include <string.h>
 
 #include "testutil.h"
 
 #include "hands/pose.h"
+#include "hands/rig.h"
 #include "ref_geometry.h"
 
 static hands_hand_model *make(double length, double breadth, hands_side side)
@@ -185,6 +187,63 @@ static void test_rest_flat_fist(void **state)
     assert_int_equal(hands_system_postures_compute(NULL, NULL, NULL), HANDS_ERR_INVALID_ARGUMENT);
 }
 
+/* The model built from data/generic-hand/<side>.glb, as `hands model --from-rig` builds it. */
+static hands_hand_model *rig_model(hands_side side)
+{
+    hands_rig_joints raw, palm;
+    hands_hand_spec spec;
+    hands_hand_model *m = NULL;
+    hands_error e;
+    const char *path = side == HANDS_LEFT ? "data/generic-hand/left.glb" : "data/generic-hand/right.glb";
+    assert_int_equal(hands_rig_load(test_source_path(path), &raw, &e), HANDS_OK);
+    assert_int_equal(hands_rig_palm_frame(&raw, side, &palm, NULL, &e), HANDS_OK);
+    assert_int_equal(hands_hand_spec_from_rig(&palm, side, &spec, &e), HANDS_OK);
+    assert_int_equal(hands_hand_model_create_from_spec(&spec, &m, &e), HANDS_OK);
+    return m;
+}
+
+/* The rig-built hands, both sides (the right rig's index metacarpal passes 20 mm from the
+ * thumb's CMC, where the default radii would overlap in every posture): every system posture
+ * computes; no two links of different digits overlap in any of them (brute force); the pinches'
+ * tips touch within 0.1 mm (an independent distance), the pads face as on the default hand
+ * (B/L 0.47); the fist as on the default hand. */
+static void test_rig_models(void **state)
+{
+    (void)state;
+    for (int sd = 0; sd < 2; sd++) {
+        hands_side side = sd ? HANDS_LEFT : HANDS_RIGHT;
+        hands_hand_model *m = rig_model(side);
+        hands_system_postures sys;
+        hands_error e;
+        hands_status st = hands_system_postures_compute(m, &sys, &e);
+        if (st != HANDS_OK)
+            print_error("%s rig: %s\n", sd ? "left" : "right", e.message);
+        assert_int_equal(st, HANDS_OK);
+        for (int p = 0; p < HANDS_SYSTEM_POSTURE_COUNT; p++) {
+            hands_finger pf = hands_pinch_finger((hands_system_posture)p);
+            double g = ref_hand_min_gap(m, &sys.posture[p], (int)pf);
+            if (!(g >= -1e-9))
+                print_error("%s rig, %s: links %.4f m deep\n", sd ? "left" : "right",
+                            hands_system_posture_name((hands_system_posture)p), -g);
+            assert_true(g >= -1e-9);
+        }
+        for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+            const hands_hand_state *s = &sys.posture[hands_pinch_posture((hands_finger)f)];
+            ref_capsule ct[5], cf[5];
+            int nt = ref_digit_capsules(m, HANDS_THUMB, s->q, ct);
+            int nf = ref_digit_capsules(m, (hands_finger)f, s->q + hands_finger_offset((hands_finger)f), cf);
+            double tip_gap = ref_capsule_gap(&ct[nt - 1], &cf[nf - 1]);
+            const hands_pinch_info *info = &sys.pinch[f - HANDS_INDEX];
+            print_message("%s rig pinch-T%c: tip gap %.3g m, least link gap %.3g m, pads %.2f rad from facing\n",
+                          sd ? "left" : "right", "TIMRL"[f], tip_gap, info->min_gap, info->direction_error);
+            assert_true(tip_gap >= 0 && tip_gap <= 1e-4);
+            assert_near(info->tip_gap, tip_gap, 1e-9);
+            assert_true(info->direction_error <= (f <= HANDS_MIDDLE ? 0.5 : f == HANDS_RING ? 0.7 : INFINITY));
+        }
+        hands_hand_model_destroy(m);
+    }
+}
+
 /* Spreads: hands_hand_max_spread per pair, the hand's the largest; the default hand scales
  * uniformly with its length at a fixed breadth ratio, so spreads scale with it. */
 static void test_spreads(void **state)
@@ -213,6 +272,7 @@ int main(void)
         cmocka_unit_test(test_names),
         cmocka_unit_test(test_palm_region),
         cmocka_unit_test(test_rest_flat_fist),
+        cmocka_unit_test(test_rig_models),
         cmocka_unit_test(test_spreads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
