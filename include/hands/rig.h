@@ -158,7 +158,11 @@ hands_status hands_posture_fit_size(hands_side side, const hands_rig_joints *joi
  *  - the thumb: frame 0 at the rig's thumb-metacarpal (the CMC), the base orientation and DH
  *    angles of the default thumb, its three segments scaled to the rig's CMC -> MCP, MCP -> IP
  *    and IP -> tip distances (thumb-metacarpal -> -phalanx-proximal -> -phalanx-distal -> -tip);
- *  - capsule radii, palm thickness and couplings of the default hand of that breadth.
+ *  - capsule radii, palm thickness and couplings of the default hand of that breadth, except
+ *    that the thumb's metacarpal capsule is thinned where a finger's metacarpal passes closer
+ *    to the thumb's CMC than the two radii (its end there never moves, so an overlap would be
+ *    in every posture): to leave 0.01 x the breadth between them (the right generic hand's
+ *    index metacarpal: 11.9 -> 9.8 mm; the left one needs none).
  * HANDS_ERR_INVALID_ARGUMENT naming what is wrong: a joint missing or not finite, a bone of
  * zero length, a hand length or breadth outside the default model's ranges (the message gives
  * the rig's value: a rig in centimetres says so), or a spec the model validation refuses. */

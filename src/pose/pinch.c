@@ -20,8 +20,9 @@
  *    direction step 1 gave it.
  * 3. The pinch is accepted when no link of the thumb or the finger overlaps a link of another
  *    digit (finger metacarpals included; only the two distal links, which touch on purpose, are
- *    exempt). Otherwise the second start is tried, then both again with a quarter of the pads'
- *    weight (the tips must meet; the pads face as well as they then can). */
+ *    exempt). Otherwise the second start is tried; when neither works the pads' weight is
+ *    lowered (the tips must meet; the pads face as well as they then can) from where the two
+ *    stopped and from the natural starts, and the pinch whose pads face best is kept. */
 #include <math.h>
 #include <string.h>
 
@@ -280,13 +281,13 @@ static double pinch_clearance(const hands_hand_model *m, hands_finger f, const h
     return g;
 }
 
-/* One attempt from natural posture k (steps 1-3); 0 on success with the hand in *s. */
-static int attempt(const hands_hand_model *m, hands_finger f, int k, const hands_pinch_options *o,
+/* One attempt (steps 1-3) from the unknowns x (left where the pads' search ends), pulled
+ * toward natural posture 1; 0 on success with the hand in *s. */
+static int attempt(const hands_hand_model *m, hands_finger f, double *x, const hands_pinch_options *o,
                    hands_hand_state *s, hands_pinch_info *info)
 {
     const hands_hand_spec *sp = hands_hand_model_spec(m);
-    double x[NV], qt[HANDS_THUMB_DOF], *qf = s->q + hands_finger_offset(f);
-    memcpy(x, natural[f][k], sizeof x);
+    double qt[HANDS_THUMB_DOF], *qf = s->q + hands_finger_offset(f);
     double s0 = sp->digit[f].radius[3] + sp->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
     if (face_pads(m, f, natural[f][1], x, qf, s0, o) > 1e-3)
         return -1;
@@ -311,6 +312,41 @@ static int attempt(const hands_hand_model *m, hands_finger f, int k, const hands
     info->direction_error = acos(fmax(-1.0, fmin(1.0, -v3_dot(tp.pad_normal, fp.pad_normal))));
     info->steps = steps;
     return 0;
+}
+
+/* Attempt from start x (updated) with the pads' weight scaled by w; kept in *best when it
+ * works with the pads nearer facing than the best so far. */
+static void keep_better(const hands_hand_model *m, hands_finger f, double *x, double w, const hands_pinch_options *o,
+                        const hands_hand_state *in, hands_hand_state *best, hands_pinch_info *info, int *found)
+{
+    hands_pinch_options ow = *o;
+    ow.pad_weight = w * o->pad_weight;
+    hands_hand_state s = *in;
+    hands_pinch_info i;
+    if (attempt(m, f, x, &ow, &s, &i) == 0 && (!*found || i.direction_error < info->direction_error)) {
+        *best = s, *info = i;
+        *found = 1;
+    }
+}
+
+/* For hands whose pads cannot face where the tips meet (a broad hand's or a short thumb's
+ * pinch-TL): the pads' weight lowered, the tips first and the pads as close to facing as they
+ * then come. From where the full-weight searches stopped (x: the pads facing, the tips apart)
+ * the weight is halved, then halved again; from the natural starts it is quartered. The
+ * results differ widely (the rig-built hand's pinch-TL: 1.87 rad from facing from the natural
+ * starts, 1.13 when continued), so the one whose pads face best is kept. 1 if any works. */
+static int fallback(const hands_hand_model *m, hands_finger f, double x[2][NV], const hands_pinch_options *o,
+                    const hands_hand_state *in, hands_hand_state *best, hands_pinch_info *info)
+{
+    int found = 0;
+    for (int k = 0; k < 2; k++) {
+        keep_better(m, f, x[k], 0.5, o, in, best, info, &found);
+        keep_better(m, f, x[k], 0.25, o, in, best, info, &found);
+        double y[NV];
+        memcpy(y, natural[f][k], sizeof y);
+        keep_better(m, f, y, 0.25, o, in, best, info, &found);
+    }
+    return found;
 }
 
 static hands_status check_options(const hands_pinch_options *o, hands_error *err)
@@ -341,19 +377,22 @@ hands_status hands_pinch_compute(const hands_hand_model *model, hands_finger f, 
     hands_status st = check_options(&o, err);
     if (st != HANDS_OK)
         return st;
+    double x[2][NV];
+    memcpy(x, natural[f], sizeof x);
+    hands_hand_state s = *state;
     hands_pinch_info local;
-    /* both starts; then both again with the pads' weight quartered, for hands whose pads cannot
-     * face where the tips meet: the tips first, the pads as close as they then come */
-    for (int k = 0; k < 4; k++) {
-        hands_hand_state s = *state;
-        hands_pinch_options ok = o;
-        ok.pad_weight = k < 2 ? o.pad_weight : 0.25 * o.pad_weight;
-        if (attempt(model, f, k % 2, &ok, &s, &local) == 0) {
-            *state = s;
-            if (info)
-                *info = local;
-            return HANDS_OK;
-        }
+    int found = 0;
+    for (int k = 0; k < 2 && !found; k++) { /* both starts, the pads' full weight: the first that works */
+        s = *state;
+        found = attempt(model, f, x[k], &o, &s, &local) == 0;
+    }
+    if (!found)
+        found = fallback(model, f, x, &o, state, &s, &local);
+    if (found) {
+        *state = s;
+        if (info)
+            *info = local;
+        return HANDS_OK;
     }
     return hands__fail(err, HANDS_ERR_UNREACHABLE,
                        "pinch-T%c: the thumb cannot touch the %s finger's pad without a link overlapping"

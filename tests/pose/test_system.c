@@ -81,7 +81,11 @@ static void test_palm_region(void **state)
     hands_hand_model_destroy(m);
 }
 
-static void check_fist(const hands_hand_model *m, const hands_system_postures *sys)
+/* over: the thumb tip must lie over the index or middle finger (the default hands; the
+ * rig-built hands' thumb, 14 % shorter at the metacarpal, does not reach round the curled
+ * fingers: it ends with its proximal phalanx against the index finger's intermediate one, the
+ * tip in front of the fist) */
+static void check_fist(const hands_hand_model *m, const hands_system_postures *sys, bool over)
 {
     const hands_hand_spec *sp = hands_hand_model_spec(m);
     const hands_hand_state *fist = &sys->posture[HANDS_POSTURE_FIST];
@@ -118,6 +122,8 @@ static void check_fist(const hands_hand_model *m, const hands_system_postures *s
     }
     assert_true(least >= 0 && least <= 1e-4);
     assert_near(sys->fist_thumb_gap, least, 1e-9);
+    if (!over)
+        return;
     /* the thumb tip on the palm side, over the index or middle finger: within 25 mm (scaled
      * with the hand) of one of their intermediate phalanges */
     hands_vec3 tip = j[4];
@@ -177,7 +183,7 @@ static void test_rest_flat_fist(void **state)
         hands_hand_joint_positions(m, &sys.posture[HANDS_POSTURE_FLAT], NULL, jp, NULL);
         for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) /* at the knuckle's height */
             assert_near(jp[4 + 5 * f].z, hands_hand_model_spec(m)->digit[f].base.pos.z, 1e-12);
-        check_fist(m, &sys);
+        check_fist(m, &sys, true);
         for (int f = 0; f < 4; f++) {
             assert_true(sys.pinch[f].tip_gap >= 0 && sys.pinch[f].tip_gap <= 1e-4);
             assert_true(sys.pinch[f].min_gap >= 0);
@@ -205,8 +211,10 @@ static hands_hand_model *rig_model(hands_side side)
 /* The rig-built hands, both sides (the right rig's index metacarpal passes 20 mm from the
  * thumb's CMC, where the default radii would overlap in every posture): every system posture
  * computes; no two links of different digits overlap in any of them (brute force); the pinches'
- * tips touch within 0.1 mm (an independent distance), the pads face as on the default hand
- * (B/L 0.47); the fist as on the default hand. */
+ * tips touch within 0.1 mm (an independent distance), the pads of TI .. TR face as on the
+ * default hand (B/L 0.47), TL's meet tip first (the rig's little finger lies beyond the facing
+ * thumb's reach: 1.13 rad from facing, within 1.2); the fist's fingers curled and its thumb
+ * touching them within 0.1 mm. */
 static void test_rig_models(void **state)
 {
     (void)state;
@@ -238,8 +246,9 @@ static void test_rig_models(void **state)
                           sd ? "left" : "right", "TIMRL"[f], tip_gap, info->min_gap, info->direction_error);
             assert_true(tip_gap >= 0 && tip_gap <= 1e-4);
             assert_near(info->tip_gap, tip_gap, 1e-9);
-            assert_true(info->direction_error <= (f <= HANDS_MIDDLE ? 0.5 : f == HANDS_RING ? 0.7 : INFINITY));
+            assert_true(info->direction_error <= (f <= HANDS_MIDDLE ? 0.5 : f == HANDS_RING ? 0.7 : 1.2));
         }
+        check_fist(m, &sys, false);
         hands_hand_model_destroy(m);
     }
 }
