@@ -165,7 +165,8 @@ hands_status hands_posture_fit_size(hands_side side, const hands_rig_joints *joi
  *    index metacarpal: 11.9 -> 9.8 mm; the left one needs none).
  * HANDS_ERR_INVALID_ARGUMENT naming what is wrong: a joint missing or not finite, a bone of
  * zero length, a hand length or breadth outside the default model's ranges (the message gives
- * the rig's value: a rig in centimetres says so), or a spec the model validation refuses. */
+ * the rig's value: a rig in centimetres says so), a finger metacarpal so close to the thumb's
+ * CMC that no thumb metacarpal capsule fits, or a spec the model validation refuses. */
 hands_status hands_hand_spec_from_rig(const hands_rig_joints *joints, hands_side side,
                                       hands_hand_spec *spec, hands_error *err);
 

@@ -173,19 +173,25 @@ static int thumb_cmc_capsule(const hands_digit_spec *t)
  * passes 20.0 mm from the CMC, against radii of 11.9 + 9.4 mm (the left one's 22.6 mm, the
  * default hand's 23.6 mm). The finger metacarpals keep their radii: their gaps to the fingers
  * and the palm's width stay the default's. */
-static void fit_thumb_metacarpal(hands_hand_spec *s)
+static hands_status fit_thumb_metacarpal(hands_hand_spec *s, hands_error *err)
 {
     hands_digit_spec *t = &s->digit[HANDS_THUMB];
     int c = thumb_cmc_capsule(t);
     if (c < 0)
-        return;
+        return HANDS_OK;
     double r = t->radius[c];
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
         const hands_digit_spec *d = &s->digit[f];
         double at, dist = sqrt(hands__point_segment(t->base.pos, d->metacarpal, d->base.pos, &at));
         r = fmin(r, dist - d->metacarpal_radius - CMC_CLEARANCE * s->hand_breadth);
+        /* no thickness left: a capsule of radius 0 would not be tested at all */
+        if (!(r > 0))
+            return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
+                               "rig: the %s finger's metacarpal passes %.3g m from the thumb's CMC, inside its"
+                               " own radius %.3g m", hands_finger_name((hands_finger)f), dist, d->metacarpal_radius);
     }
     t->radius[c] = r;
+    return HANDS_OK;
 }
 
 hands_status hands_hand_spec_from_rig(const hands_rig_joints *joints, hands_side side, hands_hand_spec *spec,
@@ -241,7 +247,8 @@ hands_status hands_hand_spec_from_rig(const hands_rig_joints *joints, hands_side
         (st = scale_links(t, 3, 3, len[1], "thumb proximal phalanx", err)) != HANDS_OK ||
         (st = scale_links(t, 4, 4, len[2], "thumb distal phalanx", err)) != HANDS_OK)
         return st;
-    fit_thumb_metacarpal(&s);
+    if ((st = fit_thumb_metacarpal(&s, err)) != HANDS_OK)
+        return st;
     /* validate as a model would */
     hands_hand_model *m = NULL;
     hands_error e;

@@ -1,6 +1,8 @@
 /* A hand model from a rig (src/pose/rig_spec.c): the knuckles and bone lengths are the rig's
  * (distances computed here from the rig's joints), the size follows the default model's
- * proportions, the built model reaches the rig's bind pose to 2 mm, and bad rigs are refused. */
+ * proportions, the capsule radii are the default's but for the thumb's metacarpal where the
+ * rig's index metacarpal passes close to the CMC, the built model reaches the rig's bind pose to
+ * 2 mm, and bad rigs are refused. */
 #define _POSIX_C_SOURCE 200809L
 #include "testutil.h"
 
@@ -28,6 +30,27 @@ static hands_vec3 R(const hands_rig_joints *p, int k, hands_side side)
     if (side == HANDS_LEFT)
         v.y = -v.y;
     return v;
+}
+
+/* The gap between the thumb's metacarpal capsule at the CMC and the index metacarpal's capsule;
+ * *dist the CMC's distance to that metacarpal (ternary search along it). */
+static double cmc_clearance(const hands_hand_spec *s, double *dist)
+{
+    const hands_digit_spec *d = &s->digit[HANDS_INDEX];
+    hands_vec3 a = d->metacarpal, b = d->base.pos, cmc = s->digit[HANDS_THUMB].base.pos;
+    double lo = 0, hi = 1;
+    for (int i = 0; i < 200; i++) {
+        double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
+        hands_vec3 p1 = {a.x + m1 * (b.x - a.x), a.y + m1 * (b.y - a.y), a.z + m1 * (b.z - a.z)};
+        hands_vec3 p2 = {a.x + m2 * (b.x - a.x), a.y + m2 * (b.y - a.y), a.z + m2 * (b.z - a.z)};
+        if (test_dist(p1, cmc) < test_dist(p2, cmc))
+            hi = m2;
+        else
+            lo = m1;
+    }
+    hands_vec3 p = {a.x + lo * (b.x - a.x), a.y + lo * (b.y - a.y), a.z + lo * (b.z - a.z)};
+    *dist = test_dist(p, cmc);
+    return *dist - d->metacarpal_radius - s->digit[HANDS_THUMB].radius[2];
 }
 
 static void test_lengths_and_knuckles_are_the_rigs(void **state)
@@ -69,6 +92,22 @@ static void test_lengths_and_knuckles_are_the_rigs(void **state)
             assert_near(s.digit[HANDS_THUMB].link[j].theta, def.digit[HANDS_THUMB].link[j].theta, 0);
             assert_near(s.digit[HANDS_THUMB].lower[j], def.digit[HANDS_THUMB].lower[j], 0);
             assert_near(s.digit[HANDS_THUMB].upper[j], def.digit[HANDS_THUMB].upper[j], 0);
+        }
+        /* the radii are the default's, but the thumb's metacarpal: thinned on the right rig, whose
+         * index metacarpal passes 20 mm from the CMC, to leave 0.01 B between them there */
+        for (int f = 0; f < HANDS_FINGER_COUNT; f++)
+            for (int j = 0; j < s.digit[f].dof; j++)
+                if (f != HANDS_THUMB || j != 2)
+                    assert_near(s.digit[f].radius[j], def.digit[f].radius[j], 0);
+        double dist, clear = cmc_clearance(&s, &dist);
+        print_message("%s rig: CMC %.2f mm from the index metacarpal, thumb metacarpal radius %.2f mm, clearance"
+                      " %.2f mm\n", sd ? "left" : "right", 1e3 * dist, 1e3 * s.digit[HANDS_THUMB].radius[2], 1e3 * clear);
+        if (sd == 0) {
+            assert_true(s.digit[HANDS_THUMB].radius[2] < def.digit[HANDS_THUMB].radius[2]);
+            assert_near(clear, 0.01 * s.hand_breadth, 1e-9);
+        } else {
+            assert_near(s.digit[HANDS_THUMB].radius[2], def.digit[HANDS_THUMB].radius[2], 0);
+            assert_true(clear > 0.01 * s.hand_breadth);
         }
         /* the size: the middle finger's chain over the default's chain fraction */
         const hands_digit_spec *dm = &def.digit[HANDS_MIDDLE];
@@ -156,6 +195,10 @@ static void test_bad_rigs_are_refused(void **state)
     b.position[7].z = NAN;
     assert_int_equal(hands_hand_spec_from_rig(&b, HANDS_RIGHT, &s, &e), HANDS_ERR_INVALID_ARGUMENT);
     assert_non_null(strstr(e.message, "index-finger-phalanx-intermediate"));
+    b = p; /* the index metacarpal's base on the thumb's CMC: no thumb metacarpal capsule fits */
+    b.position[5] = b.position[1];
+    assert_int_equal(hands_hand_spec_from_rig(&b, HANDS_RIGHT, &s, &e), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(e.message, "index finger's metacarpal"));
     assert_int_equal(hands_hand_spec_from_rig(&p, (hands_side)4, &s, &e), HANDS_ERR_INVALID_ARGUMENT);
     assert_int_equal(hands_hand_spec_from_rig(NULL, HANDS_RIGHT, &s, &e), HANDS_ERR_INVALID_ARGUMENT);
 }
