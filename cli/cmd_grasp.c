@@ -15,10 +15,11 @@ static const char *const USAGE =
     "hands grasp FILE|--scene SCENE [-o out.glb] [--bvh out.bvh] [--json report.json]\n"
     "            [--units m|cm|mm|in] [--scale S] [--up y|z] [--goal G] [--mode lateral|palmar|power]\n"
     "            [--structure NAME] [--pick N] [--fps N] [--duration S] [--lift H] [--side left|right]\n"
-    "            [--quiet]\n"
+    "            [--hand webxr|default] [--quiet]\n"
     "  plans the grasp (hands plan), then approaches, preshapes, closes on the real mesh and holds;\n"
     "  --lift H raises the object H metres; --duration S sets the transport time (default from\n"
-    "  the distance); progress goes to stderr, --quiet silences it";
+    "  the distance); --hand: the WebXR generic hand (default: its skin is drawn in the glTF) or\n"
+    "  the scene's sized model; progress goes to stderr, --quiet silences it";
 
 typedef struct args {
     cli_task task;
@@ -31,6 +32,7 @@ static int parse_args(int argc, char **argv, args *a)
 {
     memset(a, 0, sizeof *a);
     cli_task_defaults(&a->task);
+    a->task.webxr = 1; /* the hand the glTF's skin is: the contacts it shows are the closing's */
     a->motion = hands_motion_options_defaults();
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *v = NULL;
@@ -237,10 +239,34 @@ static int run(job *j, hands_error *err)
     hands_scene_world *w = j->p->world;
     if (hands_bvh_build(w->target, NULL, &j->bvh, err) != HANDS_OK)
         return fail(j, err);
-    hands_motion_input in = {w->hand,    w->arm,           &j->p->postures,   &j->p->plan, j->p->parts,
-                             j->p->part_count, j->bvh,     &w->support,       w->obstacles, w->obstacle_count,
-                             w->arm_start.q,   &w->hand_start};
-    if (hands_motion_make(&in, &a->motion, j->p->ws, &j->t, &j->rep, err) != HANDS_OK)
+    /* the chosen grasp; when its motion cannot be made, the next ones by their costs */
+    int order[HANDS_CANDIDATE_MAX], n = 0;
+    static hands_plan first;
+    first = j->p->plan;
+    order[n++] = first.chosen;
+    for (int i = 0; i < first.count; i++) {
+        if (first.candidates[i].status != HANDS_CANDIDATE_UNTESTED)
+            continue;
+        int k = n++;
+        while (k > 1 && first.candidates[order[k - 1]].cost > first.candidates[i].cost)
+            order[k] = order[k - 1], k--;
+        order[k] = i;
+    }
+    hands_status st = HANDS_ERR_UNREACHABLE;
+    hands_error why;
+    for (int k = 0; k < n && k < 8 && st != HANDS_OK; k++) {
+        if (k > 0) {
+            cli_plan_pick(&a->task, order[k], j->p, &why);
+            if (j->p->status != HANDS_OK)
+                continue;
+        }
+        hands_motion_input in = {w->hand, w->arm, &j->p->postures, &j->p->plan, j->p->parts, j->p->part_count, j->bvh,
+                                 &w->support, w->obstacles, w->obstacle_count, w->arm_start.q, &w->hand_start};
+        st = hands_motion_make(&in, &a->motion, j->p->ws, &j->t, &j->rep, k == 0 ? err : &why);
+        if (st != HANDS_OK && !a->quiet)
+            fprintf(stderr, "hands grasp: candidate %d: %s\n", order[k], (k == 0 ? err : &why)->message);
+    }
+    if (st != HANDS_OK)
         return fail(j, err);
     for (int i = 0; i < 4; i++) {
         j->ms[1 + i] = j->rep.timings_ms[i];

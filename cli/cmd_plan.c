@@ -10,7 +10,8 @@
 static const char *const USAGE =
     "hands plan FILE|--scene SCENE [--units m|cm|mm|in] [--scale S] [--up y|z] [--goal G]\n"
     "           [--mode lateral|palmar|power] [--structure NAME] [--pick N]\n"
-    "           [--weight-translation W] [--weight-rotation W] [--first] [--side left|right] [--json]\n"
+    "           [--weight-translation W] [--weight-rotation W] [--first] [--side left|right]\n"
+    "           [--hand webxr|default] [--json]\n"
     "  FILE: a mesh placed on the default scene's table (the default right arm and shoulder);\n"
     "  --pick N chooses candidate N (it must be feasible) instead of the cheapest;\n"
     "  cost = W_t x wrist travel (m) + W_r x wrist rotation (rad), defaults 1 and 0.1;\n"

@@ -14,6 +14,7 @@ void cli_task_defaults(cli_task *t)
     t->pick = -1;
     t->weight_translation = t->weight_rotation = NAN;
     t->side = -1;
+    t->webxr = -1;
 }
 
 int cli_task_option(int argc, char **argv, int *i, cli_task *t, const char *usage)
@@ -42,6 +43,11 @@ int cli_task_option(int argc, char **argv, int *i, cli_task *t, const char *usag
         if (!v || (strcmp(v, "left") && strcmp(v, "right")))
             return cli_usage(usage, "--side takes left or right, not '%s'", v ? v : "");
         t->side = !strcmp(v, "left") ? HANDS_LEFT : HANDS_RIGHT;
+    } else if (!strcmp(o, "--hand")) {
+        v = cli_take_string(argc, argv, i);
+        if (!v || (strcmp(v, "webxr") && strcmp(v, "default")))
+            return cli_usage(usage, "--hand takes webxr or default, not '%s'", v ? v : "");
+        t->webxr = !strcmp(v, "webxr");
     } else if (!strcmp(o, "--weight-translation") || !strcmp(o, "--weight-rotation")) {
         if (cli_parse_double(v = cli_take_string(argc, argv, i), &d) || !(d >= 0))
             return cli_usage(usage, "%s takes a weight >= 0, not '%s'", o, v ? v : "");
@@ -103,6 +109,8 @@ static int load_scene(const cli_task *a, hands_scene *s, hands_error *err)
         s->task.candidate = a->pick;
     if (a->side >= 0)
         s->hand.left = a->side == HANDS_LEFT;
+    if (a->webxr >= 0 && !s->hand.model_path[0])
+        s->hand.webxr = a->webxr == 1;
     return -1;
 }
 
@@ -162,6 +170,16 @@ int cli_plan_make(const cli_task *t, bool evaluate_all, cli_planned *p, hands_er
         return p->status == HANDS_ERR_INVALID_ARGUMENT ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
     }
     return -1;
+}
+
+void cli_plan_pick(const cli_task *t, int pick, cli_planned *p, hands_error *err)
+{
+    hands_scene_world *w = p->world;
+    hands_plan_options po = plan_options(t, p, false);
+    po.pick = pick;
+    hands_plan_input in = {w->hand, w->arm, p->parts, p->part_count, &w->support, w->obstacles, w->obstacle_count,
+                           w->arm_start.q, &p->postures, &w->goal};
+    p->status = hands_plan_make(&in, &po, p->ws, &p->plan, err);
 }
 
 void cli_planned_free(cli_planned *p)

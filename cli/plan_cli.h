@@ -20,12 +20,14 @@ typedef struct cli_task {
     double weight_translation, weight_rotation; /* NAN: the defaults */
     bool first;                                 /* stop testing at the first that passes */
     int side;                                   /* -1: the scene's; else hands_side */
+    int webxr;                                  /* -1: the scene's hand; 0 the sized default
+                                                   model; 1 the WebXR generic hand (--hand) */
 } cli_task;
 
 void cli_task_defaults(cli_task *t);
 
 /* Takes argv[*i] when it is a task option (FILE, --scene, --goal, --mode, --structure, --pick,
- * --weight-translation, --weight-rotation, --first, --side, --units, --up, --scale): 1 taken,
+ * --weight-translation, --weight-rotation, --first, --side, --hand, --units, --up, --scale): 1 taken,
  * 0 not a task option, else an exit status (bad usage, already reported). */
 int cli_task_option(int argc, char **argv, int *i, cli_task *t, const char *usage);
 
@@ -51,6 +53,9 @@ typedef struct cli_planned {
  * a candidate was chosen), else an exit status (the error reported). evaluate_all: test every
  * candidate (else as --first asks). */
 int cli_plan_make(const cli_task *t, bool evaluate_all, cli_planned *p, hands_error *err);
+
+/* Plans again in the same world with candidate `pick` forced (p->plan and p->status replaced). */
+void cli_plan_pick(const cli_task *t, int pick, cli_planned *p, hands_error *err);
 
 void cli_planned_free(cli_planned *p);
 

@@ -43,7 +43,8 @@ typedef struct hands_close_result {
 /* Closes the digits in `digits` (HANDS_FINGER_BIT_*) of the hand at palm_pose (palm frame ->
  * world) from `from` toward `to` (the completed pinch: each joint moves linearly from its angle
  * in `from` to its angle in `to`, and past it on toward the fist, up to twice as far), all
- * digits stepping together. The paper's rule: when link i of a digit touches the mesh, joints
+ * digits stepping together (a digit that starts inside the mesh first opens the other way,
+ * up to the length of its path, until it is out). The paper's rule: when link i of a digit touches the mesh, joints
  * 0 .. i of that digit lock and its distal joints go on; the digit is done when its distal link
  * touches or its path ends. A touch is found to within the tolerance by bisection on the step,
  * so no link ends deeper than it. Digits not in `digits` keep their angles; the finger coupling

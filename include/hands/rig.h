@@ -170,6 +170,12 @@ hands_status hands_posture_fit_size(hands_side side, const hands_rig_joints *joi
 hands_status hands_hand_spec_from_rig(const hands_rig_joints *joints, hands_side side,
                                       hands_hand_spec *spec, hands_error *err);
 
+/* The hand model of the WebXR generic hand that the library carries (data/generic-hand, MIT;
+ * the rig the glTF exporter skins): hands_hand_spec_from_rig of its joints in its palm frame,
+ * for side. Its skinned joints follow this model to within 2 mm (export.h). *out is the
+ * caller's (hands_hand_model_destroy). Errors as hands_hand_spec_from_rig. */
+hands_status hands_hand_model_create_webxr(hands_side side, hands_hand_model **out, hands_error *err);
+
 #ifdef __cplusplus
 }
 #endif

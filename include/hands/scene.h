@@ -93,6 +93,9 @@ typedef struct hands_scene_hand {
     double breadth;              /* metres, across the MCP joints */
     bool left;                   /* the left hand (mirror image); default right */
     char model_path[HANDS_SCENE_PATH_MAX]; /* optional hand model JSON; "" for the sized default */
+    bool webxr;                  /* "rig": "webxr": the WebXR generic hand the library carries
+                                    (hands_hand_model_create_webxr; its own length and breadth,
+                                    the skin the glTF exporter draws); default false */
     char start_posture[HANDS_SCENE_NAME_MAX]; /* posture name the hand starts in ("rest") */
 } hands_scene_hand;
 

@@ -26,14 +26,25 @@ typedef struct closing {
     double moved[HANDS_BODY_MAX_PARTS]; /* ... how far it may have moved since */
     hands_body body;
     hands_close_options o;
+    int digit_of[HANDS_HAND_DOF], joint_of[HANDS_HAND_DOF]; /* joint j is joint joint_of[j] of digit digit_of[j] */
 } closing;
 
-/* Joint j at progress u: from -> to for u <= 1, then to -> fist. */
+/* A digit that starts inside the object opens (progress below 0, at most to -1) until it is out
+ * of it, so that the closing starts from a touch at worst. */
+static hands_status open_out(closing *c, int f, hands_error *err);
+
+/* Joint j at progress u: from -> to for u <= 1, then to -> fist; u < 0 opens past `from`, the
+ * other way, inside the joint's limits. */
 static double angle_at(const closing *c, int j, double u)
 {
-    if (u <= 1)
-        return c->from->q[j] + u * (c->to->q[j] - c->from->q[j]);
-    return c->to->q[j] + (u - 1) * (c->fist->q[j] - c->to->q[j]);
+    if (u > 1)
+        return c->to->q[j] + (u - 1) * (c->fist->q[j] - c->to->q[j]);
+    double a = c->from->q[j] + u * (c->to->q[j] - c->from->q[j]);
+    if (u >= 0)
+        return a;
+    const hands_digit_spec *d = &hands_hand_model_spec(c->model)->digit[c->digit_of[j]];
+    int k = c->joint_of[j];
+    return fmax(d->lower[k], fmin(d->upper[k], a));
 }
 
 static void state_of(const closing *c, hands_hand_state *s)
@@ -167,6 +178,20 @@ static hands_status step_digit(closing *c, int f, hands_error *err)
     return HANDS_OK;
 }
 
+static hands_status open_out(closing *c, int f, hands_error *err)
+{
+    int o = hands_finger_offset((hands_finger)f), n = hands_finger_dof((hands_finger)f);
+    double depth;
+    hands_status st = digit_depth(c, f, &depth, err);
+    for (double u = -c->o.step; st == HANDS_OK && depth > 0.8 * c->o.tolerance && u >= -1 - 1e-9; u -= c->o.step) {
+        for (int j = 0; j < n; j++)
+            c->u[o + j] = u;
+        if ((st = rebuild(c, err)) == HANDS_OK)
+            st = digit_depth(c, f, &depth, err);
+    }
+    return st;
+}
+
 /* The contacts and the deepest penetration at the end. */
 static hands_status finish(closing *c, hands_close_result *out, hands_error *err)
 {
@@ -221,7 +246,13 @@ hands_status hands_close(const hands_hand_model *model, const hands_system_postu
         c.far[k] = -INFINITY;
     for (int f = 0; f < HANDS_FINGER_COUNT; f++)
         c.done[f] = !(digits & (1u << f));
+    for (int f = 0, j = 0; f < HANDS_FINGER_COUNT; f++)
+        for (int k = 0; k < hands_finger_dof((hands_finger)f); k++, j++)
+            c.digit_of[j] = f, c.joint_of[j] = k;
     hands_status st = rebuild(&c, err);
+    for (int f = 0; st == HANDS_OK && f < HANDS_FINGER_COUNT; f++)
+        if (!c.done[f])
+            st = open_out(&c, f, err);
     memset(out, 0, sizeof *out);
     state_of(&c, &out->path[out->path_count++]);
     for (int s = 0; st == HANDS_OK && s < (int)(2 / o.step) + 2; s++) {

@@ -177,8 +177,19 @@ static hands_status schedule(build *b, hands_error *err)
     b->sched.peak = wide.state;
     /* a wrap is the closed hand: the hand arrives open, a little closed from its widest, and
      * the closing wraps it */
-    if (in->plan->mode == HANDS_GRASP_MODE_POWER)
-        hands__hand_blend(&b->sched.peak, &in->plan->preshape, 0.4, &b->sched.preshape);
+    if (in->plan->mode == HANDS_GRASP_MODE_POWER) { /* the most open blend clear of the object */
+        static const double blends[] = {0.25, 0.1, 0, 0.5, 0.75};
+        for (int k = 0; k < 5; k++) {
+            hands__hand_blend(&b->sched.peak, &in->plan->preshape, blends[k], &b->sched.preshape);
+            hands_body body;
+            double world, object;
+            const char *who;
+            if (hands_body_of_hand(in->hand, &b->sched.preshape, &b->grasp, &body, NULL) == HANDS_OK &&
+                hands__body_clearance(in, &body, &world, &object, &who, NULL) == HANDS_OK && object >= 0 && world >= 0)
+                return HANDS_OK;
+        }
+        b->sched.preshape = in->plan->preshape;
+    }
     (void)err;
     return HANDS_OK;
 }

@@ -265,8 +265,9 @@ static int read_hand(jr_ctx *c, const cJSON *root, const char *base_dir, hands_s
     int r = jr_object(c, root, "", "hand", false, &o);
     if (r <= 0)
         return r;
-    static const char *const keys[] = {"length", "breadth", "side", "model", "start", NULL};
+    static const char *const keys[] = {"length", "breadth", "side", "model", "start", "rig", NULL};
     static const char *const sides[] = {"right", "left", NULL};
+    static const char *const rigs[] = {"none", "webxr", NULL};
     jr_known_keys(c, o, "hand", keys);
     unsigned given = 0;
     if (jr_number(c, o, "hand", "length", false, &h->length) > 0)
@@ -281,6 +282,10 @@ static int read_hand(jr_ctx *c, const cJSON *root, const char *base_dir, hands_s
     if (jr_string(c, o, "hand", "model", false, model, sizeof model) > 0)
         scene__resolve_path(c, "hand", "model", base_dir, model, h->model_path);
     jr_string(c, o, "hand", "start", false, h->start_posture, sizeof h->start_posture);
+    int rig = h->webxr;
+    if (jr_enum(c, o, "hand", "rig", false, rigs, &rig) > 0 && rig == 1 && h->model_path[0])
+        return jr_fail(c, HANDS_ERR_SCHEMA, "hand", "rig", "give a model or the webxr rig, not both");
+    h->webxr = rig == 1;
     if (!jr_ok(c))
         return -1;
     return h->model_path[0] ? adopt_hand_model(c, h, given) : check_hand_size(c, h);

@@ -10,6 +10,7 @@
 #include "hands/classify.h"
 #include "hands/environment.h"
 #include "hands/pose.h"
+#include "hands/rig.h"
 #include "hands/scene.h"
 
 const char *scene__hand_mismatch(const hands_scene_hand *h, const hands_hand_spec *spec, unsigned given, char *why,
@@ -81,7 +82,10 @@ hands_status hands_scene_hand_model_create(const hands_scene *scene, hands_hand_
     const hands_scene_hand *h = &scene->hand;
     hands_hand_model *m = NULL;
     hands_error why;
-    if (h->model_path[0]) {
+    if (h->webxr) {
+        if (hands_hand_model_create_webxr(h->left ? HANDS_LEFT : HANDS_RIGHT, &m, &why) != HANDS_OK)
+            return hands__fail(err, why.code, "hand.rig: %s", why.message);
+    } else if (h->model_path[0]) {
         if (hands_hand_model_load(h->model_path, &m, &why) != HANDS_OK)
             return hands__fail(err, why.code, "hand.model: %s", why.message);
         char reason[HANDS_ERROR_MESSAGE_MAX];
@@ -225,6 +229,7 @@ static hands_status arm_and_hand(hands_scene_world *w, const hands_scene *s, han
     if (st != HANDS_OK)
         return st;
     hands_arm_params p = hands_scene_arm_params(s);
+    p.hand_length = hands_hand_model_spec(w->hand)->hand_length; /* the model's own, a rig's too */
     if ((st = hands_arm_model_create(&p, &w->arm, &why)) != HANDS_OK)
         return hands__fail(err, st, "arm: %s", why.message);
     w->shoulder = hands_arm_model_params(w->arm)->shoulder.pos;
