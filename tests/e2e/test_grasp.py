@@ -112,6 +112,27 @@ if block and shutil.which('blender'):
 elif not shutil.which('blender'):
     print('SKIP: Blender is not installed (scripts/install-deps installs it)')
 
+# the left hand: the mirror (y -> -y) of the right hand's motion in the mirrored scene
+side = {}
+for name, y, hand in (('right', -0.06, 'right'), ('left', 0.06, 'left')):
+    path = os.path.join(tmp, f'mirror-{name}.json')
+    with open(path, 'w') as f:
+        json.dump({'schema': 'hands.scene', 'version': 1, 'hand': {'side': hand},
+                   'target': {'name': 'b', 'primitive': {'type': 'block', 'attributes': {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}},
+                              'pose': {'position': [0.02, y, 0.03]}}}, f)
+    rep = os.path.join(tmp, f'mirror-{name}.report.json')
+    rc, _, err = run('grasp', path, '--hand', 'default', '--json', rep, '--quiet', timeout=300)
+    check(rc == 0, f'mirror {name}: exit 0 ({err.strip()[-200:]})')
+    side[name] = json.load(open(rep)) if rc == 0 else None
+if side['right'] and side['left']:
+    r, l = side['right'], side['left']
+    check(r['plan']['chosen'] == l['plan']['chosen'] and len(r['wrist']) == len(l['wrist']), 'mirror: the same candidate and frames')
+    d = max(max(abs(a - b) for a, b in zip([p['position'][0], -p['position'][1], p['position'][2]], q['position']))
+            for p, q in zip(r['wrist'], l['wrist']))
+    arm = max(max(abs(a - b) for a, b in zip(x, y)) for x, y in zip(r['tracks']['arm'], l['tracks']['arm']))
+    check(d < 1e-3 and arm < 0.01, f'mirror: wrists mirrored within 1 mm ({d}), arm angles equal within 0.01 rad ({arm})')
+    check(len(r['contacts']) == len(l['contacts']), 'mirror: as many contacts')
+
 # unreachable: exit 1, a message naming the tests, no file written
 far = scene('far', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}, pose={'position': [1.6, 0, 0.03]})
 out = os.path.join(tmp, 'far.glb')
