@@ -14,11 +14,11 @@
 static const char *const USAGE =
     "hands grasp FILE|--scene SCENE [-o out.glb] [--bvh out.bvh] [--json report.json]\n"
     "            [--units m|cm|mm|in] [--scale S] [--up y|z] [--goal G] [--mode lateral|palmar|power]\n"
-    "            [--structure NAME] [--pick N] [--fps N] [--duration S] [--lift H] [--side left|right]\n"
-    "            [--hand webxr|default] [--quiet]\n"
+    "            [--structure NAME] [--pick N] [--fps N] [--duration S] [--lift H] [--place X Y Z]\n"
+    "            [--side left|right] [--hand webxr|default] [--quiet]\n"
     "  plans the grasp (hands plan), then approaches, preshapes, closes on the real mesh and holds;\n"
-    "  --lift H raises the object H metres; --duration S sets the transport time (default from\n"
-    "  the distance); --hand: the WebXR generic hand (default: its skin is drawn in the glTF) or\n"
+    "  --lift H raises the object H metres, --place X Y Z then carries its centre there (world, m);\n"
+    "  --duration S sets the transport time (default from the distance); --hand: the WebXR generic hand (default: its skin is drawn in the glTF) or\n"
     "  the scene's sized model; progress goes to stderr, --quiet silences it";
 
 typedef struct args {
@@ -45,6 +45,12 @@ static int parse_args(int argc, char **argv, args *a)
             if (!(v = cli_take_string(argc, argv, &i)))
                 return cli_usage(USAGE, "%s needs a file", o);
             *(!strcmp(o, "-o") ? &a->glb : !strcmp(o, "--bvh") ? &a->bvh : &a->json) = v;
+        } else if (!strcmp(o, "--place")) {
+            double xyz[3];
+            if (cli_take_doubles(argc, argv, &i, 3, xyz) != 0)
+                return cli_usage(USAGE, "--place takes X Y Z (m, world)");
+            a->motion.place = true;
+            a->motion.place_at = (hands_vec3){xyz[0], xyz[1], xyz[2]};
         } else if (!strcmp(o, "--quiet")) {
             a->quiet = true;
         } else if (!strcmp(o, "--fps") || !strcmp(o, "--duration") || !strcmp(o, "--lift")) {

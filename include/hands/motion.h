@@ -85,6 +85,9 @@ typedef struct hands_motion_options {
     double lift;              /* m: the wrist, and the object with it, rise this much after the
                                  hold (default 0: no lift) */
     double lift_duration;     /* s (default 0.8) */
+    bool place;               /* after the lift, carry the object so that its centre (the main
+                                 part's hands_plan_part.center) comes to place_at; default false */
+    hands_vec3 place_at;      /* world, m; timed as a reach: 0.4 s + 1 s per metre */
     double start_closure;     /* the hand starts this far from its start posture toward the
                                  relaxed pinch (default 0.5: thumb and fingers loosely together,
                                  as a hand at rest on the table and as in prehension studies) */
@@ -135,13 +138,14 @@ typedef struct hands_motion_report {
  *   plan's preshape at the grasp position;
  * - close: hands_close from the preshape toward the completed pinch (power: the fist), the
  *   structure's digits;
- * - hold, then lift: the wrist and the object rise by `lift`.
+ * - hold, then lift: the wrist and the object rise by `lift`; then place: the object carried to
+ *   place_at.
  * When a frame of the approach brings the hand or the arm into the support, an obstacle or the
  * object, the approach position is raised and moved back (up to 4 tries); then
  * HANDS_ERR_UNREACHABLE names the body. HANDS_ERR_UNREACHABLE too when the arm cannot follow the
  * path. Frames carry the arm and hand angles, the palm pose, the object's pose (identity until
  * lifted: the mesh is in the world) and the aperture; phases approach, preshape, close, hold,
- * lift; the contacts at the end. report may be NULL. */
+ * lift, place; the contacts at the end. report may be NULL. */
 hands_status hands_motion_make(const hands_motion_input *in, const hands_motion_options *opts, hands_arm_ik_workspace *ws,
                                hands_timeline **out, hands_motion_report *report, hands_error *err);
 

@@ -27,6 +27,8 @@ hands_motion_options hands_motion_options_defaults(void)
     o.lift_duration = 0.8;
     o.start_closure = 0.5;
     o.joint_speed = 8;
+    o.place = false;
+    o.place_at = v3_make(0, 0, 0);
     o.close = hands_close_options_defaults();
     return o;
 }
@@ -50,7 +52,7 @@ typedef struct build {
     hands_transform grasp; /* the palm at the grasp position */
     hands__schedule sched;
     hands__path path;
-    int n_transport, n_close, n_hold, n_lift;
+    int n_transport, n_close, n_hold, n_lift, n_place;
     hands_timeline *t;
     hands_motion_report rep;
     double start_clearance; /* m: of the start pose from the support and the obstacles */
@@ -76,6 +78,12 @@ static int follow(build *b, const hands_transform *target, const double *seed, c
     if ((*st = hands_arm_ik_solve(b->in->arm, b->ws, target, &io, &r, err)) != HANDS_OK)
         return 0;
     if (r.status != HANDS_ARM_IK_REACHED && seed != prev) {
+        io.start = prev;
+        if ((*st = hands_arm_ik_solve(b->in->arm, b->ws, target, &io, &r, err)) != HANDS_OK)
+            return 0;
+    }
+    if (r.status != HANDS_ARM_IK_REACHED) { /* the closed-form seeds; the speed check below keeps it continuous */
+        io = hands_arm_ik_options_defaults();
         io.start = prev;
         if ((*st = hands_arm_ik_solve(b->in->arm, b->ws, target, &io, &r, err)) != HANDS_OK)
             return 0;
@@ -264,6 +272,31 @@ static hands_status close_on_mesh(build *b, hands_error *err)
     return st;
 }
 
+/* The object carried to the place position: its centre (the main part's) moves there, the
+ * hand keeping its hold and orientation. */
+static hands_status place(build *b, hands_error *err)
+{
+    int k = b->n_transport + b->n_close + b->n_hold + b->n_lift;
+    const hands_timeline_frame *from = &b->t->frames[k];
+    v3 center = v3_add(b->in->parts[0].center, from->object.pos);
+    v3 move = v3_sub(b->o.place_at, center);
+    hands_status st = HANDS_OK;
+    for (int i = 1; i <= b->n_place; i++) {
+        hands_timeline_frame *f = &b->t->frames[k + i];
+        *f = *from;
+        f->time = (k + i) / b->o.fps;
+        hands_transform target = from->palm;
+        target.pos = v3_madd(target.pos, move, hands__minjerk((double)i / b->n_place));
+        const double *prev = b->t->frames[k + i - 1].arm;
+        if (!follow(b, &target, prev, prev, f, err, &st))
+            return st != HANDS_OK ? st : hands__fail(err, HANDS_ERR_UNREACHABLE,
+                                                     "motion: the arm cannot carry the object to (%g, %g, %g)",
+                                                     b->o.place_at.x, b->o.place_at.y, b->o.place_at.z);
+        f->object.pos = v3_add(from->object.pos, v3_sub(f->palm.pos, from->palm.pos));
+    }
+    return st;
+}
+
 /* Hold, then the lift: the wrist rises with the object. */
 static hands_status hold_and_lift(build *b, hands_error *err)
 {
@@ -285,13 +318,13 @@ static hands_status hold_and_lift(build *b, hands_error *err)
             return st != HANDS_OK ? st : hands__fail(err, HANDS_ERR_UNREACHABLE, "motion: the arm cannot lift %g m", b->o.lift);
         f->object.pos = v3_sub(f->palm.pos, closed->palm.pos);
     }
-    return st;
+    return st == HANDS_OK ? place(b, err) : st;
 }
 
 static hands_status phases(build *b, hands_error *err)
 {
     double fps = b->o.fps, t0 = b->n_transport / fps, t1 = (b->n_transport + b->n_close) / fps;
-    double t2 = t1 + b->n_hold / fps, t3 = t2 + b->n_lift / fps;
+    double t2 = t1 + b->n_hold / fps, t3 = t2 + b->n_lift / fps, t4 = t3 + b->n_place / fps;
     hands_status st = hands_timeline_add_phase(b->t, "approach", 0, t0, err);
     if (st == HANDS_OK)
         st = hands_timeline_add_phase(b->t, "preshape", 0, t0, err);
@@ -301,6 +334,8 @@ static hands_status phases(build *b, hands_error *err)
         st = hands_timeline_add_phase(b->t, "hold", t1, t2, err);
     if (st == HANDS_OK && b->n_lift > 0)
         st = hands_timeline_add_phase(b->t, "lift", t2, t3, err);
+    if (st == HANDS_OK && b->n_place > 0)
+        st = hands_timeline_add_phase(b->t, "place", t3, t4, err);
     return st;
 }
 
@@ -315,6 +350,7 @@ static hands_status check(const hands_motion_input *in, const hands_motion_optio
     if (!(o->fps > 0 && o->fps <= 1000) || !isfinite(o->duration) || !(o->approach_distance >= 0) ||
         !(o->close_duration > 0) || !(o->hold >= 0) || !(o->lift >= 0) || !(o->lift_duration > 0) ||
         !(o->start_closure >= 0 && o->start_closure <= 1) || !(o->joint_speed > 0) || o->duration > 60 ||
+        (o->place && !v3_isfinite(o->place_at)) ||
         o->hold > 60 || o->lift > 1 || o->close_duration > 10 || o->lift_duration > 60)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT,
                            "motion: options out of range (fps %g, duration %g s, hold %g s, lift %g m)", o->fps,
@@ -328,7 +364,8 @@ static hands_status start_timeline(build *b, const double *q0, hands_error *err)
 {
     hands_timeline_destroy(b->t);
     b->t = NULL;
-    hands_status st = hands_timeline_create(b->n_transport + b->n_close + b->n_hold + b->n_lift + 1, b->o.fps, &b->t, err);
+    hands_status st = hands_timeline_create(b->n_transport + b->n_close + b->n_hold + b->n_lift + b->n_place + 1, b->o.fps,
+                                            &b->t, err);
     if (st != HANDS_OK)
         return st;
     hands_timeline_frame *f = &b->t->frames[0];
@@ -363,6 +400,10 @@ static hands_status begin(build *b, hands_error *err)
     b->n_close = frames_of(b->o.close_duration, b->o.fps) < 1 ? 1 : frames_of(b->o.close_duration, b->o.fps);
     b->n_hold = frames_of(b->o.hold, b->o.fps);
     b->n_lift = b->o.lift > 0 ? (frames_of(b->o.lift_duration, b->o.fps) < 1 ? 1 : frames_of(b->o.lift_duration, b->o.fps)) : 0;
+    if (b->o.place) { /* timed as a reach: 0.4 s + 1 s/m from where the lift leaves it */
+        v3 c = v3_add(in->parts[0].center, v3_make(0, 0, b->o.lift));
+        b->n_place = frames_of(0.4 + v3_dist(c, b->o.place_at), b->o.fps);
+    }
     return start_timeline(b, q0, err);
     return st;
 }
