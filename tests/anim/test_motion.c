@@ -4,7 +4,8 @@
  * nothing below the table; the wrist's speed along the transport rises to one peak and falls;
  * the transport lasts 0.4 s + 1 s/m of path; the aperture peaks within 55-80% of it, 1-4 cm
  * wider than the contact distance (pad surfaces); the phases in order; the closed hand touches
- * the block's mesh with at least two links, none deeper than 0.5 mm. */
+ * the block's mesh with at least two links, none deeper than 0.5 mm; lifted and placed, the block
+ * rises with the hand and its centre ends at the place position. */
 #include <math.h>
 #include <string.h>
 
@@ -151,6 +152,16 @@ static void test_lift_and_bad_input(void **state)
     assert_near(last->object.pos.z, 0.1, 1e-6); /* the object rises with the hand */
     assert_non_null(hands_timeline_find_phase(t, "lift"));
     hands_timeline_destroy(t);
+    /* carried on: the block's centre ends where it is placed, the hand holding it as it was */
+    o.lift = 0.05;
+    o.place = true;
+    o.place_at = v3_make(0.15, -0.1, 0.12);
+    assert_int_equal(hands_motion_make(&in, &o, w.ws, &t, NULL, NULL), HANDS_OK);
+    last = &t->frames[t->frame_count - 1];
+    assert_true(test_dist(v3_add(w.block.pose.pos, last->object.pos), o.place_at) < 1e-4);
+    assert_non_null(hands_timeline_find_phase(t, "place"));
+    hands_timeline_destroy(t);
+    o.place = false;
     o.fps = 0;
     hands_error e;
     assert_int_equal(hands_motion_make(&in, &o, w.ws, &t, NULL, &e), HANDS_ERR_INVALID_ARGUMENT);
