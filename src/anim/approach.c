@@ -28,8 +28,13 @@ void hands__path_make(hands__path *w, hands_vec3 start, hands_vec3 approach, han
      * and grasp, so the path is flat (straight seen edge-on) and curved seen from the side */
     v3 d = v3_normalize_or(v3_sub(grasp, approach), v3_make(0, 0, 0));
     double third = v3_dist(start, approach) / 3;
-    /* leaving along -d too (up, for a grasp from above): an arch, not a hook into the approach */
-    w->p[0] = start, w->p[1] = v3_madd(v3_lerp(start, approach, 1.0 / 3), d, -third);
+    /* lifting off first: toward the approach, raised across it within the plane (an arch, not
+     * a hook into the approach position, and not back into the table) */
+    v3 u = v3_normalize_or(v3_sub(approach, start), v3_make(0, 0, 0));
+    v3 up = v3_normalize_or(v3_cross(v3_cross(u, v3_sub(grasp, approach)), u), v3_make(0, 0, 0));
+    if (up.z < 0)
+        up = v3_neg(up);
+    w->p[0] = start, w->p[1] = v3_madd(v3_lerp(start, approach, 1.0 / 3), up, third);
     w->p[2] = v3_madd(approach, d, -third);
     w->p[3] = approach, w->grasp = grasp;
     w->len[0] = 0;

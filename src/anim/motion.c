@@ -56,6 +56,11 @@ typedef struct build {
     hands_timeline *t;
     hands_motion_report rep;
     double start_clearance; /* m: of the start pose from the support and the obstacles */
+    double start_core;      /* m: the start arm's lowest joint centre over a table top */
+    hands_hand_state wide;  /* the widest the hand opens on the way */
+    hands_arm_model *reaching; /* the arm with the plan's posture as its natural one: the IK's
+                                  null space pulls the elbow toward where it ends, not back to
+                                  rest (where it lies on the table) */
 } build;
 
 static int frames_of(double seconds, double fps)
@@ -67,28 +72,54 @@ static int frames_of(double seconds, double fps)
  * blend of the start and the plan's arm, so that the arm ends in the plan's posture), else from
  * the previous frame's angles: continuous; a jump beyond the joint speed is refused. Fills the
  * frame's arm angles and palm (the pose reached). */
+/* One IK solve from start (closed-form seeds when `analytic`); 1 when reached. */
+static int solve(build *b, const hands_transform *target, const double *start, int analytic, hands_arm_ik_result *r,
+                 hands_error *err, hands_status *st)
+{
+    hands_arm_ik_options io = hands_arm_ik_options_defaults();
+    io.analytic_seed = analytic;
+    io.start = start;
+    if (!analytic)
+        io.extra_starts = 0;
+    *st = hands_arm_ik_solve(b->reaching, b->ws, target, &io, r, err);
+    return *st == HANDS_OK && r->status == HANDS_ARM_IK_REACHED;
+}
+
+/* The elbow's height over a table top (m; +infinity without one). */
+static double elbow_height(const build *b, const double *q)
+{
+    const hands_scene_support *sp = b->in->support;
+    hands_arm_pose ap;
+    if (!sp || sp->kind != HANDS_SUPPORT_PLANE || hands_arm_fk(b->in->arm, q, &ap, NULL) != HANDS_OK)
+        return INFINITY;
+    return ap.elbow.z - sp->height;
+}
+
+/* The arm's IK for a palm pose, seeded at `seed` (on the way to the grasp: the joint-space
+ * blend of the start and the plan's arm, so that the arm ends in the plan's posture), else from
+ * the previous frame's angles, else the closed-form seeds: continuous; a jump beyond the joint
+ * speed is refused. An elbow that would sink into the table is raised: the shoulder abducted in
+ * the seed, which turns the elbow up on its circle about the shoulder-wrist line. Fills the
+ * frame's arm angles and palm (the pose reached). */
 static int follow(build *b, const hands_transform *target, const double *seed, const double *prev,
                   hands_timeline_frame *f, hands_error *err, hands_status *st)
 {
-    hands_arm_ik_options io = hands_arm_ik_options_defaults();
-    io.analytic_seed = 0;
-    io.start = seed;
-    io.extra_starts = 0;
     hands_arm_ik_result r;
-    if ((*st = hands_arm_ik_solve(b->in->arm, b->ws, target, &io, &r, err)) != HANDS_OK)
-        return 0;
-    if (r.status != HANDS_ARM_IK_REACHED && seed != prev) {
-        io.start = prev;
-        if ((*st = hands_arm_ik_solve(b->in->arm, b->ws, target, &io, &r, err)) != HANDS_OK)
-            return 0;
+    int ok = solve(b, target, seed, 0, &r, err, st);
+    if (!ok && *st == HANDS_OK && seed != prev)
+        ok = solve(b, target, prev, 0, &r, err, st);
+    if (!ok && *st == HANDS_OK)
+        ok = solve(b, target, prev, 1, &r, err, st);
+    double floor = fmin(0.02, b->start_core - 0.005);
+    for (int k = 1; ok && k <= 4 && elbow_height(b, r.q) < floor; k++) {
+        double up[HANDS_ARM_JOINTS];
+        hands_arm_ik_result raised;
+        memcpy(up, seed, sizeof up);
+        up[HANDS_ARM_SHOULDER_ABDUCTION] += 0.12 * k;
+        if (solve(b, target, up, 0, &raised, err, st) && elbow_height(b, raised.q) > elbow_height(b, r.q))
+            r = raised;
     }
-    if (r.status != HANDS_ARM_IK_REACHED) { /* the closed-form seeds; the speed check below keeps it continuous */
-        io = hands_arm_ik_options_defaults();
-        io.start = prev;
-        if ((*st = hands_arm_ik_solve(b->in->arm, b->ws, target, &io, &r, err)) != HANDS_OK)
-            return 0;
-    }
-    if (r.status != HANDS_ARM_IK_REACHED)
+    if (!ok)
         return 0;
     double step = 0;
     for (int j = 0; j < HANDS_ARM_JOINTS; j++)
@@ -98,6 +129,51 @@ static int follow(build *b, const hands_transform *target, const double *seed, c
     b->rep.max_joint_step = fmax(b->rep.max_joint_step, step);
     memcpy(f->arm, r.q, sizeof r.q);
     f->palm = r.palm;
+    return 1;
+}
+
+/* The arm against the support and the obstacles. People rest an elbow or a forearm on the
+ * table, and the arm's capsules are generous (28 cm round at the elbow): against a table top
+ * the arm's core must only stay 2 cm above it (as it starts, if lower), the obstacles it must
+ * clear. */
+static int arm_clear(const build *b, const hands_arm_pose *ap, const char **who, hands_status *st, hands_error *err)
+{
+    const hands_scene_support *sp = b->in->support;
+    hands_body arm;
+    arm.count = 0;
+    double d;
+    if ((*st = hands_body_add_arm(&arm, ap, NULL, err)) != HANDS_OK)
+        return 0;
+    if (sp && sp->kind == HANDS_SUPPORT_PLANE) {
+        double core = fmin(fmin(ap->shoulder.z, ap->elbow.z), ap->wrist.z) - sp->height;
+        if (core < fmin(0.02, b->start_core - 0.005)) {
+            *who = "the support";
+            return 0;
+        }
+    } else if (sp && sp->kind == HANDS_SUPPORT_BOX) {
+        if ((*st = hands_body_primitive_distance(&arm, &sp->box, &d, NULL, err)) != HANDS_OK)
+            return 0;
+        if (d < fmin(0, b->start_clearance) - 0.01) {
+            *who = "the support";
+            return 0;
+        }
+    }
+    for (int i = 0; i < b->in->obstacle_count; i++) {
+        if ((*st = hands_body_primitive_distance(&arm, &b->in->obstacles[i].primitive, &d, NULL, err)) != HANDS_OK)
+            return 0;
+        if (d < 0) {
+            *who = b->in->obstacles[i].name;
+            return 0;
+        }
+    }
+    for (int i = 0; i < b->in->part_count; i++) {
+        if ((*st = hands_body_primitive_distance(&arm, &b->in->parts[i].primitive, &d, NULL, err)) != HANDS_OK)
+            return 0;
+        if (d < 0) {
+            *who = "the object itself (with the arm)";
+            return 0;
+        }
+    }
     return 1;
 }
 
@@ -128,16 +204,16 @@ static hands_status transport(build *b, hands_vec3 approach, int *ok, const char
         hands__hand_schedule(&b->sched, tau, &f->hand);
         hands_arm_pose ap;
         hands_body body;
-        double world, object;
+        double hand, object;
         if ((st = hands_arm_fk(b->in->arm, f->arm, &ap, err)) != HANDS_OK ||
             (st = hands_body_of_hand(b->in->hand, &f->hand, &f->palm, &body, err)) != HANDS_OK ||
-            (st = hands_body_add_arm(&body, &ap, NULL, err)) != HANDS_OK ||
-            (st = hands__body_clearance(b->in, &body, &world, &object, who, err)) != HANDS_OK)
+            (st = hands__body_clearance(b->in, &body, &hand, &object, who, err)) != HANDS_OK)
+            return st;
+        if (hand < -1e-4) /* the hand stays clear of the table and the obstacles */
+            return HANDS_OK;
+        if (!arm_clear(b, &ap, who, &st, err))
             return st;
         /* the primitives circumscribe the mesh: a few mm into one is not yet into the object */
-        /* an arm resting on the table at the start may stay on it, with 3 mm of give */
-        if (world < (b->start_clearance < 0 ? b->start_clearance - 0.003 : -1e-4))
-            return HANDS_OK;
         if (i < b->n_transport && object < -0.003) {
             *who = "the object itself";
             return HANDS_OK;
@@ -182,7 +258,7 @@ static hands_status schedule(build *b, hands_error *err)
         b->sched.peak = b->sched.preshape;
         return HANDS_OK;
     }
-    b->sched.peak = wide.state;
+    b->sched.peak = b->wide = wide.state;
     /* a wrap is the closed hand: the hand arrives open, a little closed from its widest, and
      * the closing wraps it */
     if (in->plan->mode == HANDS_GRASP_MODE_POWER) { /* the most open blend clear of the object */
@@ -378,6 +454,9 @@ static hands_status start_timeline(build *b, const double *q0, hands_error *err)
     if ((st = hands_body_of_hand(b->in->hand, &f->hand, &f->palm, &body, err)) == HANDS_OK &&
         (st = hands_body_add_arm(&body, &b->start, NULL, err)) == HANDS_OK)
         st = hands__body_clearance(b->in, &body, &b->start_clearance, &object, &who, err);
+    const hands_scene_support *sp = b->in->support;
+    b->start_core = fmin(fmin(b->start.shoulder.z, b->start.elbow.z), b->start.wrist.z) -
+                    (sp && sp->kind == HANDS_SUPPORT_PLANE ? sp->height : 0);
     return st;
 }
 
@@ -423,15 +502,21 @@ static hands_status approach(build *b, hands_error *err)
                 return st;
         }
         int arm_failed = 0;
-        for (int k = 0; k < 4; k++) {
-            v3 dir = v3_normalize_or(v3_madd(b->c->palm, v3_make(0, 0, 1), 0.3 + 0.4 * k), b->c->palm);
-            v3 at = v3_madd(b->grasp.pos, dir, b->o.approach_distance * (1 + 0.5 * k));
-            int ok;
-            b->rep.approach_tries++;
-            hands_status st = transport(b, at, &ok, &who, err);
-            if (st != HANDS_OK || ok)
-                return st;
-            arm_failed |= who == ARM_LIMITS;
+        /* less wide on the way when the widest hand runs into something (the table beside a
+         * wrap): the aperture still peaks, over the preshape */
+        static const double opens[] = {1, 0.6, 0.3};
+        for (int w = 0; w < 3; w++) {
+            hands__hand_blend(&b->sched.preshape, &b->wide, opens[w], &b->sched.peak);
+            for (int k = 0; k < 4; k++) {
+                v3 dir = v3_normalize_or(v3_madd(b->c->palm, v3_make(0, 0, 1), 0.3 + 0.4 * k), b->c->palm);
+                v3 at = v3_madd(b->grasp.pos, dir, b->o.approach_distance * (1 + 0.5 * k));
+                int ok;
+                b->rep.approach_tries++;
+                hands_status st = transport(b, at, &ok, &who, err);
+                if (st != HANDS_OK || ok)
+                    return st;
+                arm_failed |= who == ARM_LIMITS;
+            }
         }
         if (!arm_failed || b->o.duration > 0)
             break;
@@ -468,6 +553,10 @@ hands_status hands_motion_make(const hands_motion_input *in, const hands_motion_
     b.pinch = in->plan->pinch_finger;
     b.grasp = b.c->wrist;
     double t0 = now_ms();
+    hands_arm_params ap = *hands_arm_model_params(in->arm);
+    memcpy(ap.rest, in->plan->arm, sizeof ap.rest);
+    if ((st = hands_arm_model_create(&ap, &b.reaching, err)) != HANDS_OK)
+        return st;
     if ((st = begin(&b, err)) == HANDS_OK)
         st = approach(&b, err);
     double t1 = now_ms();
@@ -484,6 +573,7 @@ hands_status hands_motion_make(const hands_motion_input *in, const hands_motion_
         st = hands_timeline_validate(b.t, err);
     }
     double t3 = now_ms();
+    hands_arm_model_destroy(b.reaching);
     if (st != HANDS_OK) {
         hands_timeline_destroy(b.t);
         return st;
