@@ -276,6 +276,18 @@ hands_status hands_arm_ik_solve(const hands_arm_model *m, hands_arm_ik_workspace
                                 const hands_transform *target, const hands_arm_ik_options *opt,
                                 hands_arm_ik_result *out, hands_error *err);
 
+/* A cheap screen for hands_arm_ik_solve, for planners that test many poses: the closed-form
+ * solution alone (the elbow from the shoulder-wrist distance, the swivel angle and branches
+ * nearest the rest posture over `samples` swivel angles, 8..256, then refined, without the
+ * solve's finer grid), checked by forward kinematics. Returns 1 with the angles in q (7, rad) when it reaches target within
+ * HANDS_ARM_IK_POSITION_TOLERANCE and HANDS_ARM_IK_ANGLE_TOLERANCE inside the limits: the pose
+ * hands_arm_ik_solve with as many swivel samples returns (its polish has nothing left to do).
+ * Returns 0 otherwise (q then holds the seed, possibly outside the limits): the wrist is out of
+ * the elbow's range, or no sampled swivel angle keeps every joint within its limits; the full
+ * solve may still reach a target whose feasible swivel interval is narrower than the samples
+ * (one at the edge of the arm's range), and finds the nearest pose of one that is unreachable. No allocation; NULL or non-finite arguments return 0. */
+int hands_arm_ik_screen(const hands_arm_model *m, const hands_transform *target, int samples, double *q);
+
 /* ---- files (schema "hands.arm-model", version 1) ----
  * {"schema": "hands.arm-model", "version": 1, "side": "right"|"left", "stature": m,
  *  "upper_arm_length": m, "forearm_length": m, "hand_length": m,

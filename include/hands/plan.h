@@ -122,7 +122,10 @@ typedef struct hands_candidate {
                                                    goal   {thumb allowed, finger allowed, palm
                                                            side allowed}
                                                    wrist  {shoulder-wrist distance, arm length,
-                                                           arm IK position error}
+                                                           the least limit excess (rad) of the
+                                                           closed-form arm solutions of the
+                                                           poses tried, 0: within; null when
+                                                           no pose was within the length}
                                                    clear  {least distance to the support, to
                                                            an obstacle, to the object} */
     /* filled by hands_plan_make for the candidates that pass tests 1-4 */
@@ -262,13 +265,14 @@ double hands_structure_strength(hands_structure s, hands_grasp_mode mode, double
  * side), whose cost ranks it; then, in that order, test 5 (the shoulder-wrist distance within
  * the arm length, hands_arm_length, and the arm IK reaching the palm pose inside its limits)
  * and test 6 (the preshaped hand and the arm clear of the support, the obstacles and the
- * object's parts). The palm's side is taken give or take a roll about the pinch line of up to
+ * object's parts), test 5 first (the fingers settle only on a pose the arm reaches). The palm's side is taken give or take a roll about the pinch line of up to
  * 45 degrees (0, +-15, +-30, +-45 tried in turn, with the preshape opened by 1, 2 and 3
  * clearances, the pinch line moved toward the palm when the fingers would cut the far edge):
- * the first pose that passes both tests is the candidate's, with its cost. Test 5's IK is a
- * screening solve (15 iterations, 12 swivel samples, no extra starts); a pose it misses by
- * less than 1 cm is solved again with the IK's defaults, and one that still misses counts as
- * out of reach. The first candidate to pass (evaluate_all: the cheapest of all that pass, ties
+ * the first pose that passes both tests is the candidate's, with its cost. Test 5 is the
+ * closed-form screen (hands_arm_ik_screen, 12 swivel samples): the pose it reaches is the arm's;
+ * a power wrap's pose it misses gets a short least-squares solve (15 iterations, no extra
+ * starts), whose miss within 3 mm and 0.1 rad is taken (the palm moved to the pose reached). A
+ * power wrap is tried at one clearance (it does not use the preshape). The first candidate to pass (evaluate_all: the cheapest of all that pass, ties
  * to the lower index) or the picked one is chosen. The grasp mode (AUTO): power when holding
  * the object by its weight needs more than 0.3 of the chosen structure's strength (sustained
  * holding; the force with a safety factor of 2 over two opposing contacts: 2 m g / (2

@@ -7,7 +7,7 @@
 #include "core/error.h"
 #include "core/vecmath.h"
 #include "hands/body.h"
-#include "hands/plan.h"
+#include "grasp/plan_internal.h"
 
 double hands_structure_strength(hands_structure s, hands_grasp_mode mode, double hand_length)
 {
@@ -134,13 +134,31 @@ static void settle_fingers(const hands_plan_input *in, const hands_system_postur
     }
 }
 
-/* One palm pose: test 5 (*reached set when the arm IK reached it) and test 6 (clear[3]); 1 when
- * both pass, with the arm in q. `slack`: a miss within 3 mm and 0.1 rad counts as reached, the
- * pose reached replacing *palm (a power wrap has its clearance to spare). */
-static int try_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, const hands_preshape *pre, int slack,
-                    hands_transform *palm, double *q, double *clear, int *reached, double *ik_error, hands_status *st,
-                    hands_error *err)
+/* How far angles q lie outside the arm's limits: the largest excess, rad. */
+static double limit_excess(const hands_arm_model *arm, const double *q)
 {
+    const hands_arm_params *p = hands_arm_model_params(arm);
+    double e = 0;
+    for (int j = 0; j < HANDS_ARM_JOINTS; j++)
+        e = fmax(e, fmax(p->lower[j] - q[j], q[j] - p->upper[j]));
+    return e;
+}
+
+/* Test 5 on one palm pose: the arm's angles in q when it reaches. The closed-form screen
+ * (hands_arm_ik_screen) decides, *excess the least limit excess of its solutions so far; only
+ * with `slack` (a power wrap, which has its clearance to spare) does a pose it misses get a
+ * short least-squares solve, a miss within 3 mm and 0.1 rad counting as reached with the pose
+ * reached replacing *palm. */
+static int reach_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, int slack, hands_transform *palm,
+                      double *q, double *excess, hands_status *st, hands_error *err)
+{
+    if (hands_arm_ik_screen(in->arm, palm, IK_SWIVELS, q)) {
+        *excess = 0;
+        return 1;
+    }
+    *excess = fmin(*excess, limit_excess(in->arm, q));
+    if (!slack)
+        return 0;
     hands_arm_ik_result ik;
     hands_arm_ik_options io = hands_arm_ik_options_defaults();
     io.max_iterations = IK_ITERATIONS;
@@ -148,27 +166,24 @@ static int try_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, cons
     io.extra_starts = 0;
     if ((*st = hands_arm_ik_solve(in->arm, ws, palm, &io, &ik, err)) != HANDS_OK)
         return 0;
-    if (ik.status != HANDS_ARM_IK_REACHED && ik.position_error < 0.01 && /* a near miss: solve it fully */
-        (*st = hands_arm_ik_solve(in->arm, ws, palm, NULL, &ik, err)) != HANDS_OK)
-        return 0;
-    *ik_error = fmin(*ik_error, ik.position_error);
-    int near = slack && ik.position_error <= 0.003 && ik.angle_error <= 0.1;
-    if (ik.status != HANDS_ARM_IK_REACHED && !near)
-        return 0;
-    *reached = 1;
-    hands_arm_pose ap;
-    hands_body b;
-    if ((*st = hands_arm_fk(in->arm, ik.q, &ap, err)) != HANDS_OK)
-        return 0;
-    if (ik.status != HANDS_ARM_IK_REACHED)
-        *palm = ap.palm;
-    if ((*st = hands_body_of_hand(in->hand, &pre->state, palm, &b, err)) != HANDS_OK ||
-        (*st = hands_body_add_arm(&b, &ap, NULL, err)) != HANDS_OK || (*st = clearances(in, &b, clear, err)) != HANDS_OK)
-        return 0;
-    if (!(clear[0] >= 0 && clear[1] >= 0 && clear[2] >= 0))
+    if (ik.status != HANDS_ARM_IK_REACHED && !(ik.position_error <= 0.003 && ik.angle_error <= 0.1))
         return 0;
     memcpy(q, ik.q, sizeof ik.q);
+    *palm = ik.palm;
     return 1;
+}
+
+/* Test 6 on a reached pose: the hand at palm with the arm at q clear of everything (clear[3]). */
+static int clear_pose(const hands_plan_input *in, const hands_hand_state *s, const hands_transform *palm,
+                      const double *q, double *clear, hands_status *st, hands_error *err)
+{
+    hands_arm_pose ap;
+    hands_body b;
+    if ((*st = hands_arm_fk(in->arm, q, &ap, err)) != HANDS_OK ||
+        (*st = hands_body_of_hand(in->hand, s, palm, &b, err)) != HANDS_OK ||
+        (*st = hands_body_add_arm(&b, &ap, NULL, err)) != HANDS_OK || (*st = clearances(in, &b, clear, err)) != HANDS_OK)
+        return 0;
+    return clear[0] >= 0 && clear[1] >= 0 && clear[2] >= 0;
 }
 
 /* Preshapes already made in this plan, by structure, aperture: the candidates of a part share
@@ -255,15 +270,38 @@ static double room_along(const context *x, const hands_candidate *c)
     return e - hands_hand_model_spec(x->in->hand)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
 }
 
+/* One pose of a candidate, placed: the hand's posture for it (a power wrap closes onto the
+ * part; a pinch's other fingers settle), then tests 5 and 6. The wrist's pose is tested before
+ * the fingers move, which costs the most. Returns 1 when both pass; *reached when test 5 did. */
+static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, hands_preshape *placed, hands_transform *palm,
+                    double *q, double *clear, int *reached, double *excess, hands_status *st, hands_error *err)
+{
+    const hands_plan_input *in = x->in;
+    const hands_primitive *target = &in->parts[c->part].primitive;
+    int power = x->mode == HANDS_GRASP_MODE_POWER;
+    *reached = 0;
+    if (power && (*st = hands__plan_wrap_place(in->hand, x->sys, target, at, c->pinch, side, x->o->clearance,
+                                               &placed->state, palm, err)) != HANDS_OK)
+        return 0;
+    if (!reach_pose(in, x->ws, power, palm, q, excess, st, err))
+        return 0;
+    *reached = 1;
+    if (power)
+        hands__plan_wrap_close(in->hand, x->sys, target, palm, x->o->clearance, &placed->state);
+    else
+        settle_fingers(in, x->sys, c->structure, palm, placed);
+    return clear_pose(in, &placed->state, palm, q, clear, st, err);
+}
+
 /* Tests 5 and 6 on a prepared candidate; the preshape and arm of the pose that passed in *pre
- * and q, with its wrist and cost. */
+ * and q, with its wrist and cost. A power wrap does not use the preshape: one clearance. */
 static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre, double *q, hands_error *err)
 {
     const hands_plan_input *in = x->in;
-    double limit = hands_arm_length(in->arm), clear[3] = {0}, reach = 0, ik_error = INFINITY, room = room_along(x, c);
-    int reached = 0;
+    double limit = hands_arm_length(in->arm), clear[3] = {0}, reach = 0, excess = INFINITY, room = room_along(x, c);
+    int reached = 0, widths = x->mode == HANDS_GRASP_MODE_POWER ? 1 : 3;
     hands_status st = HANDS_OK;
-    for (int k = 1; k <= 3; k++) {
+    for (int k = 1; k <= widths; k++) {
         if (preshape(&x->cache, in, x->sys, c->structure, c->gap + k * x->o->clearance, pre) != HANDS_OK)
             break;
         for (int r = 0; r < ROLLS; r++) {
@@ -282,14 +320,7 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                     continue;
                 int here = 0;
                 hands_preshape placed = *pre;
-                if (x->mode == HANDS_GRASP_MODE_POWER &&
-                    (st = hands_plan_wrap(in->hand, x->sys, &in->parts[c->part].primitive, at, c->pinch, side,
-                                          x->o->clearance, &placed.state, &palm, err)) != HANDS_OK)
-                    return st;
-                if (x->mode != HANDS_GRASP_MODE_POWER)
-                    settle_fingers(in, x->sys, c->structure, &palm, &placed);
-                if (try_pose(in, x->ws, &placed, x->mode == HANDS_GRASP_MODE_POWER, &palm, q, clear, &here, &ik_error, &st,
-                             err)) {
+                if (try_pose(x, c, at, side, &placed, &palm, q, clear, &here, &excess, &st, err)) {
                     *pre = placed;
                     c->wrist = palm;
                     c->numbers[0] = clear[0], c->numbers[1] = clear[1], c->numbers[2] = clear[2];
@@ -307,7 +338,7 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
             break;
     }
     if (!reached)
-        reject(c, HANDS_TEST_WRIST, reach, limit, ik_error);
+        reject(c, HANDS_TEST_WRIST, reach, limit, excess);
     else
         reject(c, HANDS_TEST_CLEAR, clear[0], clear[1], clear[2]);
     c->cost = INFINITY;

@@ -6,7 +6,7 @@
 #include "core/error.h"
 #include "core/vecmath.h"
 #include "hands/body.h"
-#include "hands/plan.h"
+#include "grasp/plan_internal.h"
 
 /* Least distance of the links of digit f (f < 0: the palm) to the target. */
 static double digit_distance(const hands_hand_model *model, const hands_hand_state *s, const hands_transform *palm,
@@ -99,9 +99,10 @@ static hands_transform wrap_frame(const hands_hand_model *model, const hands_han
     return pose;
 }
 
-hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
-                             hands_vec3 center, hands_vec3 pinch, hands_vec3 palm_side, double clearance,
-                             hands_hand_state *state, hands_transform *palm_pose, hands_error *err)
+hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_system_postures *sys,
+                                    const hands_primitive *target, hands_vec3 center, hands_vec3 pinch,
+                                    hands_vec3 palm_side, double clearance, hands_hand_state *state,
+                                    hands_transform *palm_pose, hands_error *err)
 {
     if (!model || !sys || !target || !state || !palm_pose || !(clearance > 0) || !isfinite(clearance) ||
         !(fabs(v3_norm(palm_side) - 1) < 1e-6) || !v3_isfinite(center) || !(v3_norm(v3_cross(pinch, palm_side)) > 0.1))
@@ -117,7 +118,24 @@ hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_p
             return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "wrap: the hand's pose is not finite");
         palm_pose->pos = v3_madd(palm_pose->pos, palm_side, clearance - d);
     }
+    return HANDS_OK;
+}
+
+void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_postures *sys,
+                            const hands_primitive *target, const hands_transform *palm_pose, double clearance,
+                            hands_hand_state *state)
+{
     for (int f = HANDS_FINGER_COUNT - 1; f >= 0; f--) /* the fingers first, then the thumb over them */
         close_digit(model, sys, target, palm_pose, f, 0.5 * clearance, state);
-    return HANDS_OK;
+}
+
+hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
+                             hands_vec3 center, hands_vec3 pinch, hands_vec3 palm_side, double clearance,
+                             hands_hand_state *state, hands_transform *palm_pose, hands_error *err)
+{
+    hands_status st =
+        hands__plan_wrap_place(model, sys, target, center, pinch, palm_side, clearance, state, palm_pose, err);
+    if (st == HANDS_OK)
+        hands__plan_wrap_close(model, sys, target, palm_pose, clearance, state);
+    return st;
 }

@@ -1,5 +1,6 @@
 /* Arm inverse kinematics: analytic seed (arm_seed.c), damped least-squares polish with limits
  * and a null-space pull (arm_dls.c), a second start if the first does not reach. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -136,4 +137,27 @@ hands_status hands_arm_ik_solve(const hands_arm_model *m, hands_arm_ik_workspace
     out->palm = rframe_to_xform(&pw);
     out->iterations = iterations;
     return HANDS_OK;
+}
+
+int hands_arm_ik_screen(const hands_arm_model *m, const hands_transform *target, int samples, double *q)
+{
+    if (!m || !target || !q || samples < 8 || samples > 256 || check_target(target, NULL) != HANDS_OK)
+        return 0;
+    rframe tw = rframe_from_xform(xform_make(quat_normalize(target->rot), target->pos));
+    rframe t = hands__arm_from_world(m, &tw);
+    double d = v3_dist(t.p, m->right.base.p);
+    if (d < m->dmin || d > m->dmax) { /* the elbow cannot make the distance */
+        hands__arm_seed_coarse(m, &t, 8, q);
+        return 0;
+    }
+    hands__arm_seed_coarse(m, &t, samples, q);
+    if (hands__arm_violation(m, q) > 0)
+        return 0;
+    /* the seed is exact when the distance is within the elbow's range: check it, as the
+     * polish would */
+    rframe f = chain_fk(&m->right, q, NULL);
+    m3 Ft = m3_transpose(&f.R), Re = m3_mul(&t.R, &Ft);
+    quat e = quat_from_m3(&Re);
+    double pe = v3_dist(f.p, t.p), ae = 2 * atan2(sqrt(e.x * e.x + e.y * e.y + e.z * e.z), fabs(e.w));
+    return pe <= HANDS_ARM_IK_POSITION_TOLERANCE && ae <= HANDS_ARM_IK_ANGLE_TOLERANCE;
 }

@@ -63,6 +63,10 @@ static inline double hands__arm_joint_cost(const hands_arm_model *m, int j, doub
  * wrapped but not clamped. Returns the seed's summed cost. No allocation. */
 double hands__arm_seed(const hands_arm_model *m, const rframe *target, int samples, double *q);
 
+/* hands__arm_seed without its finer grid: a target whose feasible swivel interval falls
+ * between the samples keeps the best sample, outside the limits (the screen's cheap miss). */
+double hands__arm_seed_coarse(const hands_arm_model *m, const rframe *target, int samples, double *q);
+
 /* A second seed for targets the sampled search may miss: the swivel angle that brings the
  * humerus nearest to the shoulder's gimbal posture (humerus along the flexion axis), with q0 and
  * q2 slid together into the limits along the gimbal's invariant q2 -/+ q0 (approximate: the

@@ -282,25 +282,41 @@ static void keep_best(double *psi, double *f, double p, double fp)
         *psi = p, *f = fp;
 }
 
+/* The sampled search and, near the gimbal, its window: the best swivel angle and its cost. */
+static double coarse(const seed_ctx *s, int samples, double *q, double *f)
+{
+    double psi = scan(s, 0, 2 * HANDS_PI / samples, samples, 1, f);
+    solve_at(s, psi, q);
+    /* the best is outside the limits, or its humerus near the gimbal (where the cost is rugged
+     * and may hide a narrow cheaper basin): look in the gimbal window */
+    if (hands__arm_violation(s->m, q) > 0 || fabs(sin(q[1])) > cos(20 * HANDS_PI / 180)) {
+        double fg, pg = gimbal_window(s, &fg);
+        if (!isnan(pg))
+            keep_best(&psi, f, pg, fg);
+    }
+    return psi;
+}
+
 double hands__arm_seed(const hands_arm_model *m, const rframe *target, int samples, double *q)
 {
     seed_ctx s;
     setup(&s, m, target);
-    double f, psi = scan(&s, 0, 2 * HANDS_PI / samples, samples, 1, &f);
+    double f, psi = coarse(&s, samples, q, &f);
     solve_at(&s, psi, q);
-    /* the best is outside the limits, or its humerus near the gimbal (where the cost is rugged
-     * and may hide a narrow cheaper basin): look in the gimbal window; still outside the limits:
-     * on a grid 8 times finer (the feasible interval may fall between coarse samples) */
-    if (hands__arm_violation(m, q) > 0 || fabs(sin(q[1])) > cos(20 * HANDS_PI / 180)) {
-        double fg, pg = gimbal_window(&s, &fg);
-        if (!isnan(pg))
-            keep_best(&psi, &f, pg, fg);
-        solve_at(&s, psi, q);
-    }
+    /* still outside the limits: on a grid 8 times finer (the feasible interval may fall
+     * between coarse samples) */
     if (hands__arm_violation(m, q) > 0) {
         double ff, pf = scan(&s, 0, 2 * HANDS_PI / (8 * samples), 8 * samples, 1, &ff);
         keep_best(&psi, &f, pf, ff);
     }
+    return solve_at(&s, psi, q);
+}
+
+double hands__arm_seed_coarse(const hands_arm_model *m, const rframe *target, int samples, double *q)
+{
+    seed_ctx s;
+    setup(&s, m, target);
+    double f, psi = coarse(&s, samples, q, &f);
     return solve_at(&s, psi, q);
 }
 

@@ -33,6 +33,11 @@ static void teardown(fixture *f)
     hands_arm_model_destroy(f->m);
 }
 
+static double v3_dist_(hands_vec3 a, hands_vec3 b)
+{
+    return sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z));
+}
+
 static double angle_between(hands_quat a, hands_quat b)
 {
     double d = fabs(a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z);
@@ -355,6 +360,50 @@ static void test_threads_share_a_model(void **state)
     teardown(&f);
 }
 
+/* The screen: on FK of random in-limit angles it agrees with the solve where it reaches (the
+ * same angles: the solve's polish has nothing to do), and what it reaches the solve reaches;
+ * the too-far and impossible-orientation poses above it refuses; bad input is a refusal. */
+static void test_screen_agrees_with_the_solve(void **state)
+{
+    (void)state;
+    fixture f = setup_default();
+    test_rng rng;
+    test_rng_seed(&rng, 77);
+    hands_arm_ik_options o = hands_arm_ik_options_defaults();
+    o.swivel_samples = 12;
+    int screened = 0;
+    for (int k = 0; k < 2000; k++) {
+        double q[7], s[7];
+        random_q(f.m, &rng, q);
+        hands_arm_pose want, got;
+        hands_arm_fk(f.m, q, &want, NULL);
+        if (!hands_arm_ik_screen(f.m, &want.palm, 12, s))
+            continue;
+        screened++;
+        assert_true(hands_arm_within_limits(f.m, s));
+        hands_arm_fk(f.m, s, &got, NULL);
+        assert_true(v3_dist_(got.palm.pos, want.palm.pos) <= HANDS_ARM_IK_POSITION_TOLERANCE);
+        assert_true(angle_between(got.palm.rot, want.palm.rot) <= HANDS_ARM_IK_ANGLE_TOLERANCE);
+        hands_arm_ik_result r;
+        assert_int_equal(hands_arm_ik_solve(f.m, f.ws, &want.palm, &o, &r, NULL), HANDS_OK);
+        assert_int_equal(r.status, HANDS_ARM_IK_REACHED);
+        for (int j = 0; j < 7; j++)
+            assert_near(r.q[j], s[j], 1e-6);
+    }
+    print_message("screen: %d of 2000 random reachable poses\n", screened);
+    assert_true(screened > 1900); /* few poses are edge cases */
+    double q[7];
+    hands_transform far = {{cos(PI / 4), sin(PI / 4), 0, 0}, {0.70, -0.15, 0.30}};
+    hands_transform back = {{0, 0, 0, 1}, {-0.30 + 0.58, -0.15, 0.30}};
+    assert_false(hands_arm_ik_screen(f.m, &far, 12, q));
+    assert_false(hands_arm_ik_screen(f.m, &back, 12, q));
+    assert_false(hands_arm_ik_screen(NULL, &far, 12, q));
+    assert_false(hands_arm_ik_screen(f.m, &far, 4, q));
+    hands_transform nan_pose = {{1, 0, 0, 0}, {NAN, 0, 0}};
+    assert_false(hands_arm_ik_screen(f.m, &nan_pose, 12, q));
+    teardown(&f);
+}
+
 /* With its workspace made, the arm IK (and FK) allocate nothing. */
 static void test_no_allocation(void **state)
 {
@@ -370,6 +419,7 @@ static void test_no_allocation(void **state)
                 q[j] = p->rest[j] + 0.002 * i;
             assert_int_equal(hands_arm_fk(f.m, q, &ps, NULL), HANDS_OK);
             assert_int_equal(hands_arm_ik_solve(f.m, f.ws, &ps.palm, NULL, &r, NULL), HANDS_OK);
+            assert_true(hands_arm_ik_screen(f.m, &ps.palm, 12, q));
         }
     });
     teardown(&f);
@@ -388,6 +438,7 @@ int main(void)
         cmocka_unit_test(test_dls_alone_from_rest),
         cmocka_unit_test(test_tight_limits_hold),
         cmocka_unit_test(test_threads_share_a_model),
+        cmocka_unit_test(test_screen_agrees_with_the_solve),
         cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
