@@ -342,7 +342,8 @@ hands_status hands_plan_place(const hands_hand_model *model, const hands_preshap
  * distal half of the palm, so that a cylinder whose axis is across pinch lies across the palm;
  * the hand moved along palm_side until the palm is `clearance` (m) from target; then each
  * finger and last the thumb closed from rest toward the fist (or opened toward flat where it
- * cuts into the target) to the last posture that keeps clearance / 2 from the target, by
+ * cuts into the target) to the last posture that keeps clearance / 5 from the target (3 mm at the
+ * planner's default: the fingers end at the surface, not over it), by
  * tenths of the path, then bisection to 1e-3 of it. A digit clear nowhere on its path stays at
  * rest. state and palm_pose receive the result. No allocation. HANDS_ERR_INVALID_ARGUMENT for
  * bad input (pinch along palm_side among it). */

@@ -225,10 +225,12 @@ hands_status hands_body_plane_distance(const hands_body *body, hands_vec3 normal
  * circle point. */
 static double circle_distance(v3 p, double R, v3 *on)
 {
-    double rho = hypot(p.x, p.y);
+    /* sqrt, not hypot: coordinates are hand-sized, and hypot's overflow care costs 3 times
+     * as much in the planner's innermost loop */
+    double rho = sqrt(p.x * p.x + p.y * p.y);
     v3 u = rho > 1e-300 ? v3_make(p.x / rho, p.y / rho, 0) : v3_make(1, 0, 0);
     *on = v3_scale(u, R);
-    return hypot(rho - R, p.z);
+    return sqrt((rho - R) * (rho - R) + p.z * p.z);
 }
 
 static double along(v3 a, v3 b, double t, double R)
@@ -237,13 +239,14 @@ static double along(v3 a, v3 b, double t, double R)
     return circle_distance(v3_lerp(a, b, t), R, &on);
 }
 
-/* Golden-section minimum of along() in [lo, hi]. */
+/* Golden-section minimum of along() in [lo, hi], to 1e-9 of the segment (1e-10 m on a hand's
+ * link: the distance, flat at its minimum, is then exact to rounding). */
 static double golden(v3 a, v3 b, double R, double lo, double hi)
 {
     const double g = 0.5 * (sqrt(5.0) - 1);
     double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
     double f1 = along(a, b, x1, R), f2 = along(a, b, x2, R);
-    while (hi - lo > 1e-12) {
+    while (hi - lo > 1e-9) {
         if (f1 <= f2) {
             hi = x2, x2 = x1, f2 = f1;
             x1 = hi - g * (hi - lo), f1 = along(a, b, x1, R);
@@ -350,10 +353,46 @@ static hands_status part_primitive(const hands_body_part *part, const void *what
     return hands_body_part_primitive_distance(part, what, d, err);
 }
 
+/* A lower bound of a part's distance to a torus: its capsule's (the palm's: its bounding
+ * sphere's) distance to the torus's centre, less the torus's outer radius. */
+static double torus_bound(const hands_body_part *part, const hands_primitive *t)
+{
+    v3 c = t->pose.pos;
+    double outer = t->dims[0] + t->dims[1];
+    if (part->kind == HANDS_BODY_PALM)
+        return v3_dist(part->shape.pose.pos, c) - v3_norm(part->shape.half_extents) - outer;
+    v3 a = part->capsule.p0, ab = v3_sub(part->capsule.p1, a);
+    double L2 = v3_dot(ab, ab), u = L2 > 0 ? fmin(1, fmax(0, v3_dot(v3_sub(c, a), ab) / L2)) : 0;
+    return v3_dist(v3_madd(a, ab, u), c) - part->capsule.radius - outer;
+}
+
+/* The least distance over the body to a torus, skipping the parts whose bound shows them
+ * farther than the nearest so far (the exact query samples the whole capsule). */
+static hands_status least_to_torus(const hands_body *body, const hands_primitive *t, double *distance, int *part,
+                                   hands_error *err)
+{
+    hands_status st = hands_primitive_validate(t, err);
+    double best = INFINITY;
+    int at = -1;
+    for (int i = 0; st == HANDS_OK && i < body->count; i++) {
+        double d;
+        if (at >= 0 && torus_bound(&body->part[i], t) >= best)
+            continue;
+        if ((st = hands_body_part_primitive_distance(&body->part[i], t, &d, err)) == HANDS_OK && d < best)
+            best = d, at = i;
+    }
+    *distance = best;
+    if (part)
+        *part = at;
+    return st;
+}
+
 hands_status hands_body_primitive_distance(const hands_body *body, const hands_primitive *p, double *distance,
                                            int *part, hands_error *err)
 {
     if (!body || !distance)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "body-primitive distance: NULL body");
+    if (p && p->type == HANDS_PRIMITIVE_TORUS)
+        return least_to_torus(body, p, distance, part, err);
     return least_over(body, part_primitive, p, distance, part, err);
 }

@@ -173,15 +173,23 @@ static int reach_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, in
     return 1;
 }
 
-/* Test 6 on a reached pose: the hand at palm with the arm at q clear of everything (clear[3]). */
+/* Test 6 on a reached pose: the hand at palm with the arm at q clear of everything (clear[3]),
+ * leaving out the links of the digits in `movable` (HANDS_FINGER_BIT_*): before they move, the
+ * rest of the hand and the arm must be clear already, whatever they do. */
 static int clear_pose(const hands_plan_input *in, const hands_hand_state *s, const hands_transform *palm,
-                      const double *q, double *clear, hands_status *st, hands_error *err)
+                      const double *q, unsigned movable, double *clear, hands_status *st, hands_error *err)
 {
     hands_arm_pose ap;
     hands_body b;
     if ((*st = hands_arm_fk(in->arm, q, &ap, err)) != HANDS_OK ||
-        (*st = hands_body_of_hand(in->hand, s, palm, &b, err)) != HANDS_OK ||
-        (*st = hands_body_add_arm(&b, &ap, NULL, err)) != HANDS_OK || (*st = clearances(in, &b, clear, err)) != HANDS_OK)
+        (*st = hands_body_of_hand(in->hand, s, palm, &b, err)) != HANDS_OK)
+        return 0;
+    int n = 0;
+    for (int i = 0; i < b.count; i++)
+        if (!(b.part[i].kind == HANDS_BODY_LINK && (movable & (1u << b.part[i].digit))))
+            b.part[n++] = b.part[i];
+    b.count = n;
+    if ((*st = hands_body_add_arm(&b, &ap, NULL, err)) != HANDS_OK || (*st = clearances(in, &b, clear, err)) != HANDS_OK)
         return 0;
     return clear[0] >= 0 && clear[1] >= 0 && clear[2] >= 0;
 }
@@ -286,11 +294,16 @@ static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, hands_
     if (!reach_pose(in, x->ws, power, palm, q, excess, st, err))
         return 0;
     *reached = 1;
+    unsigned movable = power ? (1u << HANDS_FINGER_COUNT) - 1
+                             : hands_structure_fingers(c->structure) & ~HANDS_FINGER_BIT_THUMB &
+                                   ~(1u << placed->pinch_finger);
+    if (!clear_pose(in, &placed->state, palm, q, movable, clear, st, err))
+        return 0;
     if (power)
         hands__plan_wrap_close(in->hand, x->sys, target, palm, x->o->clearance, &placed->state);
     else
         settle_fingers(in, x->sys, c->structure, palm, placed);
-    return clear_pose(in, &placed->state, palm, q, clear, st, err);
+    return clear_pose(in, &placed->state, palm, q, 0, clear, st, err);
 }
 
 /* Tests 5 and 6 on a prepared candidate; the preshape and arm of the pose that passed in *pre
@@ -535,6 +548,7 @@ hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_option
         hands_arm_default_rest(q0);
     if ((st = hands_arm_fk(in->arm, q0, &x.start, err)) != HANDS_OK)
         return st;
+
     unsigned char passed[HANDS_CANDIDATE_MAX];
     for (int i = 0; i < out->count; i++)
         passed[i] = out->candidates[i].status == HANDS_CANDIDATE_FEASIBLE;

@@ -126,7 +126,7 @@ void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_po
                             hands_hand_state *state)
 {
     for (int f = HANDS_FINGER_COUNT - 1; f >= 0; f--) /* the fingers first, then the thumb over them */
-        close_digit(model, sys, target, palm_pose, f, 0.5 * clearance, state);
+        close_digit(model, sys, target, palm_pose, f, 0.2 * clearance, state);
 }
 
 hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,

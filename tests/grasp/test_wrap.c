@@ -1,6 +1,6 @@
 /* The power wrap (plan.h) around a standing cylinder: the palm ends `clearance` from it, no
- * link comes nearer than half the clearance, the fingers closed until they nearly touch (within
- * 1.5 clearances) or reached the fist, nothing allocated; bad input refused. Distances measured
+ * link comes nearer than a fifth of the clearance, the fingers closed until they nearly touch
+ * (within 2 mm more) or reached the fist, nothing allocated; bad input refused. Distances measured
  * here with the body queries. The thumb is not held to it: across a cylinder longer than the palm
  * is broad it has no clear place on its path. */
 #include <math.h>
@@ -50,11 +50,11 @@ static void test_cylinder_wrap(void **state)
         double d = digit_distance(m, &s, &palm, &cyl, f);
         /* the thumb crosses a cylinder as long as the palm is broad: it may find no clear place
          * on its path (then it stays where it was); the fingers must */
-        assert_true(f == HANDS_THUMB || d >= 0.5 * clearance - 1e-9);
+        assert_true(f == HANDS_THUMB || d >= 0.2 * clearance - 1e-9);
         int o = hands_finger_offset((hands_finger)f), fist = 1;
         for (int j = 0; j < hands_finger_dof((hands_finger)f); j++)
             fist &= fabs(s.q[o + j] - sys.posture[HANDS_POSTURE_FIST].q[o + j]) < 1e-9;
-        wrapping += f > 0 && (d <= 1.5 * clearance || fist);
+        wrapping += f > 0 && (d <= 0.2 * clearance + 0.002 || fist);
     }
     assert_int_equal(wrapping, 4);
     hands_hand_model_destroy(m);
