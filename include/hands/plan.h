@@ -270,8 +270,8 @@ double hands_structure_strength(hands_structure s, hands_grasp_mode mode, double
  * clearances, the pinch line moved toward the palm when the fingers would cut the far edge):
  * the first pose that passes both tests is the candidate's, with its cost. Test 5 is the
  * closed-form screen (hands_arm_ik_screen, 12 swivel samples): the pose it reaches is the arm's;
- * a power wrap's pose it misses gets a short least-squares solve (15 iterations, no extra
- * starts), whose miss within 3 mm and 0.1 rad is taken (the palm moved to the pose reached). A
+ * a power wrap's pose it misses, its angles outside the limits by at most 0.1 rad, gets a short
+ * least-squares solve from them (15 iterations), whose miss within 3 mm and 0.1 rad is taken (the palm moved to the pose reached). A
  * power wrap is tried at one clearance (it does not use the preshape). The first candidate to pass (evaluate_all: the cheapest of all that pass, ties
  * to the lower index) or the picked one is chosen. The grasp mode (AUTO): power when holding
  * the object by its weight needs more than 0.3 of the chosen structure's strength (sustained

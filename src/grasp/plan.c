@@ -83,7 +83,10 @@ static void reject(hands_candidate *c, hands_plan_test t, double a, double b, do
  * shifts of the pinch line toward the palm, as fractions of how far the thumb's face reaches
  * that way. */
 #define ROLLS 7
-static const int IK_ITERATIONS = 15, IK_SWIVELS = 12; /* a screening solve; a near miss is solved again fully */
+static const int IK_ITERATIONS = 15, IK_SWIVELS = 12; /* the screen's swivel samples, a wrap's short solve */
+/* rad: a wrap's pose whose closed-form solution leaves the limits by more gets no solve (a miss
+ * within 0.1 rad of the wrist's angle needs the joints about that close to their limits) */
+static const double SLACK_EXCESS = 0.1;
 #define SHIFTS 4
 static const double rolls[ROLLS] = {0, 0.2618, -0.2618, 0.5236, -0.5236, 0.7854, -0.7854};
 static const double shifts[SHIFTS] = {0, 0.3, 0.6, 0.9};
@@ -146,8 +149,8 @@ static double limit_excess(const hands_arm_model *arm, const double *q)
 
 /* Test 5 on one palm pose: the arm's angles in q when it reaches. The closed-form screen
  * (hands_arm_ik_screen) decides, *excess the least limit excess of its solutions so far; only
- * with `slack` (a power wrap, which has its clearance to spare) does a pose it misses get a
- * short least-squares solve, a miss within 3 mm and 0.1 rad counting as reached with the pose
+ * with `slack` (a power wrap, which has its clearance to spare) does a pose it misses by at
+ * most SLACK_EXCESS get a short least-squares solve from the screen's angles, a miss within 3 mm and 0.1 rad counting as reached with the pose
  * reached replacing *palm. */
 static int reach_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, int slack, hands_transform *palm,
                       double *q, double *excess, hands_status *st, hands_error *err)
@@ -156,13 +159,18 @@ static int reach_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, in
         *excess = 0;
         return 1;
     }
-    *excess = fmin(*excess, limit_excess(in->arm, q));
-    if (!slack)
+    double e = limit_excess(in->arm, q);
+    *excess = fmin(*excess, e);
+    if (!slack || !(e <= SLACK_EXCESS))
         return 0;
+    /* polished from the screen's solution: the closest it came */
+    double start[HANDS_ARM_JOINTS];
+    memcpy(start, q, sizeof start);
     hands_arm_ik_result ik;
     hands_arm_ik_options io = hands_arm_ik_options_defaults();
+    io.analytic_seed = 0;
+    io.start = start;
     io.max_iterations = IK_ITERATIONS;
-    io.swivel_samples = IK_SWIVELS;
     io.extra_starts = 0;
     if ((*st = hands_arm_ik_solve(in->arm, ws, palm, &io, &ik, err)) != HANDS_OK)
         return 0;
