@@ -129,7 +129,8 @@ typedef struct hands_candidate {
                                                    clear  {least distance to the support, to
                                                            an obstacle, to the object} */
     /* filled by hands_plan_make for the candidates that pass tests 1-4 */
-    hands_structure structure;  /* the hand structure (4.4.3) */
+    hands_structure structure;  /* the hand structure (4.4.3); a chosen power wrap's is
+                                   five-TIMRL unless forced (every digit wraps) */
     double cost;                /* weighted wrist translation + rotation from the start (4.4.2):
                                    the nominal pose's until tests 5-6 ran, then the pose's that
                                    passed; +infinity when rejected */

@@ -286,6 +286,24 @@ static double room_along(const context *x, const hands_candidate *c)
     return e - hands_hand_model_spec(x->in->hand)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
 }
 
+/* A wrap whose open hand would come nearer the support plane than the fifth of the clearance
+ * its digits keep (a standing object's lower side) goes up until it does not: the hand does not
+ * slide its little finger under a mug (closing, a digit stops at the table as at the object). */
+static hands_status lift_off_support(const hands_plan_input *in, const hands_hand_state *s, double clearance,
+                                     hands_transform *palm, hands_error *err)
+{
+    if (!in->support || in->support->kind != HANDS_SUPPORT_PLANE)
+        return HANDS_OK;
+    hands_body b;
+    double d;
+    hands_status st = hands_body_of_hand(in->hand, s, palm, &b, err);
+    if (st == HANDS_OK)
+        st = hands_body_plane_distance(&b, v3_make(0, 0, 1), in->support->height, &d, NULL, err);
+    if (st == HANDS_OK && d < 0.2 * clearance)
+        palm->pos.z += 0.2 * clearance - d;
+    return st;
+}
+
 /* One pose of a candidate, placed: the hand's posture for it (a power wrap closes onto the
  * part; a pinch's other fingers settle), then tests 5 and 6. The wrist's pose is tested before
  * the fingers move, which costs the most. Returns 1 when both pass; *reached when test 5 did. */
@@ -296,8 +314,16 @@ static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, hands_
     const hands_primitive *target = &in->parts[c->part].primitive;
     int power = x->mode == HANDS_GRASP_MODE_POWER;
     *reached = 0;
+    if (power && c->family == HANDS_FAMILY_SIDE && target->type == HANDS_PRIMITIVE_CYLINDER) {
+        /* a wrap spans the hand's breadth along the axis: centred on the cylinder's height (a
+         * short one's, a mug's, is all the hand gets; the three heights come to one) */
+        v3 a = quat_rotate(target->pose.rot, v3_make(0, 0, 1));
+        at = v3_madd(at, a, -v3_dot(v3_sub(at, target->pose.pos), a));
+    }
     if (power && (*st = hands__plan_wrap_place(in->hand, x->sys, target, at, c->pinch, side, x->o->clearance,
                                                &placed->state, palm, err)) != HANDS_OK)
+        return 0;
+    if (power && (*st = lift_off_support(in, &placed->state, x->o->clearance, palm, err)) != HANDS_OK)
         return 0;
     if (!reach_pose(in, x->ws, power, palm, q, excess, st, err))
         return 0;
@@ -308,7 +334,7 @@ static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, hands_
     if (!clear_pose(in, &placed->state, palm, q, movable, clear, st, err))
         return 0;
     if (power)
-        hands__plan_wrap_close(in->hand, x->sys, target, palm, x->o->clearance, &placed->state);
+        hands__plan_wrap_close(in->hand, x->sys, target, in->support, palm, x->o->clearance, &placed->state);
     else
         settle_fingers(in, x->sys, c->structure, palm, placed);
     return clear_pose(in, &placed->state, palm, q, 0, clear, st, err);
@@ -586,6 +612,8 @@ hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_option
         return no_choice(out, o.pick, err);
     out->chosen = best;
     out->mode = x.mode;
+    if (x.mode == HANDS_GRASP_MODE_POWER && o.structure == HANDS_STRUCTURE_AUTO) /* every digit wraps */
+        out->candidates[best].structure = HANDS_STRUCTURE_FIVE_TIMRL;
     out->structure = out->candidates[best].structure;
     grip(in, &o, out);
     if (o.structure != HANDS_STRUCTURE_AUTO && out->structure != o.structure) {

@@ -13,13 +13,15 @@ bool hands__plan_families(const hands_plan_part *part, int part_index, hands_can
 
 /* The two halves of hands_plan_wrap: the palm brought to `clearance` from the target with the
  * hand at rest (state, palm_pose; errors as hands_plan_wrap's), then every digit closed onto it
- * (state). The palm does not move in the second half, so the arm can be tested in between. */
+ * (state), each stopping as it comes as near the support plane (NULL: none; a box support is
+ * not looked at) as the target. The palm does not move in the second half, so the arm can be
+ * tested in between. */
 hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_system_postures *sys,
                                     const hands_primitive *target, hands_vec3 center, hands_vec3 pinch,
                                     hands_vec3 palm_side, double clearance, hands_hand_state *state,
                                     hands_transform *palm_pose, hands_error *err);
 void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_postures *sys,
-                            const hands_primitive *target, const hands_transform *palm_pose, double clearance,
-                            hands_hand_state *state);
+                            const hands_primitive *target, const hands_scene_support *support,
+                            const hands_transform *palm_pose, double clearance, hands_hand_state *state);
 
 #endif

@@ -8,19 +8,24 @@
 #include "hands/body.h"
 #include "grasp/plan_internal.h"
 
-/* Least distance of the links of digit f (f < 0: the palm) to the target. */
+/* Least distance of the links of digit f (f < 0: the palm) to the target and, when given, the
+ * support plane (NULL: none). */
 static double digit_distance(const hands_hand_model *model, const hands_hand_state *s, const hands_transform *palm,
-                             const hands_primitive *target, int f)
+                             const hands_primitive *target, const hands_scene_support *support, int f)
 {
     hands_body b;
     if (hands_body_of_hand(model, s, palm, &b, NULL) != HANDS_OK)
         return -INFINITY;
+    int plane = support && support->kind == HANDS_SUPPORT_PLANE;
     double least = INFINITY;
     for (int i = 0; i < b.count; i++) {
         const hands_body_part *p = &b.part[i];
         int mine = f < 0 ? p->kind == HANDS_BODY_PALM : p->kind == HANDS_BODY_LINK && p->digit == f;
         double d;
         if (mine && hands_body_part_primitive_distance(p, target, &d, NULL) == HANDS_OK)
+            least = fmin(least, d);
+        if (mine && plane &&
+            hands_shape_plane_distance(&p->shape, v3_make(0, 0, 1), support->height, &d, NULL, NULL) == HANDS_OK)
             least = fmin(least, d);
     }
     return least;
@@ -49,7 +54,8 @@ static void along(const hands_hand_model *model, const hands_system_postures *sy
 /* Closes digit f from its posture in *st toward the fist (or opens it toward flat when it cuts
  * into the target already) to the last posture at least `keep` from the target. */
 static void close_digit(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
-                        const hands_transform *palm, int f, double keep, hands_hand_state *st)
+                        const hands_scene_support *support, const hands_transform *palm, int f, double keep,
+                        hands_hand_state *st)
 {
     double from[HANDS_THUMB_DOF];
     int o = hands_finger_offset((hands_finger)f), n = hands_finger_dof((hands_finger)f);
@@ -58,7 +64,7 @@ static void close_digit(const hands_hand_model *model, const hands_system_postur
     for (int k = 0; k <= 20 && isnan(hi); k++) {
         double s = -1 + 0.1 * k;
         along(model, sys, f, from, s, st);
-        if (digit_distance(model, st, palm, target, f) >= keep)
+        if (digit_distance(model, st, palm, target, support, f) >= keep)
             lo = s;
         else if (!isnan(lo))
             hi = s;
@@ -70,7 +76,7 @@ static void close_digit(const hands_hand_model *model, const hands_system_postur
     for (int i = 0; i < 10 && !isnan(hi); i++) {
         double mid = 0.5 * (lo + hi);
         along(model, sys, f, from, mid, st);
-        if (digit_distance(model, st, palm, target, f) >= keep)
+        if (digit_distance(model, st, palm, target, support, f) >= keep)
             lo = mid;
         else
             hi = mid;
@@ -113,7 +119,7 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
     *state = sys->posture[HANDS_POSTURE_REST];
     *palm_pose = wrap_frame(model, state, center, pinch, palm_side, 0.1);
     for (int i = 0; i < 4; i++) { /* the palm to `clearance` from the object, along the palm side */
-        double d = digit_distance(model, state, palm_pose, target, -1);
+        double d = digit_distance(model, state, palm_pose, target, NULL, -1);
         if (!isfinite(d))
             return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "wrap: the hand's pose is not finite");
         palm_pose->pos = v3_madd(palm_pose->pos, palm_side, clearance - d);
@@ -122,11 +128,11 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
 }
 
 void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_postures *sys,
-                            const hands_primitive *target, const hands_transform *palm_pose, double clearance,
-                            hands_hand_state *state)
+                            const hands_primitive *target, const hands_scene_support *support,
+                            const hands_transform *palm_pose, double clearance, hands_hand_state *state)
 {
     for (int f = HANDS_FINGER_COUNT - 1; f >= 0; f--) /* the fingers first, then the thumb over them */
-        close_digit(model, sys, target, palm_pose, f, 0.2 * clearance, state);
+        close_digit(model, sys, target, support, palm_pose, f, 0.2 * clearance, state);
 }
 
 hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
@@ -136,6 +142,6 @@ hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_p
     hands_status st =
         hands__plan_wrap_place(model, sys, target, center, pinch, palm_side, clearance, state, palm_pose, err);
     if (st == HANDS_OK)
-        hands__plan_wrap_close(model, sys, target, palm_pose, clearance, state);
+        hands__plan_wrap_close(model, sys, target, NULL, palm_pose, clearance, state);
     return st;
 }

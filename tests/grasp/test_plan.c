@@ -226,6 +226,62 @@ static void test_power_by_weight(void **state)
     free_world(&w);
 }
 
+/* A power wrap of a standing cylinder the size of the sample mug's body (r 4.5 cm, h 7 cm: the
+ * hand is broader than it is tall): the hand centred on its height and lifted off the table, so
+ * that no part of the hand comes nearer the table than the fifth of the clearance the digits
+ * keep (plan.h: 3 mm at the default 1.5 cm), and each finger's last link ends that near the
+ * cylinder or the table, within 2 mm more (the closing's bisection); at least three fingers end
+ * beside the cylinder's side, within its height. */
+static void test_power_wrap_of_a_short_cylinder(void **state)
+{
+    (void)state;
+    world w;
+    make_world(&w, v3_make(0.1, -0.2, 0.03), v3_make(0.04, 0.04, 0.06));
+    hands_primitive cyl = {HANDS_PRIMITIVE_CYLINDER, {0.045, 0.07, 0}, xform_make(quat_identity(), v3_make(-0.0165, 0, 0.035))};
+    hands_arm_pose start;
+    double q[HANDS_ARM_JOINTS];
+    hands_arm_default_rest(q);
+    assert_int_equal(hands_arm_fk(w.arm, q, &start, NULL), HANDS_OK);
+    assert_int_equal(hands_plan_part_make("whole", &cyl, 0, cyl.pose.pos, true, &w.table, NULL, 0, start.shoulder, NULL,
+                                          &w.part, NULL),
+                     HANDS_OK);
+    hands_plan_options o = hands_plan_options_defaults();
+    o.mode = HANDS_GRASP_MODE_POWER;
+    o.evaluate_all = true;
+    static hands_plan p;
+    assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &p, NULL), HANDS_OK);
+    int side = -1; /* the cheapest wrap of the side (without a goal, the top is open too) */
+    for (int i = 0; i < p.count; i++)
+        if (p.candidates[i].family == HANDS_FAMILY_SIDE && p.candidates[i].status == HANDS_CANDIDATE_FEASIBLE &&
+            (side < 0 || p.candidates[i].rank < p.candidates[side].rank))
+            side = i;
+    assert_true(side >= 0);
+    o.pick = side;
+    assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &p, NULL), HANDS_OK);
+    const hands_candidate *c = &p.candidates[p.chosen];
+    assert_int_equal(c->family, HANDS_FAMILY_SIDE);
+    assert_int_equal(p.structure, HANDS_STRUCTURE_FIVE_TIMRL);
+    hands_body b;
+    assert_int_equal(hands_body_of_hand(w.hand, &p.preshape, &c->wrist, &b, NULL), HANDS_OK);
+    const double keep = 0.2 * o.clearance;
+    int beside = 0;
+    for (int i = 0; i < b.count; i++) {
+        double dt, dc;
+        assert_int_equal(hands_shape_plane_distance(&b.part[i].shape, v3_make(0, 0, 1), 0, &dt, NULL, NULL), HANDS_OK);
+        assert_int_equal(hands_body_part_primitive_distance(&b.part[i], &cyl, &dc, NULL), HANDS_OK);
+        assert_true(dt >= keep - 1e-6);
+        if (b.part[i].kind != HANDS_BODY_LINK || b.part[i].digit == HANDS_THUMB || b.part[i].link != HANDS_FINGER_DOF - 1)
+            continue;
+        print_message("finger %d: %.1f mm from the cylinder, %.1f mm from the table\n", b.part[i].digit, 1e3 * dc, 1e3 * dt);
+        assert_true(dc >= keep - 1e-6);
+        assert_true(fmin(dc, dt) <= keep + 0.002);
+        double z = 0.5 * (b.part[i].capsule.p0.z + b.part[i].capsule.p1.z);
+        beside += dc <= keep + 0.002 && z > 0 && z < 0.07;
+    }
+    assert_true(beside >= 3);
+    free_world(&w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -233,6 +289,7 @@ int main(void)
         cmocka_unit_test(test_beyond_reach),
         cmocka_unit_test(test_forced_structure),
         cmocka_unit_test(test_power_by_weight),
+        cmocka_unit_test(test_power_wrap_of_a_short_cylinder),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
