@@ -348,17 +348,26 @@ hands_status hands_body_part_primitive_distance(const hands_body_part *part, con
     return hands_capsule_torus_distance(&c, p, distance, NULL, NULL, err);
 }
 
-static hands_status part_primitive(const hands_body_part *part, const void *what, double *d, hands_error *err)
+/* The radius of a sphere about the primitive's origin that holds it. */
+static double bounding_radius(const hands_primitive *p)
 {
-    return hands_body_part_primitive_distance(part, what, d, err);
+    const double *d = p->dims;
+    switch (p->type) {
+    case HANDS_PRIMITIVE_BLOCK: return 0.5 * sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    case HANDS_PRIMITIVE_SPHERE: return d[0];
+    case HANDS_PRIMITIVE_CYLINDER:
+    case HANDS_PRIMITIVE_CONE: return sqrt(d[0] * d[0] + 0.25 * d[1] * d[1]);
+    case HANDS_PRIMITIVE_TORUS: return d[0] + d[1];
+    default: return INFINITY;
+    }
 }
 
-/* A lower bound of a part's distance to a torus: its capsule's (the palm's: its bounding
- * sphere's) distance to the torus's centre, less the torus's outer radius. */
-static double torus_bound(const hands_body_part *part, const hands_primitive *t)
+/* A lower bound of a part's distance to a primitive: its capsule's (the palm's: its bounding
+ * sphere's) distance to the primitive's origin, less the primitive's bounding radius. */
+static double part_bound(const hands_body_part *part, const hands_primitive *p)
 {
-    v3 c = t->pose.pos;
-    double outer = t->dims[0] + t->dims[1];
+    v3 c = p->pose.pos;
+    double outer = bounding_radius(p);
     if (part->kind == HANDS_BODY_PALM)
         return v3_dist(part->shape.pose.pos, c) - v3_norm(part->shape.half_extents) - outer;
     v3 a = part->capsule.p0, ab = v3_sub(part->capsule.p1, a);
@@ -366,20 +375,26 @@ static double torus_bound(const hands_body_part *part, const hands_primitive *t)
     return v3_dist(v3_madd(a, ab, u), c) - part->capsule.radius - outer;
 }
 
-/* The least distance over the body to a torus, skipping the parts whose bound shows them
- * farther than the nearest so far (the exact query samples the whole capsule). */
-static hands_status least_to_torus(const hands_body *body, const hands_primitive *t, double *distance, int *part,
-                                   hands_error *err)
+/* The least distance over the body to a primitive, branch and bound: the parts in the order
+ * of their bounds, stopping where the bound reaches the nearest found (the exact queries, GJK
+ * or the torus's sampling, cost 20 to 100 times as much). */
+static hands_status least_to_primitive(const hands_body *body, const hands_primitive *p, double *distance, int *part,
+                                       hands_error *err)
 {
-    hands_status st = hands_primitive_validate(t, err);
-    double best = INFINITY;
-    int at = -1;
-    for (int i = 0; st == HANDS_OK && i < body->count; i++) {
+    hands_status st = hands_primitive_validate(p, err);
+    double bound[HANDS_BODY_MAX_PARTS], best = INFINITY;
+    int order[HANDS_BODY_MAX_PARTS], at = -1, n = body->count < HANDS_BODY_MAX_PARTS ? body->count : HANDS_BODY_MAX_PARTS;
+    for (int i = 0; i < n; i++) { /* insertion sort by bound */
+        double b = part_bound(&body->part[i], p);
+        int j = i;
+        while (j > 0 && bound[j - 1] > b)
+            bound[j] = bound[j - 1], order[j] = order[j - 1], j--;
+        bound[j] = b, order[j] = i;
+    }
+    for (int k = 0; st == HANDS_OK && k < n && !(at >= 0 && bound[k] >= best); k++) {
         double d;
-        if (at >= 0 && torus_bound(&body->part[i], t) >= best)
-            continue;
-        if ((st = hands_body_part_primitive_distance(&body->part[i], t, &d, err)) == HANDS_OK && d < best)
-            best = d, at = i;
+        if ((st = hands_body_part_primitive_distance(&body->part[order[k]], p, &d, err)) == HANDS_OK && d < best)
+            best = d, at = order[k];
     }
     *distance = best;
     if (part)
@@ -392,7 +407,7 @@ hands_status hands_body_primitive_distance(const hands_body *body, const hands_p
 {
     if (!body || !distance)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "body-primitive distance: NULL body");
-    if (p && p->type == HANDS_PRIMITIVE_TORUS)
-        return least_to_torus(body, p, distance, part, err);
-    return least_over(body, part_primitive, p, distance, part, err);
+    if (!p)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "body-primitive distance: NULL primitive");
+    return least_to_primitive(body, p, distance, part, err);
 }

@@ -60,27 +60,37 @@ static void close_digit(const hands_hand_model *model, const hands_system_postur
     double from[HANDS_THUMB_DOF];
     int o = hands_finger_offset((hands_finger)f), n = hands_finger_dof((hands_finger)f);
     memcpy(from, st->q + o, n * sizeof(double));
-    double lo = NAN, hi = NAN; /* the last clear step before the first that is not */
-    for (int k = 0; k <= 20 && isnan(hi); k++) {
-        double s = -1 + 0.1 * k;
-        along(model, sys, f, from, s, st);
-        if (digit_distance(model, st, palm, target, support, f) >= keep)
-            lo = s;
-        else if (!isnan(lo))
-            hi = s;
+#define CLEAR_AT(s) (along(model, sys, f, from, (s), st), digit_distance(model, st, palm, target, support, f) >= keep)
+    /* lo: the most closed clear step, hi: the next, not clear (NAN: the fist is clear) */
+    double lo = 0, hi = NAN;
+    if (CLEAR_AT(0)) { /* clear at rest: close by tenths to the first contact */
+        for (int k = 1; k <= 10 && isnan(hi); k++) {
+            if (CLEAR_AT(0.1 * k))
+                lo = 0.1 * k;
+            else
+                hi = 0.1 * k;
+        }
+    } else { /* cutting in at rest: open by tenths to the first clear posture */
+        hi = 0, lo = NAN;
+        for (int k = 1; k <= 10 && isnan(lo); k++) {
+            if (CLEAR_AT(-0.1 * k))
+                lo = -0.1 * k;
+            else
+                hi = -0.1 * k;
+        }
+        if (isnan(lo)) { /* nowhere clear: leave it as it was */
+            along(model, sys, f, from, 0, st);
+            return;
+        }
     }
-    if (isnan(lo)) { /* nowhere clear: leave it as it was */
-        along(model, sys, f, from, 0, st);
-        return;
-    }
-    for (int i = 0; i < 10 && !isnan(hi); i++) {
+    for (int i = 0; i < 7 && !isnan(hi); i++) { /* to 1e-3 of the path */
         double mid = 0.5 * (lo + hi);
-        along(model, sys, f, from, mid, st);
-        if (digit_distance(model, st, palm, target, support, f) >= keep)
+        if (CLEAR_AT(mid))
             lo = mid;
         else
             hi = mid;
     }
+#undef CLEAR_AT
     along(model, sys, f, from, lo, st);
 }
 
@@ -88,16 +98,19 @@ static void close_digit(const hands_hand_model *model, const hands_system_postur
  * so that a cylinder's axis lies across the palm, at `center` in front of the distal half of
  * the palm and `away` beyond the palm's surface. */
 static hands_transform wrap_frame(const hands_hand_model *model, const hands_hand_state *state, hands_vec3 center,
-                                  hands_vec3 pinch, hands_vec3 palm_side, double away)
+                                  hands_vec3 pinch, hands_vec3 palm_side, double away, hands_body_part *palm_part)
 {
     v3 z = palm_side, x = v3_normalize_or(v3_madd(pinch, z, -v3_dot(pinch, z)), v3_make(0, 0, 0)), y = v3_cross(z, x);
     m3 r = {{{x.x, y.x, z.x}, {x.y, y.y, z.y}, {x.z, y.z, z.z}}};
     hands_transform id = xform_make(quat_identity(), v3_make(0, 0, 0)), pose = xform_make(quat_from_m3(&r), center);
     hands_body b;
     v3 at = v3_make(0.06, 0, 0);
+    memset(palm_part, 0, sizeof *palm_part);
+    palm_part->kind = HANDS_BODY_PALM;
+    palm_part->shape = hands_shape_box(v3_make(0.04, 0.04, 0.01), id);
     if (hands_body_of_hand(model, state, &id, &b, NULL) == HANDS_OK) {
-        int k = hands_body_find(&b, HANDS_BODY_PALM, -1, -1);
-        const hands_shape *palm = &b.part[k].shape;
+        *palm_part = b.part[hands_body_find(&b, HANDS_BODY_PALM, -1, -1)];
+        const hands_shape *palm = &palm_part->shape;
         at = v3_make(palm->pose.pos.x + palm->half_extents.x, palm->pose.pos.y,
                      palm->pose.pos.z - palm->half_extents.z - away);
     }
@@ -117,9 +130,14 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
     if (st != HANDS_OK)
         return st;
     *state = sys->posture[HANDS_POSTURE_REST];
-    *palm_pose = wrap_frame(model, state, center, pinch, palm_side, 0.1);
+    hands_body_part local, placed;
+    *palm_pose = wrap_frame(model, state, center, pinch, palm_side, 0.1, &local);
+    placed = local;
     for (int i = 0; i < 4; i++) { /* the palm to `clearance` from the object, along the palm side */
-        double d = digit_distance(model, state, palm_pose, target, NULL, -1);
+        double d = -INFINITY; /* the palm's box moves with the palm frame: no body to rebuild */
+        placed.shape.pose = xform_mul(*palm_pose, local.shape.pose);
+        if (v3_isfinite(placed.shape.pose.pos))
+            hands_body_part_primitive_distance(&placed, target, &d, NULL);
         if (!isfinite(d))
             return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "wrap: the hand's pose is not finite");
         palm_pose->pos = v3_madd(palm_pose->pos, palm_side, clearance - d);
