@@ -91,26 +91,25 @@ static const double SLACK_EXCESS = 0.1;
 static const double rolls[ROLLS] = {0, 0.2618, -0.2618, 0.5236, -0.5236, 0.7854, -0.7854};
 static const double shifts[SHIFTS] = {0, 0.3, 0.6, 0.9};
 
-/* Least distance of digit f's parts (hand at palm) to the target and the support. */
+/* Least distance of digit f's links (hand at palm) to the object's parts and the support. */
 static double finger_clearance(const hands_plan_input *in, const hands_hand_state *s, const hands_transform *palm,
                                hands_finger f)
 {
     hands_body b;
     if (hands_body_of_hand(in->hand, s, palm, &b, NULL) != HANDS_OK)
         return -INFINITY;
-    double least = INFINITY;
-    for (int i = 0; i < b.count; i++) {
-        const hands_body_part *part = &b.part[i];
-        if (part->kind != HANDS_BODY_LINK || part->digit != (int)f)
-            continue;
-        double d;
-        for (int k = 0; k < in->part_count; k++)
-            if (hands_body_part_primitive_distance(part, &in->parts[k].primitive, &d, NULL) == HANDS_OK)
-                least = fmin(least, d);
-        if (in->support && in->support->kind == HANDS_SUPPORT_PLANE &&
-            hands_shape_plane_distance(&part->shape, v3_make(0, 0, 1), in->support->height, &d, NULL, NULL) == HANDS_OK)
+    int n = 0;
+    for (int i = 0; i < b.count; i++)
+        if (b.part[i].kind == HANDS_BODY_LINK && b.part[i].digit == (int)f)
+            b.part[n++] = b.part[i];
+    b.count = n;
+    double least = INFINITY, d;
+    for (int k = 0; k < in->part_count; k++)
+        if (hands_body_primitive_distance(&b, &in->parts[k].primitive, &d, NULL, NULL) == HANDS_OK)
             least = fmin(least, d);
-    }
+    if (in->support && in->support->kind == HANDS_SUPPORT_PLANE &&
+        hands_body_plane_distance(&b, v3_make(0, 0, 1), in->support->height, &d, NULL, NULL) == HANDS_OK)
+        least = fmin(least, d);
     return least;
 }
 

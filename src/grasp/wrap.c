@@ -16,18 +16,17 @@ static double digit_distance(const hands_hand_model *model, const hands_hand_sta
     hands_body b;
     if (hands_body_of_hand(model, s, palm, &b, NULL) != HANDS_OK)
         return -INFINITY;
-    int plane = support && support->kind == HANDS_SUPPORT_PLANE;
-    double least = INFINITY;
-    for (int i = 0; i < b.count; i++) {
-        const hands_body_part *p = &b.part[i];
-        int mine = f < 0 ? p->kind == HANDS_BODY_PALM : p->kind == HANDS_BODY_LINK && p->digit == f;
-        double d;
-        if (mine && hands_body_part_primitive_distance(p, target, &d, NULL) == HANDS_OK)
-            least = fmin(least, d);
-        if (mine && plane &&
-            hands_shape_plane_distance(&p->shape, v3_make(0, 0, 1), support->height, &d, NULL, NULL) == HANDS_OK)
-            least = fmin(least, d);
-    }
+    int n = 0;
+    for (int i = 0; i < b.count; i++)
+        if (f < 0 ? b.part[i].kind == HANDS_BODY_PALM : b.part[i].kind == HANDS_BODY_LINK && b.part[i].digit == f)
+            b.part[n++] = b.part[i];
+    b.count = n;
+    double least = -INFINITY, d;
+    if (hands_body_primitive_distance(&b, target, &least, NULL, NULL) != HANDS_OK)
+        return -INFINITY;
+    if (support && support->kind == HANDS_SUPPORT_PLANE &&
+        hands_body_plane_distance(&b, v3_make(0, 0, 1), support->height, &d, NULL, NULL) == HANDS_OK)
+        least = fmin(least, d);
     return least;
 }
 
