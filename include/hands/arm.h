@@ -288,6 +288,14 @@ hands_status hands_arm_ik_solve(const hands_arm_model *m, hands_arm_ik_workspace
  * (one at the edge of the arm's range), and finds the nearest pose of one that is unreachable. No allocation; NULL or non-finite arguments return 0. */
 int hands_arm_ik_screen(const hands_arm_model *m, const hands_transform *target, int samples, double *q);
 
+/* A bound cheaper still (a few dot products): how far the palm's X axis (toward the fingers) of
+ * target lies beyond what the wrist can bend from the forearm, rad: the least angle between
+ * palm X and the forearm over the elbow's swivel circle for target's wrist position (palm X .
+ * forearm = cos(flexion) cos(deviation)), less the largest angle the wrist's flexion and
+ * deviation limits allow. > 0: no arm posture within the limits reaches target (a necessary
+ * condition: <= 0 does not promise a solution). NAN for NULL or bad arguments. */
+double hands_arm_ik_bend_excess(const hands_arm_model *m, const hands_transform *target);
+
 /* ---- files (schema "hands.arm-model", version 1) ----
  * {"schema": "hands.arm-model", "version": 1, "side": "right"|"left", "stature": m,
  *  "upper_arm_length": m, "forearm_length": m, "hand_length": m,

@@ -124,8 +124,10 @@ typedef struct hands_candidate {
                                                    wrist  {shoulder-wrist distance, arm length,
                                                            the least limit excess (rad) of the
                                                            closed-form arm solutions of the
-                                                           poses tried, 0: within; null when
-                                                           no pose was within the length}
+                                                           poses tried (or of the wrist's bend,
+                                                           where that bound refused the pose),
+                                                           0: within; null when no pose was
+                                                           within the length}
                                                    clear  {least distance to the support, to
                                                            an obstacle, to the object} */
     /* filled by hands_plan_make for the candidates that pass tests 1-4 */
@@ -270,7 +272,8 @@ double hands_structure_strength(hands_structure s, hands_grasp_mode mode, double
  * 45 degrees (0, +-15, +-30, +-45 tried in turn, with the preshape opened by 1, 2 and 3
  * clearances, the pinch line moved toward the palm when the fingers would cut the far edge):
  * the first pose that passes both tests is the candidate's, with its cost. Test 5 is the
- * closed-form screen (hands_arm_ik_screen, 12 swivel samples): the pose it reaches is the arm's;
+ * wrist's bend bound (hands_arm_ik_bend_excess), then the closed-form screen
+ * (hands_arm_ik_screen, 12 swivel samples): the pose it reaches is the arm's;
  * a power wrap's pose it misses, its angles outside the limits by at most 0.1 rad, gets a short
  * least-squares solve from them (15 iterations), whose miss within 3 mm and 0.1 rad is taken (the palm moved to the pose reached). A
  * power wrap is tried at one clearance (it does not use the preshape). The first candidate to pass (evaluate_all: the cheapest of all that pass, ties

@@ -146,14 +146,21 @@ static double limit_excess(const hands_arm_model *arm, const double *q)
     return e;
 }
 
-/* Test 5 on one palm pose: the arm's angles in q when it reaches. The closed-form screen
- * (hands_arm_ik_screen) decides, *excess the least limit excess of its solutions so far; only
+/* Test 5 on one palm pose: the arm's angles in q when it reaches. The wrist's bend bound
+ * (hands_arm_ik_bend_excess) refuses first what no forearm direction allows; then the
+ * closed-form screen (hands_arm_ik_screen) decides, *excess the least limit excess (or bend
+ * excess) of the poses so far; only
  * with `slack` (a power wrap, which has its clearance to spare) does a pose it misses by at
  * most SLACK_EXCESS get a short least-squares solve from the screen's angles, a miss within 3 mm and 0.1 rad counting as reached with the pose
  * reached replacing *palm. */
 static int reach_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, int slack, hands_transform *palm,
                       double *q, double *excess, hands_status *st, hands_error *err)
 {
+    double bend = hands_arm_ik_bend_excess(in->arm, palm);
+    if (bend > 0) { /* beyond the wrist's bend from any forearm direction: no solve at all */
+        *excess = fmin(*excess, bend);
+        return 0;
+    }
     if (hands_arm_ik_screen(in->arm, palm, IK_SWIVELS, q)) {
         *excess = 0;
         return 1;
@@ -350,7 +357,12 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
     for (int k = 1; k <= widths; k++) {
         if (preshape(&x->cache, in, x->sys, c->structure, c->gap + k * x->o->clearance, pre) != HANDS_OK)
             break;
+        double ex[ROLLS]; /* the limit excess of each roll's unshifted pose the arm missed, else NAN */
         for (int r = 0; r < ROLLS; r++) {
+            ex[r] = NAN;
+            /* a roll further the way the arm's limit excess did not shrink will not reach */
+            if (r >= 3 && ex[r - 2] >= ex[r >= 5 ? r - 4 : 0])
+                continue;
             /* the palm side turned about the pinch line: the sides are where the palm is, give
              * or take the roll the arm needs */
             v3 side = quat_rotate(quat_from_axis_angle(c->pinch, rolls[r]), c->palm);
@@ -366,7 +378,12 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                     continue;
                 int here = 0;
                 hands_preshape placed = *pre;
-                if (try_pose(x, c, at, side, &placed, &palm, q, clear, &here, &excess, &st, err)) {
+                double e = INFINITY;
+                int ok = try_pose(x, c, at, side, &placed, &palm, q, clear, &here, &e, &st, err);
+                excess = fmin(excess, e);
+                if (!here && h == 0)
+                    ex[r] = e;
+                if (ok) {
                     *pre = placed;
                     c->wrist = palm;
                     c->numbers[0] = clear[0], c->numbers[1] = clear[1], c->numbers[2] = clear[2];

@@ -161,3 +161,12 @@ int hands_arm_ik_screen(const hands_arm_model *m, const hands_transform *target,
     double pe = v3_dist(f.p, t.p), ae = 2 * atan2(sqrt(e.x * e.x + e.y * e.y + e.z * e.z), fabs(e.w));
     return pe <= HANDS_ARM_IK_POSITION_TOLERANCE && ae <= HANDS_ARM_IK_ANGLE_TOLERANCE;
 }
+
+double hands_arm_ik_bend_excess(const hands_arm_model *m, const hands_transform *target)
+{
+    if (!m || !target || check_target(target, NULL) != HANDS_OK)
+        return NAN;
+    rframe tw = rframe_from_xform(xform_make(quat_normalize(target->rot), target->pos));
+    rframe t = hands__arm_from_world(m, &tw);
+    return hands__arm_bend_excess(m, &t);
+}

@@ -67,6 +67,13 @@ double hands__arm_seed(const hands_arm_model *m, const rframe *target, int sampl
  * between the samples keeps the best sample, outside the limits (the screen's cheap miss). */
 double hands__arm_seed_coarse(const hands_arm_model *m, const rframe *target, int samples, double *q);
 
+/* How far the target's palm X axis lies beyond the wrist's reach from the forearm: the least
+ * angle between them over the elbow's swivel circle (the forearm's directions for the target's
+ * wrist, its distance clamped into the elbow's range) less the largest angle the wrist's
+ * flexion and deviation limits allow (acos of the least cos q5 cos q6), rad. > 0: no posture
+ * within the wrist's limits reaches the orientation (a necessary condition, in closed form). */
+double hands__arm_bend_excess(const hands_arm_model *m, const rframe *target);
+
 /* A second seed for targets the sampled search may miss: the swivel angle that brings the
  * humerus nearest to the shoulder's gimbal posture (humerus along the flexion axis), with q0 and
  * q2 slid together into the limits along the gimbal's invariant q2 -/+ q0 (approximate: the

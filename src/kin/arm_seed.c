@@ -320,6 +320,33 @@ double hands__arm_seed_coarse(const hands_arm_model *m, const rframe *target, in
     return solve_at(&s, psi, q);
 }
 
+/* The range [lo, hi] of cos over the angle interval [a, b] (b - a < 2 pi). */
+static void cos_range(double a, double b, double *lo, double *hi)
+{
+    double ca = cos(a), cb = cos(b);
+    *lo = fmin(ca, cb), *hi = fmax(ca, cb);
+    for (int k = -2; k <= 2; k++) { /* the extremes inside: multiples of pi */
+        double x = k * HANDS_PI;
+        if (x > a && x < b)
+            *lo = k % 2 ? -1 : *lo, *hi = k % 2 ? *hi : 1;
+    }
+}
+
+double hands__arm_bend_excess(const hands_arm_model *m, const rframe *target)
+{
+    seed_ctx s;
+    setup(&s, m, target);
+    /* palm X . forearm = cos q5 cos q6 (frame 4: the forearm is -z4, palm X = c6 x6 + s6 y6);
+     * the forearm runs from the elbow, c n + r (cos psi u + sin psi v), to the wrist at d n */
+    double d = v3_dot(s.w, s.n), xn = v3_dot(s.X, s.n), xu = v3_dot(s.X, s.u), xv = v3_dot(s.X, s.v);
+    double best = ((d - s.c) * xn + s.r * sqrt(xu * xu + xv * xv)) / m->forearm;
+    double l5, h5, l6, h6;
+    cos_range(m->p.lower[5], m->p.upper[5], &l5, &h5);
+    cos_range(m->p.lower[6], m->p.upper[6], &l6, &h6);
+    double least = fmin(fmin(l5 * l6, l5 * h6), fmin(h5 * l6, h5 * h6));
+    return acos(fmax(-1, fmin(1, best))) - acos(fmax(-1, fmin(1, least)));
+}
+
 static int shoulder_within(const hands_arm_model *m, const double *q)
 {
     for (int j = 0; j < 3; j++)

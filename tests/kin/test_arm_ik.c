@@ -404,6 +404,32 @@ static void test_screen_agrees_with_the_solve(void **state)
     teardown(&f);
 }
 
+/* The wrist's bend bound is a necessary condition: every pose an in-limit posture reaches has
+ * a bound <= 0 (1e-9 for rounding), and it refuses the palm pointing back along an outstretched
+ * arm (180 deg from the forearm, beyond any wrist) without a solve. */
+static void test_bend_bound(void **state)
+{
+    (void)state;
+    fixture f = setup_default();
+    test_rng rng;
+    test_rng_seed(&rng, 78);
+    double worst = -INFINITY;
+    for (int k = 0; k < 5000; k++) {
+        double q[7];
+        random_q(f.m, &rng, q);
+        hands_arm_pose p;
+        hands_arm_fk(f.m, q, &p, NULL);
+        double e = hands_arm_ik_bend_excess(f.m, &p.palm);
+        assert_true(e <= 1e-9);
+        worst = fmax(worst, e);
+    }
+    print_message("bend bound: at most %g rad on reachable poses\n", worst);
+    hands_transform back = {{0, 0, 0, 1}, {-0.30 + 0.58, -0.15, 0.30}};
+    assert_true(hands_arm_ik_bend_excess(f.m, &back) > 1);
+    assert_true(isnan(hands_arm_ik_bend_excess(NULL, &back)));
+    teardown(&f);
+}
+
 /* With its workspace made, the arm IK (and FK) allocate nothing. */
 static void test_no_allocation(void **state)
 {
@@ -439,6 +465,7 @@ int main(void)
         cmocka_unit_test(test_tight_limits_hold),
         cmocka_unit_test(test_threads_share_a_model),
         cmocka_unit_test(test_screen_agrees_with_the_solve),
+        cmocka_unit_test(test_bend_bound),
         cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
