@@ -7,7 +7,10 @@
  * object the palm is on, the pinch line runs from the thumb's contact to the fingers'):
  *   block     FACES  3 pairs of opposite faces x 2 thumb sides x 4 palm sides = 24 (fig. 12)
  *   cylinder  SIDE   the pinch line across the axis, palm beside it: 8 palm directions around
- *                    the axis x 3 heights (-h/4, 0, +h/4 from the centre) x 2 thumb sides = 48
+ *                    the axis x 3 heights (-h/4, 0, +h/4 from the centre of mass's height,
+ *                    clamped to +-h/4) x 2 thumb sides = 48; when the axis is the longest
+ *                    (h > 2r) the goal's along_axis places them: the middle, 3 heights at 0 and
+ *                    +-h/8 from the centre; an end, 2 heights at +-3h/8 (32)
  *             TOP    the pinch line across the axis at h/4 toward the palm's end, the palm over
  *                    that end: 8 pinch directions x 2 ends = 16
  *             END    thumb on one disc, fingers on the other: 2 thumb ends x 4 palm sides = 8
@@ -188,8 +191,8 @@ typedef struct hands_candidate_options {
 } hands_candidate_options;
 
 /* The candidates of part (index part_index in the plan), tested in order 1-4, appended to
- * out[*count .. capacity - 1]; *count grows by how many (24 for a block, 72 for a cylinder, 64
- * for a cone, 104 for a sphere, 40 for a torus arc, 64 for a whole ring) or stops at capacity.
+ * out[*count .. capacity - 1]; *count grows by how many (24 for a block, 72 for a cylinder (56
+ * when the goal wants an end of a long one), 64 for a cone (48), 104 for a sphere, 40 for a torus arc, 64 for a whole ring) or stops at capacity.
  * No allocation. HANDS_ERR_INVALID_ARGUMENT for NULL arguments, an invalid primitive, or a reach
  * or spread that is not a positive number; HANDS_ERR_LIMIT when capacity ran out (the candidates
  * that fit are kept). */

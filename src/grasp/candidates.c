@@ -158,7 +158,8 @@ hands_status hands_plan_candidates(const hands_plan_part *part, int part_index, 
     if (part->env.surface_count <= 0)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "candidates: part %s has no gathered environment", part->name);
     int first = *count;
-    bool room = hands__plan_families(part, part_index, out, capacity, count);
+    hands_axis_region region = opts->goal && part->main ? opts->goal->along_axis : HANDS_AXIS_ANY;
+    bool room = hands__plan_families(part, part_index, region, out, capacity, count);
     for (int i = first; i < *count; i++)
         run_tests(part, opts, &out[i]);
     if (!room)

@@ -13,6 +13,7 @@ static v3 unit(v3 v) { return v3_normalize_or(v, v3_make(1, 0, 0)); }
 typedef struct sink {
     const hands_plan_part *part;
     int part_index;
+    hands_axis_region region; /* the goal's place along the axis (the main part only) */
     hands_candidate *out;
     int capacity, *count;
 } sink;
@@ -122,6 +123,23 @@ static void side_contact(const hands_primitive *p, v3 a, double z, v3 d, v3 *poi
     *normal = cone ? unit(v3_add(v3_scale(d, h), v3_scale(a, r))) : d;
 }
 
+/* The side grasps' heights along the axis, from the centre: where the goal wants the hand when
+ * the axis is the primitive's longest (hand-over: an end, 3h/8 toward either; pull: the
+ * middle, 0 and +-h/8), else 3 about the centre of mass's height zc (clamped to +-h/4, so that
+ * the three stay inside): zc - h/4, zc, zc + h/4. Returns how many. */
+static int side_heights(const sink *s, double h, double r, double zc, double *z)
+{
+    hands_axis_region region = h > 2 * r ? s->region : HANDS_AXIS_ANY;
+    if (region == HANDS_AXIS_END) {
+        z[0] = -3 * h / 8, z[1] = 3 * h / 8;
+        return 2;
+    }
+    double c = region == HANDS_AXIS_MIDDLE ? 0 : fmax(-h / 4, fmin(h / 4, zc));
+    double step = region == HANDS_AXIS_MIDDLE ? h / 8 : h / 4;
+    z[0] = c - step, z[1] = c, z[2] = c + step;
+    return 3;
+}
+
 static bool cylinder(const sink *s)
 {
     const hands_primitive *p = &s->part->primitive;
@@ -129,15 +147,15 @@ static bool cylinder(const sink *s)
     bool cone = p->type == HANDS_PRIMITIVE_CONE;
     v3 a, u, v;
     axis_frame(s->part, &a, &u, &v);
-    double z0 = v3_dot(v3_sub(s->part->center, p->pose.pos), a);
-    z0 = fmax(-h / 4, fmin(h / 4, z0)); /* the centre of mass's height, the three heights inside */
+    double heights[3];
+    int nh = side_heights(s, h, r, v3_dot(v3_sub(s->part->center, p->pose.pos), a), heights);
     double side_len = cone ? sqrt(h * h + r * r) : h;
     for (int k = 0; k < 8; k++) { /* SIDE: palm directions around the axis */
         v3 palm = v3_add(v3_scale(u, cos(k * PI / 4)), v3_scale(v, sin(k * PI / 4)));
-        for (int j = -1; j <= 1; j++)
+        for (int j = 0; j < nh; j++)
             for (int t = 1; t >= -1; t -= 2) {
                 v3 d = v3_scale(v3_cross(a, palm), t), tp, tn, fp, fn; /* the thumb's side */
-                double z = z0 + j * h / 4;
+                double z = heights[j];
                 side_contact(p, a, z, d, &tp, &tn);
                 side_contact(p, a, z, v3_neg(d), &fp, &fn);
                 /* the fingers beyond the pinch finger lie along pinch x palm (toward the little
@@ -228,9 +246,10 @@ static bool torus(const sink *s)
     return true;
 }
 
-bool hands__plan_families(const hands_plan_part *part, int part_index, hands_candidate *out, int capacity, int *count)
+bool hands__plan_families(const hands_plan_part *part, int part_index, hands_axis_region region, hands_candidate *out,
+                          int capacity, int *count)
 {
-    sink s = {part, part_index, out, capacity, count};
+    sink s = {part, part_index, region, out, capacity, count};
     switch (part->primitive.type) {
     case HANDS_PRIMITIVE_BLOCK:
         return faces(&s);

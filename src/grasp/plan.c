@@ -113,26 +113,64 @@ static double finger_clearance(const hands_plan_input *in, const hands_hand_stat
     return least;
 }
 
-/* The structure's other fingers (4.4.4: they move toward their relaxed pinch until they touch
- * the primitive): each one that would cut into the target or the support at the placed
- * preshape closes toward its relaxed pinch, in fifths, to the first posture clear of both. */
+/* Finger f at t on its path: rest -> its relaxed pinch for t in [0, 1], rest -> flat for t in
+ * [-1, 0). */
+static void finger_at(const hands_system_postures *sys, hands_finger f, double t, hands_hand_state *s)
+{
+    int o = hands_finger_offset(f);
+    const double *rest = sys->posture[HANDS_POSTURE_REST].q + o;
+    const double *to = sys->posture[t >= 0 ? hands_pinch_posture(f) : HANDS_POSTURE_FLAT].q + o;
+    for (int j = 0; j < HANDS_FINGER_DOF; j++)
+        s->q[o + j] = rest[j] + fabs(t) * (to[j] - rest[j]);
+}
+
+/* The structure's other fingers (4.4.4: they move from rest toward their relaxed pinch until
+ * they touch the primitive): each closes from rest by tenths, then bisected to 1e-3 of its path,
+ * to the last posture `keep` from the object's parts and the support (its relaxed pinch when it
+ * touches nothing); one that cuts in at rest opens toward flat to the first posture that keeps
+ * it; one clear nowhere keeps the preshape's posture (test 6 then judges the pose). */
 static void settle_fingers(const hands_plan_input *in, const hands_system_postures *sys, hands_structure st,
-                           const hands_transform *palm, hands_preshape *pre)
+                           const hands_transform *palm, double keep, hands_preshape *pre)
 {
     unsigned bits = hands_structure_fingers(st) & ~HANDS_FINGER_BIT_THUMB;
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
         if (!(bits & (1u << f)) || f == (int)pre->pinch_finger)
             continue;
-        int o = hands_finger_offset((hands_finger)f);
+        hands_finger g = (hands_finger)f;
+        int o = hands_finger_offset(g);
         double from[HANDS_FINGER_DOF];
-        const double *to = sys->posture[hands_pinch_posture((hands_finger)f)].q + o;
         memcpy(from, pre->state.q + o, sizeof from);
-        for (int k = 0; k <= 5; k++) {
-            for (int j = 0; j < HANDS_FINGER_DOF; j++)
-                pre->state.q[o + j] = from[j] + 0.2 * k * (to[j] - from[j]);
-            if (finger_clearance(in, &pre->state, palm, (hands_finger)f) >= 0)
-                break;
+#define CLEAR_AT(t) (finger_at(sys, g, (t), &pre->state), finger_clearance(in, &pre->state, palm, g) >= keep)
+        double lo = 0, hi = NAN; /* the most closed clear step, and the next, not clear */
+        if (CLEAR_AT(0)) {
+            for (int k = 1; k <= 10 && isnan(hi); k++) {
+                if (CLEAR_AT(0.1 * k))
+                    lo = 0.1 * k;
+                else
+                    hi = 0.1 * k;
+            }
+        } else {
+            hi = 0, lo = NAN;
+            for (int k = 1; k <= 10 && isnan(lo); k++) {
+                if (CLEAR_AT(-0.1 * k))
+                    lo = -0.1 * k;
+                else
+                    hi = -0.1 * k;
+            }
         }
+        if (isnan(lo)) {
+            memcpy(pre->state.q + o, from, sizeof from);
+            continue;
+        }
+        for (int i = 0; i < 7 && !isnan(hi); i++) {
+            double mid = 0.5 * (lo + hi);
+            if (CLEAR_AT(mid))
+                lo = mid;
+            else
+                hi = mid;
+        }
+#undef CLEAR_AT
+        finger_at(sys, g, lo, &pre->state);
     }
 }
 
@@ -342,7 +380,7 @@ static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, hands_
     if (power)
         hands__plan_wrap_close(in->hand, x->sys, target, in->support, palm, x->o->clearance, &placed->state);
     else
-        settle_fingers(in, x->sys, c->structure, palm, placed);
+        settle_fingers(in, x->sys, c->structure, palm, 0.2 * x->o->clearance, placed);
     return clear_pose(in, &placed->state, palm, q, 0, clear, st, err);
 }
 

@@ -7,9 +7,11 @@
 #include "hands/plan.h"
 
 /* Appends the geometry of part's candidates (contacts, normals, pinch, palm side, gap, free
- * length, surfaces; status feasible, untested) to out[*count .. capacity - 1]. Returns false
- * when capacity ran out first. */
-bool hands__plan_families(const hands_plan_part *part, int part_index, hands_candidate *out, int capacity, int *count);
+ * length, surfaces; status feasible, untested) to out[*count .. capacity - 1], a cylinder's and
+ * a cone's side grasps at the heights `region` asks for (plan.h). Returns false when capacity
+ * ran out first. */
+bool hands__plan_families(const hands_plan_part *part, int part_index, hands_axis_region region, hands_candidate *out,
+                          int capacity, int *count);
 
 /* The two halves of hands_plan_wrap: the palm brought to `clearance` from the target with the
  * hand at rest (state, palm_pose; errors as hands_plan_wrap's), then every digit closed onto it

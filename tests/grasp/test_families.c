@@ -13,6 +13,17 @@
 static hands_plan_part part;
 static hands_candidate c[HANDS_CANDIDATE_MAX];
 
+static int make_for(hands_primitive p, double arc, const hands_goal *goal)
+{
+    assert_int_equal(hands_plan_part_make("whole", &p, arc, p.pose.pos, true, NULL, NULL, 0, v3_make(-0.3, -0.15, 0.3),
+                                          goal, &part, NULL),
+                     HANDS_OK);
+    hands_candidate_options o = {0.7, 0.2, goal, NULL, NULL, 0, 0};
+    int n = 0;
+    assert_int_equal(hands_plan_candidates(&part, 0, &o, c, HANDS_CANDIDATE_MAX, &n, NULL), HANDS_OK);
+    return n;
+}
+
 static int make(hands_primitive p, double arc)
 {
     assert_int_equal(hands_plan_part_make("whole", &p, arc, p.pose.pos, true, NULL, NULL, 0, v3_make(-0.3, -0.15, 0.3),
@@ -160,11 +171,42 @@ static void test_capacity(void **state)
     assert_int_equal(c[100].index, 100);
 }
 
+/* The goal's place along the axis (goal.h) sets a cylinder's side heights when the axis is its
+ * longest: an end, 3h/8 from the centre toward either (2 heights); the middle, 0 and +-h/8; a
+ * cylinder wider than it is tall keeps its three heights about the centre whatever the goal. */
+static void test_along_axis(void **state)
+{
+    (void)state;
+    hands_goal g;
+    memset(&g, 0, sizeof g);
+    double r = 0.03, h = 0.1, z0 = 0.05;
+    hands_primitive tall = {HANDS_PRIMITIVE_CYLINDER, {r, h, 0}, xform_make(quat_identity(), v3_make(0.2, 0, z0))};
+    const double want[3][3] = {{z0 - h / 4, z0, z0 + h / 4}, {z0 - h / 8, z0, z0 + h / 8}, {z0 - 3 * h / 8, z0 + 3 * h / 8, 0}};
+    const int heights[3] = {3, 3, 2};
+    for (int region = HANDS_AXIS_ANY; region <= HANDS_AXIS_END; region++) {
+        g.along_axis = (hands_axis_region)region;
+        int n = make_for(tall, 0, &g), sides = count(n, HANDS_FAMILY_SIDE);
+        assert_int_equal(sides, 16 * heights[region]);
+        assert_int_equal(n, sides + 16 + 8);
+        for (int i = 0; i < n; i++) {
+            if (c[i].family != HANDS_FAMILY_SIDE)
+                continue;
+            int hit = 0;
+            for (int j = 0; j < heights[region]; j++)
+                hit += fabs(c[i].center.z - want[region][j]) < 1e-12;
+            assert_int_equal(hit, 1);
+        }
+    }
+    g.along_axis = HANDS_AXIS_END; /* a disc: its axis is not its longest */
+    hands_primitive disc = {HANDS_PRIMITIVE_CYLINDER, {0.045, 0.07, 0}, xform_make(quat_identity(), v3_make(0.2, 0, 0.035))};
+    assert_int_equal(count(make_for(disc, 0, &g), HANDS_FAMILY_SIDE), 48);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cylinder), cmocka_unit_test(test_cone),     cmocka_unit_test(test_sphere),
-        cmocka_unit_test(test_torus),    cmocka_unit_test(test_capacity),
+        cmocka_unit_test(test_torus),    cmocka_unit_test(test_capacity), cmocka_unit_test(test_along_axis),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -282,6 +282,50 @@ static void test_power_wrap_of_a_short_cylinder(void **state)
     free_world(&w);
 }
 
+/* The structure's other fingers (4.4.4) move from rest toward their relaxed pinch until they
+ * touch: in the chosen pinch of a block each ends a fifth of the clearance (plan.h: the margin
+ * the closing keeps) from the block or the table, within 2 mm more (the bisection), or at its
+ * relaxed pinch when it touches nothing on the way. */
+static void test_other_fingers_touch(void **state)
+{
+    (void)state;
+    world w;
+    make_world(&w, v3_make(0.1, -0.2, 0.03), v3_make(0.04, 0.05, 0.06));
+    hands_plan_options o = hands_plan_options_defaults();
+    static hands_plan p;
+    assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &p, NULL), HANDS_OK);
+    unsigned bits = hands_structure_fingers(p.structure) & ~HANDS_FINGER_BIT_THUMB;
+    assert_true(bits & (bits - 1)); /* more than the pinch finger */
+    hands_system_postures sys;
+    assert_int_equal(hands_system_postures_compute(w.hand, &sys, NULL), HANDS_OK);
+    hands_body b;
+    assert_int_equal(hands_body_of_hand(w.hand, &p.preshape, &p.candidates[p.chosen].wrist, &b, NULL), HANDS_OK);
+    const double keep = 0.2 * o.clearance;
+    int others = 0;
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+        if (!(bits & (1u << f)) || f == (int)p.pinch_finger)
+            continue;
+        double least = INFINITY, d;
+        for (int i = 0; i < b.count; i++) {
+            if (b.part[i].kind != HANDS_BODY_LINK || b.part[i].digit != f)
+                continue;
+            assert_int_equal(hands_body_part_primitive_distance(&b.part[i], &w.block, &d, NULL), HANDS_OK);
+            least = fmin(least, d);
+            assert_int_equal(hands_shape_plane_distance(&b.part[i].shape, v3_make(0, 0, 1), 0, &d, NULL, NULL), HANDS_OK);
+            least = fmin(least, d);
+        }
+        int o2 = hands_finger_offset((hands_finger)f), at_pinch = 1;
+        for (int j = 0; j < HANDS_FINGER_DOF; j++)
+            at_pinch &= fabs(p.preshape.q[o2 + j] - sys.posture[hands_pinch_posture((hands_finger)f)].q[o2 + j]) < 1e-12;
+        print_message("finger %d: %.2f mm from the block or the table%s\n", f, 1e3 * least, at_pinch ? " (its pinch)" : "");
+        assert_true(least >= keep - 1e-6);
+        assert_true(least <= keep + 0.002 || at_pinch);
+        others++;
+    }
+    assert_true(others >= 1);
+    free_world(&w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -290,6 +334,7 @@ int main(void)
         cmocka_unit_test(test_forced_structure),
         cmocka_unit_test(test_power_by_weight),
         cmocka_unit_test(test_power_wrap_of_a_short_cylinder),
+        cmocka_unit_test(test_other_fingers_touch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
