@@ -239,23 +239,57 @@ static double along(v3 a, v3 b, double t, double R)
     return circle_distance(v3_lerp(a, b, t), R, &on);
 }
 
-/* Golden-section minimum of along() in [lo, hi], to 1e-9 of the segment (1e-10 m on a hand's
- * link: the distance, flat at its minimum, is then exact to rounding). */
+/* The minimum of along() in [lo, hi], to 1e-9 of the segment (1e-10 m on a hand's link), by
+ * Brent's method (golden sections, parabolic steps where they fit) on its square: smooth even
+ * where the capsule's core crosses the circle, so the parabolas converge in ~10 steps where
+ * golden sections alone took 40. */
 static double golden(v3 a, v3 b, double R, double lo, double hi)
 {
-    const double g = 0.5 * (sqrt(5.0) - 1);
-    double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-    double f1 = along(a, b, x1, R), f2 = along(a, b, x2, R);
-    while (hi - lo > 1e-9) {
-        if (f1 <= f2) {
-            hi = x2, x2 = x1, f2 = f1;
-            x1 = hi - g * (hi - lo), f1 = along(a, b, x1, R);
+    const double C = 0.3819660112501051, tol = 5e-10;
+    double x = lo + C * (hi - lo), w = x, v = x, d = 0, e = 0;
+    double fx = along(a, b, x, R), fw, fv;
+    fx *= fx, fw = fv = fx;
+    for (int it = 0; it < 100; it++) {
+        double m = 0.5 * (lo + hi);
+        if (fabs(x - m) <= 2 * tol - 0.5 * (hi - lo))
+            break;
+        int golden_step = 1;
+        if (fabs(e) > tol) { /* a parabola through x, w, v */
+            double r = (x - w) * (fx - fv), q = (x - v) * (fx - fw), p = (x - v) * q - (x - w) * r;
+            q = 2 * (q - r);
+            if (q > 0)
+                p = -p;
+            q = fabs(q);
+            double last = e;
+            e = d;
+            if (fabs(p) < fabs(0.5 * q * last) && p > q * (lo - x) && p < q * (hi - x)) {
+                d = p / q, golden_step = 0;
+                if (x + d - lo < 2 * tol || hi - (x + d) < 2 * tol)
+                    d = m > x ? tol : -tol;
+            }
+        }
+        if (golden_step)
+            e = x >= m ? lo - x : hi - x, d = C * e;
+        double u = fabs(d) >= tol ? x + d : x + (d > 0 ? tol : -tol), fu = along(a, b, u, R);
+        fu *= fu;
+        if (fu <= fx) {
+            if (u >= x)
+                lo = x;
+            else
+                hi = x;
+            v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
         } else {
-            lo = x1, x1 = x2, f1 = f2;
-            x2 = lo + g * (hi - lo), f2 = along(a, b, x2, R);
+            if (u < x)
+                lo = u;
+            else
+                hi = u;
+            if (fu <= fw || w == x)
+                v = w, fv = fw, w = u, fw = fu;
+            else if (fu <= fv || v == x || v == w)
+                v = u, fv = fu;
         }
     }
-    return 0.5 * (lo + hi);
+    return x;
 }
 
 hands_status hands_capsule_torus_distance(const hands_capsule *capsule, const hands_primitive *torus,

@@ -282,6 +282,8 @@ typedef struct context {
     hands_arm_ik_workspace *ws;
     const hands_system_postures *sys;
     hands_arm_pose start;
+    hands_body rest; /* the hand at rest in its palm frame */
+    int rest_palm;   /* its palm's part */
     preshape_cache cache;
 } context;
 
@@ -333,16 +335,19 @@ static double room_along(const context *x, const hands_candidate *c)
 /* A wrap whose open hand would come nearer the support plane than the fifth of the clearance
  * its digits keep (a standing object's lower side) goes up until it does not: the hand does not
  * slide its little finger under a mug (closing, a digit stops at the table as at the object). */
-static hands_status lift_off_support(const hands_plan_input *in, const hands_hand_state *s, double clearance,
-                                     hands_transform *palm, hands_error *err)
+static hands_status lift_off_support(const context *x, double clearance, hands_transform *palm, hands_error *err)
 {
+    const hands_plan_input *in = x->in;
     if (!in->support || in->support->kind != HANDS_SUPPORT_PLANE)
         return HANDS_OK;
-    hands_body b;
+    hands_body b = x->rest; /* the hand at rest moved, not rebuilt */
+    for (int i = 0; i < b.count; i++) {
+        b.part[i].shape.pose = xform_mul(*palm, b.part[i].shape.pose);
+        b.part[i].capsule.p0 = xform_apply(*palm, b.part[i].capsule.p0);
+        b.part[i].capsule.p1 = xform_apply(*palm, b.part[i].capsule.p1);
+    }
     double d;
-    hands_status st = hands_body_of_hand(in->hand, s, palm, &b, err);
-    if (st == HANDS_OK)
-        st = hands_body_plane_distance(&b, v3_make(0, 0, 1), in->support->height, &d, NULL, err);
+    hands_status st = hands_body_plane_distance(&b, v3_make(0, 0, 1), in->support->height, &d, NULL, err);
     if (st == HANDS_OK && d < 0.2 * clearance)
         palm->pos.z += 0.2 * clearance - d;
     return st;
@@ -364,10 +369,10 @@ static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, hands_
         v3 a = quat_rotate(target->pose.rot, v3_make(0, 0, 1));
         at = v3_madd(at, a, -v3_dot(v3_sub(at, target->pose.pos), a));
     }
-    if (power && (*st = hands__plan_wrap_place(in->hand, x->sys, target, at, c->pinch, side, x->o->clearance,
-                                               &placed->state, palm, err)) != HANDS_OK)
+    if (power && (*st = hands__plan_wrap_place(in->hand, x->sys, &x->rest.part[x->rest_palm], target, at, c->pinch,
+                                               side, x->o->clearance, &placed->state, palm, err)) != HANDS_OK)
         return 0;
-    if (power && (*st = lift_off_support(in, &placed->state, x->o->clearance, palm, err)) != HANDS_OK)
+    if (power && (*st = lift_off_support(x, x->o->clearance, palm, err)) != HANDS_OK)
         return 0;
     if (!reach_pose(in, x->ws, power, palm, q, excess, st, err))
         return 0;
@@ -636,6 +641,9 @@ hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_option
         hands_arm_default_rest(q0);
     if ((st = hands_arm_fk(in->arm, q0, &x.start, err)) != HANDS_OK)
         return st;
+    if ((st = hands_body_of_hand(in->hand, &x.sys->posture[HANDS_POSTURE_REST], NULL, &x.rest, err)) != HANDS_OK)
+        return st;
+    x.rest_palm = hands_body_find(&x.rest, HANDS_BODY_PALM, -1, -1);
 
     unsigned char passed[HANDS_CANDIDATE_MAX];
     for (int i = 0; i < out->count; i++)

@@ -4,6 +4,7 @@
 
 #include <stdbool.h>
 
+#include "hands/body.h"
 #include "hands/plan.h"
 
 /* Appends the geometry of part's candidates (contacts, normals, pinch, palm side, gap, free
@@ -17,9 +18,11 @@ bool hands__plan_families(const hands_plan_part *part, int part_index, hands_axi
  * hand at rest (state, palm_pose; errors as hands_plan_wrap's), then every digit closed onto it
  * (state), each stopping as it comes as near the support plane (NULL: none; a box support is
  * not looked at) as the target. The palm does not move in the second half, so the arm can be
- * tested in between. */
+ * tested in between. palm_local: the palm's part of the hand at rest in its palm frame
+ * (hands_body_of_hand with no pose), to reuse; NULL: made here. */
 hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_system_postures *sys,
-                                    const hands_primitive *target, hands_vec3 center, hands_vec3 pinch,
+                                    const hands_body_part *palm_local, const hands_primitive *target,
+                                    hands_vec3 center, hands_vec3 pinch,
                                     hands_vec3 palm_side, double clearance, hands_hand_state *state,
                                     hands_transform *palm_pose, hands_error *err);
 void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_postures *sys,

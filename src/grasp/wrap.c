@@ -96,8 +96,9 @@ static void close_digit(const hands_hand_model *model, const hands_system_postur
 /* The palm frame with its back toward palm_side and the fingers along pinch (across palm_side),
  * so that a cylinder's axis lies across the palm, at `center` in front of the distal half of
  * the palm and `away` beyond the palm's surface. */
-static hands_transform wrap_frame(const hands_hand_model *model, const hands_hand_state *state, hands_vec3 center,
-                                  hands_vec3 pinch, hands_vec3 palm_side, double away, hands_body_part *palm_part)
+static hands_transform wrap_frame(const hands_hand_model *model, const hands_hand_state *state,
+                                  const hands_body_part *palm_local, hands_vec3 center, hands_vec3 pinch,
+                                  hands_vec3 palm_side, double away, hands_body_part *palm_part)
 {
     v3 z = palm_side, x = v3_normalize_or(v3_madd(pinch, z, -v3_dot(pinch, z)), v3_make(0, 0, 0)), y = v3_cross(z, x);
     m3 r = {{{x.x, y.x, z.x}, {x.y, y.y, z.y}, {x.z, y.z, z.z}}};
@@ -107,8 +108,12 @@ static hands_transform wrap_frame(const hands_hand_model *model, const hands_han
     memset(palm_part, 0, sizeof *palm_part);
     palm_part->kind = HANDS_BODY_PALM;
     palm_part->shape = hands_shape_box(v3_make(0.04, 0.04, 0.01), id);
-    if (hands_body_of_hand(model, state, &id, &b, NULL) == HANDS_OK) {
-        *palm_part = b.part[hands_body_find(&b, HANDS_BODY_PALM, -1, -1)];
+    int have = palm_local != NULL;
+    if (have)
+        *palm_part = *palm_local;
+    else if (hands_body_of_hand(model, state, &id, &b, NULL) == HANDS_OK)
+        *palm_part = b.part[hands_body_find(&b, HANDS_BODY_PALM, -1, -1)], have = 1;
+    if (have) {
         const hands_shape *palm = &palm_part->shape;
         at = v3_make(palm->pose.pos.x + palm->half_extents.x, palm->pose.pos.y,
                      palm->pose.pos.z - palm->half_extents.z - away);
@@ -118,7 +123,7 @@ static hands_transform wrap_frame(const hands_hand_model *model, const hands_han
 }
 
 hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_system_postures *sys,
-                                    const hands_primitive *target, hands_vec3 center, hands_vec3 pinch,
+                                    const hands_body_part *palm_local, const hands_primitive *target, hands_vec3 center, hands_vec3 pinch,
                                     hands_vec3 palm_side, double clearance, hands_hand_state *state,
                                     hands_transform *palm_pose, hands_error *err)
 {
@@ -130,7 +135,7 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
         return st;
     *state = sys->posture[HANDS_POSTURE_REST];
     hands_body_part local, placed;
-    *palm_pose = wrap_frame(model, state, center, pinch, palm_side, 0.1, &local);
+    *palm_pose = wrap_frame(model, state, palm_local, center, pinch, palm_side, 0.1, &local);
     placed = local;
     for (int i = 0; i < 4; i++) { /* the palm to `clearance` from the object, along the palm side */
         double d = -INFINITY; /* the palm's box moves with the palm frame: no body to rebuild */
@@ -157,7 +162,7 @@ hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_p
                              hands_hand_state *state, hands_transform *palm_pose, hands_error *err)
 {
     hands_status st =
-        hands__plan_wrap_place(model, sys, target, center, pinch, palm_side, clearance, state, palm_pose, err);
+        hands__plan_wrap_place(model, sys, NULL, target, center, pinch, palm_side, clearance, state, palm_pose, err);
     if (st == HANDS_OK)
         hands__plan_wrap_close(model, sys, target, NULL, palm_pose, clearance, state);
     return st;
