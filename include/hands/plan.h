@@ -269,24 +269,35 @@ double hands_structure_strength(hands_structure s, hands_grasp_mode mode, double
  * (hands_plan_candidates), then for each candidate still feasible its structure, preshape and
  * nominal palm pose (the pinch line through the candidate's centre, the palm square to its
  * side), whose cost ranks it; then, in that order, test 5 (the shoulder-wrist distance within
- * the arm length, hands_arm_length, and the arm IK reaching the palm pose inside its limits)
- * and test 6 (the preshaped hand and the arm clear of the support, the obstacles and the
- * object's parts), test 5 first (the fingers settle only on a pose the arm reaches). The palm's side is taken give or take a roll about the pinch line of up to
- * 45 degrees (0, +-15, +-30, +-45 tried in turn, with the preshape opened by 1, 2 and 3
- * clearances, the pinch line moved toward the palm when the fingers would cut the far edge):
- * the first pose that passes both tests is the candidate's, with its cost. Test 5 is the
- * wrist's bend bound (hands_arm_ik_bend_excess), then the closed-form screen
- * (hands_arm_ik_screen, 12 swivel samples): the pose it reaches is the arm's;
- * a power wrap's pose it misses, its angles outside the limits by at most 0.1 rad, gets a short
- * least-squares solve from them (15 iterations), whose miss within 3 mm and 0.1 rad is taken (the palm moved to the pose reached). A
- * power wrap is tried at one clearance (it does not use the preshape). The first candidate to pass (evaluate_all: the cheapest of all that pass, ties
- * to the lower index) or the picked one is chosen. The grasp mode (AUTO): power when holding
- * the object by its weight needs more than 0.3 of the chosen structure's strength (sustained
- * holding; the force with a safety factor of 2 over two opposing contacts: 2 m g / (2
- * friction)), else the preferred one. ws: the arm IK's scratch. HANDS_ERR_UNREACHABLE when no
- * candidate is feasible (the message counts the rejections by test) or the picked one is
- * rejected (the message names its test); HANDS_ERR_INVALID_ARGUMENT for bad input. No
- * allocation. */
+ * the arm length, hands_arm_length, and the arm reaching the palm pose inside its limits) and
+ * test 6 (the preshaped hand and the arm clear of the support, the obstacles and the object's
+ * parts).
+ * Poses: the palm's side is taken give or take a roll about the pinch line of up to 45 degrees
+ * (0, +-15, +-30, +-45 in turn, a roll further one way skipped when the arm's limit excess did
+ * not shrink that way), with the preshape opened by 1, 2 and 3 clearances and the pinch line
+ * moved toward the palm when the fingers would cut a face's far edge; the first pose that
+ * passes both tests is the candidate's, with its cost.
+ * Test 5: the wrist's bend bound (hands_arm_ik_bend_excess), then the closed-form screen
+ * (hands_arm_ik_screen, 12 swivel samples), whose angles are the arm's; a power wrap's pose it
+ * misses, its angles outside the limits by at most 0.1 rad, gets a short least-squares solve
+ * from them (15 iterations), whose miss within 3 mm and 0.1 rad is taken (the palm moved to the
+ * pose reached).
+ * Test 6, on a pose that passed test 5: first the parts that will not move (the palm, the
+ * thumb, the pinch finger, the metacarpals, the arm); then the structure's other fingers move
+ * from rest toward their relaxed pinch until they come within clearance / 5 of the object or
+ * the support (4.4.4; opened toward flat when they cut in at rest) and the whole hand is tested.
+ * Power: the wrap (hands_plan_wrap) at one clearance (it does not use the preshape); a side
+ * wrap of a cylinder is centred on its height, every wrap lifted until the open hand keeps
+ * clearance / 5 from a support plane, and its digits stop at that plane as at the object; the
+ * chosen wrap's structure is five-TIMRL unless forced.
+ * The first candidate to pass (evaluate_all: the cheapest of all that pass, ties to the lower
+ * index) or the picked one is chosen. The grasp mode (AUTO): the goal's modes in turn, then
+ * power; power also when holding the object by its weight needs more than 0.3 of the chosen
+ * structure's strength (sustained holding; the force with a safety factor of 2 over two
+ * opposing contacts: 2 m g / (2 friction)). ws: the arm IK's scratch (the wrap's short solves).
+ * HANDS_ERR_UNREACHABLE when no candidate is feasible (the message counts the rejections by
+ * test) or the picked one is rejected (the message names its test);
+ * HANDS_ERR_INVALID_ARGUMENT for bad input. No allocation. */
 hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_options *opts, hands_arm_ik_workspace *ws,
                              hands_plan *out, hands_error *err);
 
@@ -348,11 +359,11 @@ hands_status hands_plan_place(const hands_hand_model *model, const hands_preshap
  * fingers along pinch (made perpendicular to palm_side), `center` (world) in front of the
  * distal half of the palm, so that a cylinder whose axis is across pinch lies across the palm;
  * the hand moved along palm_side until the palm is `clearance` (m) from target; then each
- * finger and last the thumb closed from rest toward the fist (or opened toward flat where it
- * cuts into the target) to the last posture that keeps clearance / 5 from the target (3 mm at the
- * planner's default: the fingers end at the surface, not over it), by
- * tenths of the path, then bisection to 1e-3 of it. A digit clear nowhere on its path stays at
- * rest. state and palm_pose receive the result. No allocation. HANDS_ERR_INVALID_ARGUMENT for
+ * finger and last the thumb closed from rest toward the fist, by tenths of the path to the
+ * first contact, then bisected to 1e-3 of it, to the last posture that keeps clearance / 5 from
+ * the target (3 mm at the planner's default: the fingers end at the surface, not over it); a
+ * digit that cuts into the target at rest opens toward flat (the thumb: its widest opposition)
+ * to the first posture that keeps it. A digit clear nowhere on its path stays at rest. state and palm_pose receive the result. No allocation. HANDS_ERR_INVALID_ARGUMENT for
  * bad input (pinch along palm_side among it). */
 hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
                              hands_vec3 center, hands_vec3 pinch, hands_vec3 palm_side, double clearance,
