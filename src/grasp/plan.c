@@ -505,6 +505,27 @@ static hands_status gather_candidates(const hands_plan_input *in, const hands_pl
     return HANDS_OK;
 }
 
+/* A power wrap of a cylinder's side is centred on its height: the candidates at its three
+ * heights with the same pinch and palm side make the same poses. The k-th in order takes the
+ * rejection of such a twin tested before it (1); a twin that passed is not copied (its
+ * preshape and arm are not kept), the candidate is tested itself (0). */
+static int same_wrap_rejected(const context *x, hands_plan *out, const int *order, int k)
+{
+    hands_candidate *c = &out->candidates[order[k]];
+    if (x->mode != HANDS_GRASP_MODE_POWER || c->family != HANDS_FAMILY_SIDE ||
+        x->in->parts[c->part].primitive.type != HANDS_PRIMITIVE_CYLINDER)
+        return 0;
+    for (int j = 0; j < k; j++) {
+        const hands_candidate *t = &out->candidates[order[j]];
+        if (t->part == c->part && t->family == HANDS_FAMILY_SIDE && t->status == HANDS_CANDIDATE_REJECTED &&
+            v3_dist(t->pinch, c->pinch) < 1e-12 && v3_dist(t->palm, c->palm) < 1e-12) {
+            reject(c, t->rejected_by, t->numbers[0], t->numbers[1], t->numbers[2]);
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* Tests 5 and 6 in the order of the nominal costs: on all, or until one passes. */
 static hands_status verify(context *x, hands_plan *out, int *best, hands_error *err)
 {
@@ -517,6 +538,8 @@ static hands_status verify(context *x, hands_plan *out, int *best, hands_error *
             c->status = HANDS_CANDIDATE_UNTESTED;
             continue;
         }
+        if (same_wrap_rejected(x, out, order, k))
+            continue;
         hands_preshape pre;
         double q[HANDS_ARM_JOINTS];
         hands_status st = evaluate(x, c, &pre, q, err);
