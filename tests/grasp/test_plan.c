@@ -326,6 +326,21 @@ static void test_other_fingers_touch(void **state)
     free_world(&w);
 }
 
+/* A plan allocates nothing: a pinch of a block and a power wrap of a cylinder, with the arm's
+ * workspace made beforehand. */
+static void test_no_allocation(void **state)
+{
+    (void)state;
+    world w;
+    make_world(&w, v3_make(0.1, -0.2, 0.03), v3_make(0.04, 0.05, 0.06));
+    static hands_plan p;
+    hands_plan_options o = hands_plan_options_defaults();
+    assert_no_allocation(assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &p, NULL), HANDS_OK));
+    o.mode = HANDS_GRASP_MODE_POWER;
+    assert_no_allocation(assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &p, NULL), HANDS_OK));
+    free_world(&w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -335,6 +350,7 @@ int main(void)
         cmocka_unit_test(test_power_by_weight),
         cmocka_unit_test(test_power_wrap_of_a_short_cylinder),
         cmocka_unit_test(test_other_fingers_touch),
+        cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
