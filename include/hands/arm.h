@@ -283,7 +283,9 @@ hands_status hands_arm_ik_solve(const hands_arm_model *m, hands_arm_ik_workspace
  * HANDS_ARM_IK_POSITION_TOLERANCE and HANDS_ARM_IK_ANGLE_TOLERANCE inside the limits: the pose
  * hands_arm_ik_solve with as many swivel samples returns (its polish has nothing left to do).
  * Returns 0 otherwise (q then holds the seed, possibly outside the limits): the wrist is out of
- * the elbow's range, or no sampled swivel angle keeps every joint within its limits; the full
+ * the elbow's range, or no sampled swivel angle keeps every joint within its limits (refused
+ * at once, without the search's refinements, when every sample leaves them by more than 0.05
+ * rad^2, summed squares: 1981 of 2000 FK-of-random-in-limit-angle poses pass at 12 samples); the full
  * solve may still reach a target whose feasible swivel interval is narrower than the samples
  * (one at the edge of the arm's range), and finds the nearest pose of one that is unreachable. No allocation; NULL or non-finite arguments return 0. */
 int hands_arm_ik_screen(const hands_arm_model *m, const hands_transform *target, int samples, double *q);

@@ -139,6 +139,8 @@ hands_status hands_arm_ik_solve(const hands_arm_model *m, hands_arm_ik_workspace
     return HANDS_OK;
 }
 
+#define SCREEN_REFUSE 0.05 /* rad^2 of hands__arm_violation */
+
 int hands_arm_ik_screen(const hands_arm_model *m, const hands_transform *target, int samples, double *q)
 {
     if (!m || !target || !q || samples < 8 || samples > 256 || check_target(target, NULL) != HANDS_OK)
@@ -150,6 +152,10 @@ int hands_arm_ik_screen(const hands_arm_model *m, const hands_transform *target,
         hands__arm_seed_coarse(m, &t, 8, q);
         return 0;
     }
+    /* a quick refusal: no sample within 0.05 rad^2 of the limits (a joint 0.22 rad beyond)
+     * leaves the search's refinements nothing to find but a window too narrow to matter */
+    if (hands__arm_seed_least_violation(m, &t, samples, q) > SCREEN_REFUSE)
+        return 0;
     hands__arm_seed_coarse(m, &t, samples, q);
     if (hands__arm_violation(m, q) > 0)
         return 0;

@@ -15,6 +15,8 @@
  *   frame 4                       x4 = c3 x3 + s3 y3, z4 = -forearm direction
  *   in frame 4 coordinates: palm Z = (c5 s4, -c5 c4, -s5), frame 6 x = (-s5 s4, s5 c4, -c5),
  *   frame 6 y = (c4, s4, 0), and palm X = c6 x6 + s6 y6. */
+#include <string.h>
+
 #include "kin/arm_model.h"
 
 typedef struct seed_ctx {
@@ -310,6 +312,20 @@ double hands__arm_seed(const hands_arm_model *m, const rframe *target, int sampl
         keep_best(&psi, &f, pf, ff);
     }
     return solve_at(&s, psi, q);
+}
+
+double hands__arm_seed_least_violation(const hands_arm_model *m, const rframe *target, int samples, double *q)
+{
+    seed_ctx s;
+    setup(&s, m, target);
+    double tmp[HANDS_ARM_JOINTS], least = INFINITY;
+    for (int k = 0; k < samples && least > 0; k++) {
+        solve_at(&s, 2 * HANDS_PI * k / samples, tmp);
+        double v = hands__arm_violation(m, tmp);
+        if (v < least)
+            least = v, memcpy(q, tmp, sizeof tmp);
+    }
+    return least;
 }
 
 double hands__arm_seed_coarse(const hands_arm_model *m, const rframe *target, int samples, double *q)

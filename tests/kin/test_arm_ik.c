@@ -391,7 +391,7 @@ static void test_screen_agrees_with_the_solve(void **state)
             assert_near(r.q[j], s[j], 1e-6);
     }
     print_message("screen: %d of 2000 random reachable poses\n", screened);
-    assert_true(screened > 1900); /* few poses are edge cases */
+    assert_true(screened > 1950); /* few poses are edge cases (1981 when written) */
     double q[7];
     hands_transform far = {{cos(PI / 4), sin(PI / 4), 0, 0}, {0.70, -0.15, 0.30}};
     hands_transform back = {{0, 0, 0, 1}, {-0.30 + 0.58, -0.15, 0.30}};
