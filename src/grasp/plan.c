@@ -7,7 +7,7 @@
 #include "core/error.h"
 #include "core/vecmath.h"
 #include "hands/body.h"
-#include "hands/plan.h"
+#include "grasp/plan_internal.h"
 
 double hands_structure_strength(hands_structure s, hands_grasp_mode mode, double hand_length)
 {
@@ -83,92 +83,167 @@ static void reject(hands_candidate *c, hands_plan_test t, double a, double b, do
  * shifts of the pinch line toward the palm, as fractions of how far the thumb's face reaches
  * that way. */
 #define ROLLS 7
-static const int IK_ITERATIONS = 15, IK_SWIVELS = 12; /* a screening solve; a near miss is solved again fully */
+static const int IK_ITERATIONS = 15, IK_SWIVELS = 12; /* the screen's swivel samples, a wrap's short solve */
+/* rad: a wrap's pose whose closed-form solution leaves the limits by more gets no solve (a miss
+ * within 0.1 rad of the wrist's angle needs the joints about that close to their limits) */
+static const double SLACK_EXCESS = 0.1;
 #define SHIFTS 4
 static const double rolls[ROLLS] = {0, 0.2618, -0.2618, 0.5236, -0.5236, 0.7854, -0.7854};
 static const double shifts[SHIFTS] = {0, 0.3, 0.6, 0.9};
 
-/* Least distance of digit f's parts (hand at palm) to the target and the support. */
+/* Least distance of digit f's links (hand at palm) to the object's parts and the support. */
 static double finger_clearance(const hands_plan_input *in, const hands_hand_state *s, const hands_transform *palm,
                                hands_finger f)
 {
     hands_body b;
     if (hands_body_of_hand(in->hand, s, palm, &b, NULL) != HANDS_OK)
         return -INFINITY;
-    double least = INFINITY;
-    for (int i = 0; i < b.count; i++) {
-        const hands_body_part *part = &b.part[i];
-        if (part->kind != HANDS_BODY_LINK || part->digit != (int)f)
-            continue;
-        double d;
-        for (int k = 0; k < in->part_count; k++)
-            if (hands_body_part_primitive_distance(part, &in->parts[k].primitive, &d, NULL) == HANDS_OK)
-                least = fmin(least, d);
-        if (in->support && in->support->kind == HANDS_SUPPORT_PLANE &&
-            hands_shape_plane_distance(&part->shape, v3_make(0, 0, 1), in->support->height, &d, NULL, NULL) == HANDS_OK)
+    int n = 0;
+    for (int i = 0; i < b.count; i++)
+        if (b.part[i].kind == HANDS_BODY_LINK && b.part[i].digit == (int)f)
+            b.part[n++] = b.part[i];
+    b.count = n;
+    double least = INFINITY, d;
+    for (int k = 0; k < in->part_count; k++)
+        if (hands_body_primitive_distance(&b, &in->parts[k].primitive, &d, NULL, NULL) == HANDS_OK)
             least = fmin(least, d);
-    }
+    if (in->support && in->support->kind == HANDS_SUPPORT_PLANE &&
+        hands_body_plane_distance(&b, v3_make(0, 0, 1), in->support->height, &d, NULL, NULL) == HANDS_OK)
+        least = fmin(least, d);
     return least;
 }
 
-/* The structure's other fingers (4.4.4: they move toward their relaxed pinch until they touch
- * the primitive): each one that would cut into the target or the support at the placed
- * preshape closes toward its relaxed pinch, in fifths, to the first posture clear of both. */
+/* Finger f at t on its path: rest -> its relaxed pinch for t in [0, 1], rest -> flat for t in
+ * [-1, 0). */
+static void finger_at(const hands_system_postures *sys, hands_finger f, double t, hands_hand_state *s)
+{
+    int o = hands_finger_offset(f);
+    const double *rest = sys->posture[HANDS_POSTURE_REST].q + o;
+    const double *to = sys->posture[t >= 0 ? hands_pinch_posture(f) : HANDS_POSTURE_FLAT].q + o;
+    for (int j = 0; j < HANDS_FINGER_DOF; j++)
+        s->q[o + j] = rest[j] + fabs(t) * (to[j] - rest[j]);
+}
+
+/* The structure's other fingers (4.4.4: they move from rest toward their relaxed pinch until
+ * they touch the primitive): each closes from rest by tenths, then bisected to 1e-3 of its path,
+ * to the last posture `keep` from the object's parts and the support (its relaxed pinch when it
+ * touches nothing); one that cuts in at rest opens toward flat to the first posture that keeps
+ * it; one clear nowhere keeps the preshape's posture (test 6 then judges the pose). */
 static void settle_fingers(const hands_plan_input *in, const hands_system_postures *sys, hands_structure st,
-                           const hands_transform *palm, hands_preshape *pre)
+                           const hands_transform *palm, double keep, hands_preshape *pre)
 {
     unsigned bits = hands_structure_fingers(st) & ~HANDS_FINGER_BIT_THUMB;
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
         if (!(bits & (1u << f)) || f == (int)pre->pinch_finger)
             continue;
-        int o = hands_finger_offset((hands_finger)f);
+        hands_finger g = (hands_finger)f;
+        int o = hands_finger_offset(g);
         double from[HANDS_FINGER_DOF];
-        const double *to = sys->posture[hands_pinch_posture((hands_finger)f)].q + o;
         memcpy(from, pre->state.q + o, sizeof from);
-        for (int k = 0; k <= 5; k++) {
-            for (int j = 0; j < HANDS_FINGER_DOF; j++)
-                pre->state.q[o + j] = from[j] + 0.2 * k * (to[j] - from[j]);
-            if (finger_clearance(in, &pre->state, palm, (hands_finger)f) >= 0)
-                break;
+#define CLEAR_AT(t) (finger_at(sys, g, (t), &pre->state), finger_clearance(in, &pre->state, palm, g) >= keep)
+        double lo = 0, hi = NAN; /* the most closed clear step, and the next, not clear */
+        if (CLEAR_AT(0)) {
+            for (int k = 1; k <= 10 && isnan(hi); k++) {
+                if (CLEAR_AT(0.1 * k))
+                    lo = 0.1 * k;
+                else
+                    hi = 0.1 * k;
+            }
+        } else {
+            hi = 0, lo = NAN;
+            for (int k = 1; k <= 10 && isnan(lo); k++) {
+                if (CLEAR_AT(-0.1 * k))
+                    lo = -0.1 * k;
+                else
+                    hi = -0.1 * k;
+            }
         }
+        if (isnan(lo)) {
+            memcpy(pre->state.q + o, from, sizeof from);
+            continue;
+        }
+        for (int i = 0; i < 7 && !isnan(hi); i++) {
+            double mid = 0.5 * (lo + hi);
+            if (CLEAR_AT(mid))
+                lo = mid;
+            else
+                hi = mid;
+        }
+#undef CLEAR_AT
+        finger_at(sys, g, lo, &pre->state);
     }
 }
 
-/* One palm pose: test 5 (*reached set when the arm IK reached it) and test 6 (clear[3]); 1 when
- * both pass, with the arm in q. `slack`: a miss within 3 mm and 0.1 rad counts as reached, the
- * pose reached replacing *palm (a power wrap has its clearance to spare). */
-static int try_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, const hands_preshape *pre, int slack,
-                    hands_transform *palm, double *q, double *clear, int *reached, double *ik_error, hands_status *st,
-                    hands_error *err)
+/* How far angles q lie outside the arm's limits: the largest excess, rad. */
+static double limit_excess(const hands_arm_model *arm, const double *q)
 {
+    const hands_arm_params *p = hands_arm_model_params(arm);
+    double e = 0;
+    for (int j = 0; j < HANDS_ARM_JOINTS; j++)
+        e = fmax(e, fmax(p->lower[j] - q[j], q[j] - p->upper[j]));
+    return e;
+}
+
+/* Test 5 on one palm pose: the arm's angles in q when it reaches. The wrist's bend bound
+ * (hands_arm_ik_bend_excess) refuses first what no forearm direction allows; then the
+ * closed-form screen (hands_arm_ik_screen) decides, *excess the least limit excess (or bend
+ * excess) of the poses so far; only
+ * with `slack` (a power wrap, which has its clearance to spare) does a pose it misses by at
+ * most SLACK_EXCESS get a short least-squares solve from the screen's angles, a miss within 3 mm and 0.1 rad counting as reached with the pose
+ * reached replacing *palm. */
+static int reach_pose(const hands_plan_input *in, hands_arm_ik_workspace *ws, int slack, hands_transform *palm,
+                      double *q, double *excess, hands_status *st, hands_error *err)
+{
+    double bend = hands_arm_ik_bend_excess(in->arm, palm);
+    if (bend > 0) { /* beyond the wrist's bend from any forearm direction: no solve at all */
+        *excess = fmin(*excess, bend);
+        return 0;
+    }
+    if (hands_arm_ik_screen(in->arm, palm, IK_SWIVELS, q)) {
+        *excess = 0;
+        return 1;
+    }
+    double e = limit_excess(in->arm, q);
+    *excess = fmin(*excess, e);
+    if (!slack || !(e <= SLACK_EXCESS))
+        return 0;
+    /* polished from the screen's solution: the closest it came */
+    double start[HANDS_ARM_JOINTS];
+    memcpy(start, q, sizeof start);
     hands_arm_ik_result ik;
     hands_arm_ik_options io = hands_arm_ik_options_defaults();
+    io.analytic_seed = 0;
+    io.start = start;
     io.max_iterations = IK_ITERATIONS;
-    io.swivel_samples = IK_SWIVELS;
     io.extra_starts = 0;
     if ((*st = hands_arm_ik_solve(in->arm, ws, palm, &io, &ik, err)) != HANDS_OK)
         return 0;
-    if (ik.status != HANDS_ARM_IK_REACHED && ik.position_error < 0.01 && /* a near miss: solve it fully */
-        (*st = hands_arm_ik_solve(in->arm, ws, palm, NULL, &ik, err)) != HANDS_OK)
-        return 0;
-    *ik_error = fmin(*ik_error, ik.position_error);
-    int near = slack && ik.position_error <= 0.003 && ik.angle_error <= 0.1;
-    if (ik.status != HANDS_ARM_IK_REACHED && !near)
-        return 0;
-    *reached = 1;
-    hands_arm_pose ap;
-    hands_body b;
-    if ((*st = hands_arm_fk(in->arm, ik.q, &ap, err)) != HANDS_OK)
-        return 0;
-    if (ik.status != HANDS_ARM_IK_REACHED)
-        *palm = ap.palm;
-    if ((*st = hands_body_of_hand(in->hand, &pre->state, palm, &b, err)) != HANDS_OK ||
-        (*st = hands_body_add_arm(&b, &ap, NULL, err)) != HANDS_OK || (*st = clearances(in, &b, clear, err)) != HANDS_OK)
-        return 0;
-    if (!(clear[0] >= 0 && clear[1] >= 0 && clear[2] >= 0))
+    if (ik.status != HANDS_ARM_IK_REACHED && !(ik.position_error <= 0.003 && ik.angle_error <= 0.1))
         return 0;
     memcpy(q, ik.q, sizeof ik.q);
+    *palm = ik.palm;
     return 1;
+}
+
+/* Test 6 on a reached pose: the hand at palm with the arm at q clear of everything (clear[3]),
+ * leaving out the links of the digits in `movable` (HANDS_FINGER_BIT_*): before they move, the
+ * rest of the hand and the arm must be clear already, whatever they do. */
+static int clear_pose(const hands_plan_input *in, const hands_hand_state *s, const hands_transform *palm,
+                      const double *q, unsigned movable, double *clear, hands_status *st, hands_error *err)
+{
+    hands_arm_pose ap;
+    hands_body b;
+    if ((*st = hands_arm_fk(in->arm, q, &ap, err)) != HANDS_OK ||
+        (*st = hands_body_of_hand(in->hand, s, palm, &b, err)) != HANDS_OK)
+        return 0;
+    int n = 0;
+    for (int i = 0; i < b.count; i++)
+        if (!(b.part[i].kind == HANDS_BODY_LINK && (movable & (1u << b.part[i].digit))))
+            b.part[n++] = b.part[i];
+    b.count = n;
+    if ((*st = hands_body_add_arm(&b, &ap, NULL, err)) != HANDS_OK || (*st = clearances(in, &b, clear, err)) != HANDS_OK)
+        return 0;
+    return clear[0] >= 0 && clear[1] >= 0 && clear[2] >= 0;
 }
 
 /* Preshapes already made in this plan, by structure, aperture: the candidates of a part share
@@ -207,6 +282,8 @@ typedef struct context {
     hands_arm_ik_workspace *ws;
     const hands_system_postures *sys;
     hands_arm_pose start;
+    hands_body rest; /* the hand at rest in its palm frame */
+    int rest_palm;   /* its palm's part */
     preshape_cache cache;
 } context;
 
@@ -255,18 +332,80 @@ static double room_along(const context *x, const hands_candidate *c)
     return e - hands_hand_model_spec(x->in->hand)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
 }
 
+/* A wrap whose open hand would come nearer the support plane than the fifth of the clearance
+ * its digits keep (a standing object's lower side) goes up until it does not: the hand does not
+ * slide its little finger under a mug (closing, a digit stops at the table as at the object). */
+static hands_status lift_off_support(const context *x, double clearance, hands_transform *palm, hands_error *err)
+{
+    const hands_plan_input *in = x->in;
+    if (!in->support || in->support->kind != HANDS_SUPPORT_PLANE)
+        return HANDS_OK;
+    hands_body b = x->rest; /* the hand at rest moved, not rebuilt */
+    for (int i = 0; i < b.count; i++) {
+        b.part[i].shape.pose = xform_mul(*palm, b.part[i].shape.pose);
+        b.part[i].capsule.p0 = xform_apply(*palm, b.part[i].capsule.p0);
+        b.part[i].capsule.p1 = xform_apply(*palm, b.part[i].capsule.p1);
+    }
+    double d;
+    hands_status st = hands_body_plane_distance(&b, v3_make(0, 0, 1), in->support->height, &d, NULL, err);
+    if (st == HANDS_OK && d < 0.2 * clearance)
+        palm->pos.z += 0.2 * clearance - d;
+    return st;
+}
+
+/* One pose of a candidate, placed: the hand's posture for it (a power wrap closes onto the
+ * part; a pinch's other fingers settle), then tests 5 and 6. The wrist's pose is tested before
+ * the fingers move, which costs the most. Returns 1 when both pass; *reached when test 5 did. */
+static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, hands_preshape *placed, hands_transform *palm,
+                    double *q, double *clear, int *reached, double *excess, hands_status *st, hands_error *err)
+{
+    const hands_plan_input *in = x->in;
+    const hands_primitive *target = &in->parts[c->part].primitive;
+    int power = x->mode == HANDS_GRASP_MODE_POWER;
+    *reached = 0;
+    if (power && c->family == HANDS_FAMILY_SIDE && target->type == HANDS_PRIMITIVE_CYLINDER) {
+        /* a wrap spans the hand's breadth along the axis: centred on the cylinder's height (a
+         * short one's, a mug's, is all the hand gets; the three heights come to one) */
+        v3 a = quat_rotate(target->pose.rot, v3_make(0, 0, 1));
+        at = v3_madd(at, a, -v3_dot(v3_sub(at, target->pose.pos), a));
+    }
+    if (power && (*st = hands__plan_wrap_place(in->hand, x->sys, &x->rest.part[x->rest_palm], target, at, c->pinch,
+                                               side, x->o->clearance, &placed->state, palm, err)) != HANDS_OK)
+        return 0;
+    if (power && (*st = lift_off_support(x, x->o->clearance, palm, err)) != HANDS_OK)
+        return 0;
+    if (!reach_pose(in, x->ws, power, palm, q, excess, st, err))
+        return 0;
+    *reached = 1;
+    unsigned movable = power ? (1u << HANDS_FINGER_COUNT) - 1
+                             : hands_structure_fingers(c->structure) & ~HANDS_FINGER_BIT_THUMB &
+                                   ~(1u << placed->pinch_finger);
+    if (!clear_pose(in, &placed->state, palm, q, movable, clear, st, err))
+        return 0;
+    if (power)
+        hands__plan_wrap_close(in->hand, x->sys, target, in->support, palm, x->o->clearance, &placed->state);
+    else
+        settle_fingers(in, x->sys, c->structure, palm, 0.2 * x->o->clearance, placed);
+    return clear_pose(in, &placed->state, palm, q, 0, clear, st, err);
+}
+
 /* Tests 5 and 6 on a prepared candidate; the preshape and arm of the pose that passed in *pre
- * and q, with its wrist and cost. */
+ * and q, with its wrist and cost. A power wrap does not use the preshape: one clearance. */
 static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre, double *q, hands_error *err)
 {
     const hands_plan_input *in = x->in;
-    double limit = hands_arm_length(in->arm), clear[3] = {0}, reach = 0, ik_error = INFINITY, room = room_along(x, c);
-    int reached = 0;
+    double limit = hands_arm_length(in->arm), clear[3] = {0}, reach = 0, excess = INFINITY, room = room_along(x, c);
+    int reached = 0, widths = x->mode == HANDS_GRASP_MODE_POWER ? 1 : 3;
     hands_status st = HANDS_OK;
-    for (int k = 1; k <= 3; k++) {
+    for (int k = 1; k <= widths; k++) {
         if (preshape(&x->cache, in, x->sys, c->structure, c->gap + k * x->o->clearance, pre) != HANDS_OK)
             break;
+        double ex[ROLLS]; /* the limit excess of each roll's unshifted pose the arm missed, else NAN */
         for (int r = 0; r < ROLLS; r++) {
+            ex[r] = NAN;
+            /* a roll further the way the arm's limit excess did not shrink will not reach */
+            if (r >= 3 && ex[r - 2] >= ex[r >= 5 ? r - 4 : 0])
+                continue;
             /* the palm side turned about the pinch line: the sides are where the palm is, give
              * or take the roll the arm needs */
             v3 side = quat_rotate(quat_from_axis_angle(c->pinch, rolls[r]), c->palm);
@@ -282,14 +421,12 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                     continue;
                 int here = 0;
                 hands_preshape placed = *pre;
-                if (x->mode == HANDS_GRASP_MODE_POWER &&
-                    (st = hands_plan_wrap(in->hand, x->sys, &in->parts[c->part].primitive, at, c->pinch, side,
-                                          x->o->clearance, &placed.state, &palm, err)) != HANDS_OK)
-                    return st;
-                if (x->mode != HANDS_GRASP_MODE_POWER)
-                    settle_fingers(in, x->sys, c->structure, &palm, &placed);
-                if (try_pose(in, x->ws, &placed, x->mode == HANDS_GRASP_MODE_POWER, &palm, q, clear, &here, &ik_error, &st,
-                             err)) {
+                double e = INFINITY;
+                int ok = try_pose(x, c, at, side, &placed, &palm, q, clear, &here, &e, &st, err);
+                excess = fmin(excess, e);
+                if (!here && h == 0)
+                    ex[r] = e;
+                if (ok) {
                     *pre = placed;
                     c->wrist = palm;
                     c->numbers[0] = clear[0], c->numbers[1] = clear[1], c->numbers[2] = clear[2];
@@ -307,7 +444,7 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
             break;
     }
     if (!reached)
-        reject(c, HANDS_TEST_WRIST, reach, limit, ik_error);
+        reject(c, HANDS_TEST_WRIST, reach, limit, excess);
     else
         reject(c, HANDS_TEST_CLEAR, clear[0], clear[1], clear[2]);
     c->cost = INFINITY;
@@ -368,6 +505,27 @@ static hands_status gather_candidates(const hands_plan_input *in, const hands_pl
     return HANDS_OK;
 }
 
+/* A power wrap of a cylinder's side is centred on its height: the candidates at its three
+ * heights with the same pinch and palm side make the same poses. The k-th in order takes the
+ * rejection of such a twin tested before it (1); a twin that passed is not copied (its
+ * preshape and arm are not kept), the candidate is tested itself (0). */
+static int same_wrap_rejected(const context *x, hands_plan *out, const int *order, int k)
+{
+    hands_candidate *c = &out->candidates[order[k]];
+    if (x->mode != HANDS_GRASP_MODE_POWER || c->family != HANDS_FAMILY_SIDE ||
+        x->in->parts[c->part].primitive.type != HANDS_PRIMITIVE_CYLINDER)
+        return 0;
+    for (int j = 0; j < k; j++) {
+        const hands_candidate *t = &out->candidates[order[j]];
+        if (t->part == c->part && t->family == HANDS_FAMILY_SIDE && t->status == HANDS_CANDIDATE_REJECTED &&
+            v3_dist(t->pinch, c->pinch) < 1e-12 && v3_dist(t->palm, c->palm) < 1e-12) {
+            reject(c, t->rejected_by, t->numbers[0], t->numbers[1], t->numbers[2]);
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* Tests 5 and 6 in the order of the nominal costs: on all, or until one passes. */
 static hands_status verify(context *x, hands_plan *out, int *best, hands_error *err)
 {
@@ -380,6 +538,8 @@ static hands_status verify(context *x, hands_plan *out, int *best, hands_error *
             c->status = HANDS_CANDIDATE_UNTESTED;
             continue;
         }
+        if (same_wrap_rejected(x, out, order, k))
+            continue;
         hands_preshape pre;
         double q[HANDS_ARM_JOINTS];
         hands_status st = evaluate(x, c, &pre, q, err);
@@ -504,6 +664,10 @@ hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_option
         hands_arm_default_rest(q0);
     if ((st = hands_arm_fk(in->arm, q0, &x.start, err)) != HANDS_OK)
         return st;
+    if ((st = hands_body_of_hand(in->hand, &x.sys->posture[HANDS_POSTURE_REST], NULL, &x.rest, err)) != HANDS_OK)
+        return st;
+    x.rest_palm = hands_body_find(&x.rest, HANDS_BODY_PALM, -1, -1);
+
     unsigned char passed[HANDS_CANDIDATE_MAX];
     for (int i = 0; i < out->count; i++)
         passed[i] = out->candidates[i].status == HANDS_CANDIDATE_FEASIBLE;
@@ -533,6 +697,8 @@ hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_option
         return no_choice(out, o.pick, err);
     out->chosen = best;
     out->mode = x.mode;
+    if (x.mode == HANDS_GRASP_MODE_POWER && o.structure == HANDS_STRUCTURE_AUTO) /* every digit wraps */
+        out->candidates[best].structure = HANDS_STRUCTURE_FIVE_TIMRL;
     out->structure = out->candidates[best].structure;
     grip(in, &o, out);
     if (o.structure != HANDS_STRUCTURE_AUTO && out->structure != o.structure) {

@@ -15,6 +15,8 @@
  *   frame 4                       x4 = c3 x3 + s3 y3, z4 = -forearm direction
  *   in frame 4 coordinates: palm Z = (c5 s4, -c5 c4, -s5), frame 6 x = (-s5 s4, s5 c4, -c5),
  *   frame 6 y = (c4, s4, 0), and palm X = c6 x6 + s6 y6. */
+#include <string.h>
+
 #include "kin/arm_model.h"
 
 typedef struct seed_ctx {
@@ -282,26 +284,83 @@ static void keep_best(double *psi, double *f, double p, double fp)
         *psi = p, *f = fp;
 }
 
+/* The sampled search and, near the gimbal, its window: the best swivel angle and its cost. */
+static double coarse(const seed_ctx *s, int samples, double *q, double *f)
+{
+    double psi = scan(s, 0, 2 * HANDS_PI / samples, samples, 1, f);
+    solve_at(s, psi, q);
+    /* the best is outside the limits, or its humerus near the gimbal (where the cost is rugged
+     * and may hide a narrow cheaper basin): look in the gimbal window */
+    if (hands__arm_violation(s->m, q) > 0 || fabs(sin(q[1])) > cos(20 * HANDS_PI / 180)) {
+        double fg, pg = gimbal_window(s, &fg);
+        if (!isnan(pg))
+            keep_best(&psi, f, pg, fg);
+    }
+    return psi;
+}
+
 double hands__arm_seed(const hands_arm_model *m, const rframe *target, int samples, double *q)
 {
     seed_ctx s;
     setup(&s, m, target);
-    double f, psi = scan(&s, 0, 2 * HANDS_PI / samples, samples, 1, &f);
+    double f, psi = coarse(&s, samples, q, &f);
     solve_at(&s, psi, q);
-    /* the best is outside the limits, or its humerus near the gimbal (where the cost is rugged
-     * and may hide a narrow cheaper basin): look in the gimbal window; still outside the limits:
-     * on a grid 8 times finer (the feasible interval may fall between coarse samples) */
-    if (hands__arm_violation(m, q) > 0 || fabs(sin(q[1])) > cos(20 * HANDS_PI / 180)) {
-        double fg, pg = gimbal_window(&s, &fg);
-        if (!isnan(pg))
-            keep_best(&psi, &f, pg, fg);
-        solve_at(&s, psi, q);
-    }
+    /* still outside the limits: on a grid 8 times finer (the feasible interval may fall
+     * between coarse samples) */
     if (hands__arm_violation(m, q) > 0) {
         double ff, pf = scan(&s, 0, 2 * HANDS_PI / (8 * samples), 8 * samples, 1, &ff);
         keep_best(&psi, &f, pf, ff);
     }
     return solve_at(&s, psi, q);
+}
+
+double hands__arm_seed_least_violation(const hands_arm_model *m, const rframe *target, int samples, double *q)
+{
+    seed_ctx s;
+    setup(&s, m, target);
+    double tmp[HANDS_ARM_JOINTS], least = INFINITY;
+    for (int k = 0; k < samples && least > 0; k++) {
+        solve_at(&s, 2 * HANDS_PI * k / samples, tmp);
+        double v = hands__arm_violation(m, tmp);
+        if (v < least)
+            least = v, memcpy(q, tmp, sizeof tmp);
+    }
+    return least;
+}
+
+double hands__arm_seed_coarse(const hands_arm_model *m, const rframe *target, int samples, double *q)
+{
+    seed_ctx s;
+    setup(&s, m, target);
+    double f, psi = coarse(&s, samples, q, &f);
+    return solve_at(&s, psi, q);
+}
+
+/* The range [lo, hi] of cos over the angle interval [a, b] (b - a < 2 pi). */
+static void cos_range(double a, double b, double *lo, double *hi)
+{
+    double ca = cos(a), cb = cos(b);
+    *lo = fmin(ca, cb), *hi = fmax(ca, cb);
+    for (int k = -2; k <= 2; k++) { /* the extremes inside: multiples of pi */
+        double x = k * HANDS_PI;
+        if (x > a && x < b)
+            *lo = k % 2 ? -1 : *lo, *hi = k % 2 ? *hi : 1;
+    }
+}
+
+double hands__arm_bend_excess(const hands_arm_model *m, const rframe *target)
+{
+    seed_ctx s;
+    setup(&s, m, target);
+    /* palm X . forearm = cos q5 cos q6 (frame 4: the forearm is -z4, palm X = c6 x6 + s6 y6);
+     * the forearm runs from the elbow, c n + r (cos psi u + sin psi v), to the wrist at d n */
+    double d = v3_dot(s.w, s.n), xn = v3_dot(s.X, s.n), xu = v3_dot(s.X, s.u), xv = v3_dot(s.X, s.v);
+    double best = ((d - s.c) * xn + s.r * sqrt(xu * xu + xv * xv)) / m->forearm;
+    double l5, h5, l6, h6;
+    cos_range(m->p.lower[5], m->p.upper[5], &l5, &h5);
+    cos_range(m->p.lower[6], m->p.upper[6], &l6, &h6);
+    double least = fmin(fmin(l5 * l6, l5 * h6), fmin(h5 * l6, h5 * h6));
+    return acos(fmax(-1, fmin(1, best))) - acos(fmax(-1, fmin(1, least)));
 }
 
 static int shoulder_within(const hands_arm_model *m, const double *q)
