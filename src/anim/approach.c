@@ -73,8 +73,9 @@ void hands__hand_schedule(const hands__schedule *s, double tau, hands_hand_state
 {
     if (tau <= HANDS__PEAK_AT)
         hands__hand_blend(&s->start, &s->peak, hands__minjerk(tau / HANDS__PEAK_AT), out);
-    else
-        hands__hand_blend(&s->peak, &s->preshape, hands__minjerk((tau - HANDS__PEAK_AT) / (1 - HANDS__PEAK_AT)), out);
+    else /* preshaped before the end, so that the last stretch moves it whole */
+        hands__hand_blend(&s->peak, &s->preshape,
+                          hands__minjerk((tau - HANDS__PEAK_AT) / (HANDS__PRESHAPED_AT - HANDS__PEAK_AT)), out);
 }
 
 double hands__aperture(const hands_hand_model *m, const hands_hand_state *s, hands_finger f)

@@ -177,6 +177,29 @@ static int arm_clear(const build *b, const hands_arm_pose *ap, const char **who,
     return 1;
 }
 
+/* Least distance of a hand's parts (links, metacarpals, the palm's core) to the object's mesh. */
+static hands_status mesh_clearance(const build *b, const hands_body *body, double *out, hands_error *err)
+{
+    *out = INFINITY;
+    for (int k = 0; k < body->count; k++) {
+        const hands_body_part *p = &body->part[k];
+        hands_capsule cap = p->capsule;
+        if (p->kind == HANDS_BODY_ARM)
+            continue;
+        if (p->kind == HANDS_BODY_PALM) { /* the box's core along its length, as thick as the box */
+            v3 x = quat_rotate(p->shape.pose.rot, v3_make(p->shape.half_extents.x, 0, 0));
+            cap.p0 = v3_sub(p->shape.pose.pos, x), cap.p1 = v3_add(p->shape.pose.pos, x);
+            cap.radius = p->shape.half_extents.z;
+        }
+        hands_capsule_result r;
+        hands_status st = hands_mesh_capsule_query(b->in->object, &cap, &r, err);
+        if (st != HANDS_OK)
+            return st;
+        *out = fmin(*out, r.distance);
+    }
+    return HANDS_OK;
+}
+
 /* The transport through approach position `approach`: 1 when every frame is reachable and
  * clear; *who names what it ran into. */
 static hands_status transport(build *b, hands_vec3 approach, int *ok, const char **who, hands_error *err)
@@ -213,8 +236,12 @@ static hands_status transport(build *b, hands_vec3 approach, int *ok, const char
             return HANDS_OK;
         if (!arm_clear(b, &ap, who, &st, err))
             return st;
-        /* the primitives circumscribe the mesh: a few mm into one is not yet into the object */
-        if (i < b->n_transport && object < -0.003) {
+        /* the object: its primitives circumscribe it (a cup's opening is inside its cylinder),
+         * so a hand near them is checked against the mesh itself */
+        double mesh = INFINITY;
+        if (i < b->n_transport && object < 0.005 && (st = mesh_clearance(b, &body, &mesh, err)) != HANDS_OK)
+            return st;
+        if (mesh < -5e-4) {
             *who = "the object itself";
             return HANDS_OK;
         }

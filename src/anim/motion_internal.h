@@ -5,7 +5,8 @@
 #include "hands/motion.h"
 
 #define HANDS__PATH_SAMPLES 512
-#define HANDS__PEAK_AT 0.7 /* share of the transport at which the aperture peaks */
+#define HANDS__PEAK_AT 0.7       /* share of the transport at which the aperture peaks */
+#define HANDS__PRESHAPED_AT 0.88 /* ... by which the hand has its preshape */
 
 /* The minimum-jerk position profile 10 t^3 - 15 t^4 + 6 t^5 on [0, 1] (clamped). */
 double hands__minjerk(double t);
@@ -24,7 +25,8 @@ void hands__path_make(hands__path *w, hands_vec3 start, hands_vec3 approach, han
 /* The point at arc-length fraction f in [0, 1]. */
 hands_vec3 hands__path_at(const hands__path *w, double f);
 
-/* The hand during the transport: start -> peak (at HANDS__PEAK_AT) -> preshape. */
+/* The hand during the transport: start -> peak (at HANDS__PEAK_AT) -> preshape (at
+ * HANDS__PRESHAPED_AT, then kept). */
 typedef struct hands__schedule {
     hands_hand_state start, peak, preshape;
 } hands__schedule;

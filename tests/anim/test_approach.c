@@ -69,6 +69,8 @@ static void test_schedule(void **state)
     assert_near(h.q[3], -0.2, 1e-15);
     hands__hand_schedule(&s, 1, &h);
     assert_near(h.q[3], 0.05, 1e-15);
+    hands__hand_schedule(&s, HANDS__PRESHAPED_AT, &h); /* preshaped before the end */
+    assert_near(h.q[3], 0.05, 1e-15);
     hands__hand_schedule(&s, 0.35, &h); /* half way to the peak in time: half way in angle */
     assert_near(h.q[3], 0.1 - 0.3 * 0.5, 1e-12);
 }
