@@ -72,6 +72,22 @@ check(rc == 2 and 'valid:' in err and 'pinch-TI' in err, f'--structure five-TIMR
 for bad in (['--mode', 'hook'], ['--structure', 'six'], ['--pick', '-1'], ['--frobnicate']):
     rc, out, err = run('plan', block, *bad)
     check(rc == 2 and 'usage' in err, f'bad usage {bad}: exit 2')
+# the sample mug with the goal drink: its body and its handle are parts with candidates of their
+# own, named by part; the chosen grasp holds the body by its side or the handle, never the rim:
+# no feasible candidate touches the body's top or puts the palm over the opening
+MUG = '/usr/share/mujoco/model/mug/mug.obj'
+m = js('plan', MUG, '--units', 'cm', '--up', 'y', '--goal', 'drink')
+parts = {c['part'] for c in m['candidates']}
+check(parts == {'body', 'handle'}, f'the mug\'s candidates are named by part ({parts})')
+chosen = m['candidates'][m['chosen']]
+check(chosen['part'] == 'handle' or (chosen['part'] == 'body' and chosen['family'] == 'side'),
+      f'drink takes the mug by the body\'s side or the handle ({chosen["part"]} {chosen["family"]})')
+for c in m['candidates']:
+    if c['part'] == 'body' and c['status'] == 'feasible':
+        check(c['surfaces']['palm_side'][2] < 0.71 and c['family'] != 'end', f'mug candidate {c["index"]}: not over the rim')
+top = [c for c in m['candidates'] if c['part'] == 'body' and c['family'] == 'top' and c['surfaces']['palm_side'][2] > 0.7]
+check(top and all(c['rejected_by'] == 'goal' for c in top), 'the palm over the opening: rejected by the goal')
+
 rc, out, err = run('plan', os.path.join(tmp, 'missing.obj'))
 check(rc == 1 and 'missing.obj' in err, 'a missing file is named')
 finish()
