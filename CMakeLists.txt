@@ -28,7 +28,13 @@ pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 pkg_check_modules(QHULL REQUIRED IMPORTED_TARGET qhull_r)
-set(HANDS_PC_REQUIRES "libcjson lapacke assimp ccd qhull_r")
+# The renderer (src/render): headless EGL + OpenGL (glvnd's libOpenGL), libpng, cglm.
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(OPENGL REQUIRED IMPORTED_TARGET opengl)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(CGLM REQUIRED IMPORTED_TARGET cglm)
+set(HANDS_RENDER_LIBS PkgConfig::EGL PkgConfig::OPENGL PkgConfig::PNG PkgConfig::CGLM)
+set(HANDS_PC_REQUIRES "libcjson lapacke assimp ccd qhull_r egl opengl libpng cglm")
 # MuJoCo (libmujoco-dev 2.2.2) ships a CMake package but no pkg-config file: hands.pc names it
 # in Libs.private (HANDS_PC_LIBS_PRIVATE) instead of Requires.private.
 find_package(mujoco REQUIRED)
@@ -59,7 +65,7 @@ target_include_directories(hands_objects
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hands_objects PUBLIC PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::ASSIMP
-                      PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco m)
+                      PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco ${HANDS_RENDER_LIBS} m)
 
 add_library(hands_static STATIC $<TARGET_OBJECTS:hands_objects>)
 add_library(hands_shared SHARED $<TARGET_OBJECTS:hands_objects>)
@@ -68,7 +74,7 @@ foreach(t hands_static hands_shared)
   target_include_directories(${t} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${t} PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::ASSIMP
-                        PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco m)
+                        PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco ${HANDS_RENDER_LIBS} m)
 endforeach()
 set_target_properties(hands_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
@@ -78,7 +84,7 @@ add_executable(hands ${HANDS_CLI_SOURCES})
 target_compile_options(hands PRIVATE ${HANDS_C_WARNINGS})
 target_include_directories(hands PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/cli)
 target_link_libraries(hands PRIVATE hands_static PkgConfig::CJSON PkgConfig::LAPACKE
-                      PkgConfig::ASSIMP PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco m)
+                      PkgConfig::ASSIMP PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco ${HANDS_RENDER_LIBS} m)
 
 if(HANDS_BUILD_TESTS)
   enable_testing()

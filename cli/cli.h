@@ -60,5 +60,6 @@ int cli_cmd_mesh_info(int argc, char **argv);
 int cli_cmd_posture(int argc, char **argv);
 int cli_cmd_classify(int argc, char **argv);
 int cli_cmd_plan(int argc, char **argv);
+int cli_cmd_render(int argc, char **argv);
 
 #endif

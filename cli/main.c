@@ -20,6 +20,7 @@ static const command commands[] = {
     {"posture", cli_cmd_posture, "system postures, the posture library, group control, rig import"},
     {"classify", cli_cmd_classify, "classify an object as a primitive; with a scene, its surfaces"},
     {"plan", cli_cmd_plan, "the grasp candidates, the tests that reject them, the chosen grasp and preshape"},
+    {"render", cli_cmd_render, "pictures of a .glb or a scene: views side by side, PNG frames, video"},
 };
 
 static void usage(FILE *f)

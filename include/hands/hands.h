@@ -24,5 +24,6 @@
 #include "hands/simulate.h"
 #include "hands/timeline.h"
 #include "hands/export.h"
+#include "hands/render.h"
 
 #endif /* HANDS_H */

@@ -1,0 +1,260 @@
+/* hands render: a picture (and on request a PNG sequence or a video) of a .glb file or of a
+ * scene, with the requested views side by side. Each output is tried even when another one
+ * fails (no ffmpeg still leaves the PNG), and the exit code reports any failure. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "render_cli.h"
+
+static const char *const USAGE =
+    "hands render FILE.glb|--scene SCENE [-o OUT.png] [--time T | --frame N] [--views LIST]\n"
+    "             [--size WxH] [--contacts] [--at start|preshape] [--frames DIR] [--video OUT.mp4]\n"
+    "             [--samples N] [--no-shadows] [--json]\n"
+    "  LIST: front, side, top, persp, comma-separated (default front,side,persp), side by side;\n"
+    "  --scene: the scene's hand and arm at their start (--at start, the default) or at the\n"
+    "  planner's chosen preshape (--at preshape; --contacts marks the chosen contacts);\n"
+    "  --frames DIR: every keyframe as DIR/frame-00000.png ...; --video: an MP4 through ffmpeg";
+
+typedef struct args {
+    const char *file, *scene, *output, *frames, *video, *at;
+    double time;
+    int frame;
+    hands_render_options o;
+    bool json, views_given;
+} args;
+
+static int parse_size(const char *v, hands_render_options *o)
+{
+    int w = 0, h = 0;
+    char tail = 0;
+    if (!v || sscanf(v, "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > HANDS_RENDER_MAX_SIZE ||
+        h > HANDS_RENDER_MAX_SIZE)
+        return -1;
+    o->width = w, o->height = h;
+    return 0;
+}
+
+/* One option; 1 taken, 0 not an option of ours, else an exit code. */
+static int parse_option(int argc, char **argv, int *i, args *a)
+{
+    const char *o = argv[*i], *v = NULL;
+    hands_error err;
+    double d;
+    const char **str = !strcmp(o, "-o") || !strcmp(o, "--output") ? &a->output
+                       : !strcmp(o, "--scene")                    ? &a->scene
+                       : !strcmp(o, "--frames")                   ? &a->frames
+                       : !strcmp(o, "--video")                    ? &a->video
+                       : !strcmp(o, "--at")                       ? &a->at
+                                                                  : NULL;
+    if (str) {
+        if (!(*str = cli_take_string(argc, argv, i)))
+            return cli_usage(USAGE, "%s needs a value", o);
+    } else if (!strcmp(o, "--contacts")) {
+        a->o.contacts = true;
+    } else if (!strcmp(o, "--no-shadows")) {
+        a->o.shadows = false;
+    } else if (!strcmp(o, "--json")) {
+        a->json = true;
+    } else if (!strcmp(o, "--views")) {
+        if (hands_render_views_parse(v = cli_take_string(argc, argv, i), a->o.views, &a->o.view_count, &err) != HANDS_OK)
+            return cli_usage(USAGE, "--views %s: %s", v ? v : "", v ? err.message : "needs a list");
+        a->views_given = true;
+    } else if (!strcmp(o, "--size")) {
+        if (parse_size(v = cli_take_string(argc, argv, i), &a->o) != 0)
+            return cli_usage(USAGE, "--size takes WxH (1 .. %d each), not '%s'", HANDS_RENDER_MAX_SIZE, v ? v : "");
+    } else if (!strcmp(o, "--time")) {
+        if (cli_parse_double(v = cli_take_string(argc, argv, i), &a->time) || !(a->time >= 0))
+            return cli_usage(USAGE, "--time takes seconds >= 0, not '%s'", v ? v : "");
+    } else if (!strcmp(o, "--frame") || !strcmp(o, "--samples")) {
+        if (cli_parse_double(v = cli_take_string(argc, argv, i), &d) || d != (int)d || d < 0)
+            return cli_usage(USAGE, "%s takes a whole number >= 0, not '%s'", o, v ? v : "");
+        *(!strcmp(o, "--frame") ? &a->frame : &a->o.samples) = (int)d;
+    } else {
+        return 0;
+    }
+    return 1;
+}
+
+static int parse_args(int argc, char **argv, args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->o = hands_render_options_defaults();
+    a->o.view_count = 3;
+    a->o.views[0] = HANDS_VIEW_FRONT, a->o.views[1] = HANDS_VIEW_SIDE, a->o.views[2] = HANDS_VIEW_PERSP;
+    a->o.width = 1536, a->o.height = 640;
+    a->frame = -1;
+    a->time = -1;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            printf("usage: %s\n", USAGE);
+            return CLI_EXIT_OK;
+        }
+        int k = parse_option(argc, argv, &i, a);
+        if (k == 1)
+            continue;
+        if (k != 0)
+            return k;
+        if (argv[i][0] == '-' && argv[i][1])
+            return cli_usage(USAGE, "unknown option '%s'", argv[i]);
+        if (a->file)
+            return cli_usage(USAGE, "one FILE only ('%s' and '%s')", a->file, argv[i]);
+        a->file = argv[i];
+    }
+    if (!a->file == !a->scene)
+        return cli_usage(USAGE, a->file ? "give FILE.glb or --scene, not both" : "no FILE.glb or --scene given");
+    if (!a->output && !a->frames && !a->video)
+        return cli_usage(USAGE, "nothing to write: give -o OUT.png, --frames DIR or --video OUT.mp4");
+    if (a->frame >= 0 && a->time >= 0)
+        return cli_usage(USAGE, "give --time or --frame, not both");
+    if (a->at && strcmp(a->at, "start") && strcmp(a->at, "preshape"))
+        return cli_usage(USAGE, "--at takes start or preshape, not '%s'", a->at);
+    if (a->at && !a->scene)
+        return cli_usage(USAGE, "--at needs --scene");
+    return -1;
+}
+
+/* ---- the scene of a scene file ---- */
+
+/* One frame: the arm at q, the hand in hs, the palm where the arm puts it. */
+static int scene_timeline(const hands_scene_world *w, const double *q, const hands_hand_state *hs,
+                          hands_timeline **out)
+{
+    hands_error err;
+    hands_arm_pose pose;
+    if (hands_timeline_create(1, 30, out, &err) != HANDS_OK || hands_arm_fk(w->arm, q, &pose, &err) != HANDS_OK)
+        return cli_fail(&err);
+    hands_timeline_frame *f = &(*out)->frames[0];
+    memcpy(f->arm, q, sizeof f->arm);
+    f->hand = *hs;
+    f->palm = pose.palm;
+    f->object = hands_transform_identity(); /* the world's target mesh is placed already */
+    return 0;
+}
+
+static int scene_render_scene(const args *a, hands_render_scene **out)
+{
+    static render_world rw;
+    int rc = render_world_load(a->scene, &rw), pre = a->at && !strcmp(a->at, "preshape");
+    if (rc == 0 && pre)
+        rc = render_world_plan(&rw);
+    if (rc == 0 && pre && rw.plan_status != HANDS_OK) {
+        fprintf(stderr, "hands: %s: no feasible grasp to show (--at preshape)\n", a->scene);
+        rc = CLI_EXIT_FAIL;
+    }
+    hands_timeline *t = NULL;
+    if (rc == 0)
+        rc = scene_timeline(rw.w, pre ? rw.plan.arm : rw.w->arm_start.q, pre ? &rw.plan.preshape : &rw.w->hand_start, &t);
+    hands_error err;
+    if (rc == 0) {
+        hands_export_input in = {t, rw.w->hand, rw.w->arm, rw.w->target, &rw.w->support};
+        if (hands_render_scene_from_export(&in, out, &err) != HANDS_OK)
+            rc = cli_fail(&err);
+    }
+    if (rc == 0 && pre) {
+        const hands_candidate *c = &rw.plan.candidates[rw.plan.chosen];
+        hands_vec3 pts[2] = {c->thumb_point, c->finger_point};
+        hands_render_scene_set_contacts(*out, pts, 2, NULL);
+    }
+    hands_timeline_destroy(t);
+    if (rw.w)
+        render_world_free(&rw);
+    return rc;
+}
+
+/* ---- outputs ---- */
+
+static int write_png(hands_renderer *r, const hands_render_scene *s, const args *a, double t)
+{
+    hands_error err;
+    unsigned char *rgb = malloc(3 * (size_t)a->o.width * (size_t)a->o.height);
+    hands_status st = rgb ? hands_render_image(r, s, &a->o, t, rgb, &err) : HANDS_ERR_NO_MEMORY;
+    if (st == HANDS_OK)
+        st = hands_png_write(a->output, rgb, a->o.width, a->o.height, &err);
+    free(rgb);
+    if (st == HANDS_ERR_NO_MEMORY && !rgb)
+        snprintf(err.message, sizeof err.message, "no memory for a %d x %d picture", a->o.width, a->o.height);
+    if (st != HANDS_OK)
+        fprintf(stderr, "hands: %s not written: %s\n", a->output, err.message);
+    return st == HANDS_OK ? 0 : CLI_EXIT_FAIL;
+}
+
+static int write_motion(hands_renderer *r, const hands_render_scene *s, const args *a, int video, int *written)
+{
+    hands_error err;
+    hands_status st = video ? hands_render_video(r, s, &a->o, a->video, written, &err)
+                            : hands_render_png_sequence(r, s, &a->o, a->frames, written, &err);
+    if (st != HANDS_OK)
+        fprintf(stderr, "hands: %s not written: %s\n", video ? a->video : a->frames, err.message);
+    return st == HANDS_OK ? 0 : CLI_EXIT_FAIL;
+}
+
+static void report(const args *a, const hands_renderer *r, const hands_render_scene *s, double t, int ok_png,
+                   int frames, int ok_frames, int videos, int ok_video)
+{
+    const char *name = hands_renderer_name(r);
+    if (a->json) {
+        cJSON *o = cJSON_CreateObject(), *v = cJSON_CreateArray();
+        for (int i = 0; i < a->o.view_count; i++)
+            cJSON_AddItemToArray(v, cJSON_CreateString(hands_render_view_name(a->o.views[i])));
+        cJSON_AddItemToObject(o, "views", v);
+        cJSON_AddNumberToObject(o, "width", a->o.width);
+        cJSON_AddNumberToObject(o, "height", a->o.height);
+        cJSON_AddNumberToObject(o, "time", t);
+        cJSON_AddNumberToObject(o, "keyframes", hands_render_scene_frame_count(s));
+        cJSON_AddStringToObject(o, "renderer", name);
+        if (a->output)
+            cJSON_AddItemToObject(o, "png", ok_png ? cJSON_CreateString(a->output) : cJSON_CreateNull());
+        if (a->frames)
+            cJSON_AddNumberToObject(o, "frames_written", ok_frames ? frames : 0);
+        if (a->video)
+            cJSON_AddItemToObject(o, "video", ok_video ? cJSON_CreateString(a->video) : cJSON_CreateNull());
+        if (a->video)
+            cJSON_AddNumberToObject(o, "video_frames", ok_video ? videos : 0);
+        cli_print_json(o);
+        return;
+    }
+    if (a->output && ok_png)
+        printf("wrote %s: %d x %d, %d view%s at %.3f s (%s)\n", a->output, a->o.width, a->o.height, a->o.view_count,
+               a->o.view_count > 1 ? "s" : "", t, name);
+    if (a->frames && ok_frames)
+        printf("wrote %d frames to %s\n", frames, a->frames);
+    if (a->video && ok_video)
+        printf("wrote %s: %d frames\n", a->video, videos);
+}
+
+static int run(const args *a)
+{
+    hands_render_scene *s = NULL;
+    hands_error err;
+    int rc = a->scene ? scene_render_scene(a, &s)
+                      : hands_render_scene_load(a->file, &s, &err) == HANDS_OK ? 0 : cli_fail(&err);
+    if (rc)
+        return rc;
+    if (a->frame >= hands_render_scene_frame_count(s)) {
+        rc = cli_usage(USAGE, "--frame %d: the file has %d keyframes", a->frame, hands_render_scene_frame_count(s));
+        hands_render_scene_destroy(s);
+        return rc;
+    }
+    double t = a->frame >= 0 ? hands_render_scene_frame_time(s, a->frame) : a->time >= 0 ? a->time : 0;
+    hands_renderer *r = NULL;
+    if (hands_renderer_create(&r, &err) != HANDS_OK) {
+        fprintf(stderr, "hands: no pictures: %s\n", err.message);
+        hands_render_scene_destroy(s);
+        return CLI_EXIT_FAIL;
+    }
+    int png = a->output ? write_png(r, s, a, t) : 0, frames = 0, videos = 0;
+    int fr = a->frames ? write_motion(r, s, a, 0, &frames) : 0;
+    int vi = a->video ? write_motion(r, s, a, 1, &videos) : 0;
+    report(a, r, s, t, png == 0, frames, fr == 0, videos, vi == 0);
+    hands_renderer_destroy(r);
+    hands_render_scene_destroy(s);
+    return png ? png : fr ? fr : vi;
+}
+
+int cli_cmd_render(int argc, char **argv)
+{
+    args a;
+    int rc = parse_args(argc, argv, &a);
+    return rc >= 0 ? rc : run(&a);
+}
