@@ -9,18 +9,21 @@
 #include "hands/classify.h"
 #include "hands/environment.h"
 #include "hands/plan.h"
+#include "render_cli.h"
 
 static const char *const USAGE =
     "hands plan FILE|--scene SCENE [--units m|cm|mm|in] [--scale S] [--up y|z] [--goal G]\n"
     "           [--mode lateral|palmar|power] [--structure NAME] [--pick N]\n"
     "           [--weight-translation W] [--weight-rotation W] [--first] [--json]\n"
+    "           [--sheet OUT.png]\n"
     "  FILE: a mesh placed on the default scene's table (the default right arm and shoulder);\n"
     "  --pick N chooses candidate N (it must be feasible) instead of the cheapest;\n"
     "  cost = W_t x wrist travel (m) + W_r x wrist rotation (rad), defaults 1 and 0.1;\n"
-    "  --first stops testing at the first candidate that passes (the others: untested)";
+    "  --first stops testing at the first candidate that passes (the others: untested);\n"
+    "  --sheet writes a contact sheet: a picture of every candidate (hands render)";
 
 typedef struct args {
-    const char *file, *scene, *goal;
+    const char *file, *scene, *goal, *sheet;
     hands_scene_object object;
     hands_grasp_mode mode;
     hands_structure structure;
@@ -49,6 +52,9 @@ static int parse_args(int argc, char **argv, args *a)
         } else if (!strcmp(o, "--scene")) {
             if (!(a->scene = cli_take_string(argc, argv, &i)))
                 return cli_usage(USAGE, "--scene needs a file");
+        } else if (!strcmp(o, "--sheet")) {
+            if (!(a->sheet = cli_take_string(argc, argv, &i)))
+                return cli_usage(USAGE, "--sheet needs a file (.png)");
         } else if (!strcmp(o, "--goal")) {
             if (!(a->goal = cli_take_string(argc, argv, &i)))
                 return cli_usage(USAGE, "--goal needs a goal's name");
@@ -285,13 +291,15 @@ static int run(const args *a, hands_error *err)
         else if (st == HANDS_OK)
             print_text(name, &cls, parts, &plan);
     }
+    int sheet_rc = a->sheet && (st == HANDS_OK || st == HANDS_ERR_UNREACHABLE)
+                       ? render_sheet_write(a->sheet, &plan, w, a->json) : CLI_EXIT_OK;
     hands_arm_ik_workspace_destroy(ws);
     hands_scene_world_destroy(w);
     if (st != HANDS_OK) {
         fprintf(stderr, "hands: %s: %s\n", name, err->message);
         return st == HANDS_ERR_INVALID_ARGUMENT ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
     }
-    return CLI_EXIT_OK;
+    return sheet_rc;
 }
 
 int cli_cmd_plan(int argc, char **argv)

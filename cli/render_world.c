@@ -87,6 +87,6 @@ int render_sheet_write(const char *path, const hands_plan *plan, const hands_sce
         return CLI_EXIT_FAIL;
     }
     if (!quiet)
-        fprintf(stderr, "hands: wrote %s: %d tiles, %d x %d px\n", path, tiles, width, height);
+        printf("wrote %s: %d tiles, %d x %d px\n", path, tiles, width, height);
     return 0;
 }

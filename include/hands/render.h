@@ -145,6 +145,10 @@ typedef struct hands_render_options {
     double grey;                /* 0 (default) .. 1: how much the colours are washed out to
                                    grey (the contact sheet's rejected candidates) */
     char caption[HANDS_RENDER_LABEL_MAX]; /* "" (default) or a line of text under the labels */
+    bool use_box;               /* frame box_lo .. box_hi (world, m) instead of `fit`: the same
+                                   cameras for several scenes (the contact sheet's tiles);
+                                   default false */
+    double box_lo[3], box_hi[3];
 } hands_render_options;
 
 hands_render_options hands_render_options_defaults(void);

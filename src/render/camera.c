@@ -142,5 +142,8 @@ hands_status rs_check_options(const hands_render_options *o, hands_error *err)
                            o->grey, o->samples);
     if ((unsigned)o->fit > HANDS_RENDER_FIT_MOTION)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "render: fit %d", (int)o->fit);
+    for (int k = 0; o->use_box && k < 3; k++)
+        if (!isfinite(o->box_lo[k]) || !isfinite(o->box_hi[k]) || o->box_lo[k] > o->box_hi[k])
+            return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "render: box_lo[%d] .. box_hi[%d] is no box", k, k);
     return HANDS_OK;
 }

@@ -50,7 +50,7 @@ static const char *const LIT_FS =
     "  vec3 c = base * (amb + vec3(1.0, 0.97, 0.92) * 0.95 * ndl * sh + vec3(0.55, 0.62, 0.75) * 0.28 * fill)\n"
     "         + vec3(spec) + vec3(rim);\n"
     "  float l = dot(c, vec3(0.2126, 0.7152, 0.0722));\n"
-    "  c = mix(c, vec3(0.35 + 0.55 * l), u_grey);\n"
+    "  c = mix(c, vec3(0.22 + 0.62 * l), u_grey);\n"
     "  o_col = vec4(pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);\n"
     "}\n";
 

@@ -113,7 +113,7 @@ static hands_status pose_and_frame(const hands_render_scene *s, const hands_rend
                                    rs_draw *fit, rs_frame_box *box, hands_error *err)
 {
     hands_status st = HANDS_OK;
-    if (o->fit == HANDS_RENDER_FIT_MOTION)
+    if (o->fit == HANDS_RENDER_FIT_MOTION && !o->use_box)
         st = rs_frame_box_for(s, o, t, fit, box, err);
     if (st == HANDS_OK)
         st = rs_eval(s, t, d, err);
@@ -121,6 +121,11 @@ static hands_status pose_and_frame(const hands_render_scene *s, const hands_rend
         st = hands__fail(err, HANDS_ERR_BAD_MESH, "render: every part of the scene is hidden");
     if (st == HANDS_OK && o->fit == HANDS_RENDER_FIT_FRAME)
         rs_box_from_draw(d, box, 1);
+    if (st == HANDS_OK && o->use_box) {
+        rs_box_from_draw(d, box, 1); /* for the depth range */
+        for (int k = 0; k < 3; k++)
+            box->lo[k] = (float)o->box_lo[k], box->hi[k] = (float)o->box_hi[k];
+    }
     return st;
 }
 

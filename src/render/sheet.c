@@ -94,18 +94,14 @@ static void frame(unsigned char *rgb, int w, int h)
                 memcpy(rgb + 3 * ((size_t)y * w + x), col, 3);
 }
 
-static hands_status draw_tile(hands_renderer *r, const hands_render_sheet_input *in, const hands_system_postures *sys,
+static hands_status draw_tile(hands_renderer *r, const hands_render_sheet_input *in, const hands_render_scene *s,
                               const hands_render_options *base, int i, unsigned char *tile, hands_error *err)
 {
     const hands_candidate *c = &in->plan->candidates[i];
     int chosen = in->plan->chosen == i && c->status == HANDS_CANDIDATE_FEASIBLE;
-    hands_render_scene *s = NULL;
-    hands_status st = tile_scene(in, sys, c, chosen, &s, err);
     hands_render_options o = *base;
-    o.grey = c->status == HANDS_CANDIDATE_REJECTED ? 0.85 : 0;
-    if (st == HANDS_OK)
-        st = hands_render_image(r, s, &o, 0, tile, err);
-    hands_render_scene_destroy(s);
+    o.grey = c->status == HANDS_CANDIDATE_REJECTED ? 0.8 : 0;
+    hands_status st = hands_render_image(r, s, &o, 0, tile, err);
     if (st != HANDS_OK)
         return st;
     char l1[64], l2[64];
@@ -117,6 +113,42 @@ static hands_status draw_tile(hands_renderer *r, const hands_render_sheet_input 
             c->status == HANDS_CANDIDATE_REJECTED ? red : ink, plate);
     if (chosen)
         frame(tile, o.width, o.height);
+    return HANDS_OK;
+}
+
+/* Every tile's scene, and the box around all their hands and the object, so that every tile
+ * has the same camera and the tiles compare at a glance. */
+static hands_status tile_scenes(const hands_render_sheet_input *in, const hands_system_postures *sys,
+                                hands_render_scene **scenes, hands_render_options *base, hands_error *err)
+{
+    int any = 0;
+    for (int i = 0; i < in->plan->count; i++) {
+        const hands_candidate *c = &in->plan->candidates[i];
+        int chosen = in->plan->chosen == i && c->status == HANDS_CANDIDATE_FEASIBLE;
+        hands_status st = tile_scene(in, sys, c, chosen, &scenes[i], err);
+        if (st != HANDS_OK)
+            return st;
+        for (int p = 0; p < 2; p++) {
+            double lo[3], hi[3];
+            if (hands_render_scene_part_bounds(scenes[i], p ? HANDS_RENDER_OBJECT : HANDS_RENDER_HAND, 0, lo, hi,
+                                               NULL) != HANDS_OK)
+                continue;
+            for (int k = 0; k < 3; k++) {
+                base->box_lo[k] = any && base->box_lo[k] < lo[k] ? base->box_lo[k] : lo[k];
+                base->box_hi[k] = any && base->box_hi[k] > hi[k] ? base->box_hi[k] : hi[k];
+            }
+            any = 1;
+        }
+    }
+    /* a hand placed far off (a rejected one under the table) must not shrink every tile: frame at
+     * most half a hand length around the object */
+    double reach = 0.5 * hands_hand_model_spec(in->hand)->hand_length, lo[3], hi[3];
+    if (hands_render_scene_part_bounds(scenes[0], HANDS_RENDER_OBJECT, 0, lo, hi, NULL) == HANDS_OK)
+        for (int k = 0; k < 3; k++) {
+            base->box_lo[k] = fmax(base->box_lo[k], lo[k] - reach);
+            base->box_hi[k] = fmin(base->box_hi[k], hi[k] + reach);
+        }
+    base->use_box = any;
     return HANDS_OK;
 }
 
@@ -155,14 +187,19 @@ hands_status hands_render_plan_sheet(hands_renderer *r, const hands_render_sheet
     hands_render_options base = hands_render_options_defaults();
     base.width = o->tile_width, base.height = o->tile_height;
     base.views[0] = o->view, base.labels = false, base.contacts = true, base.samples = o->samples;
+    hands_render_scene **scenes = calloc((size_t)n, sizeof *scenes);
+    st = scenes ? tile_scenes(in, sys, scenes, &base, err) : hands__fail(err, HANDS_ERR_NO_MEMORY, "sheet: no memory");
     int drawn = 0;
     for (int i = 0; i < n && st == HANDS_OK; i++) {
-        st = draw_tile(r, in, sys, &base, i, tile, err);
+        st = draw_tile(r, in, scenes[i], &base, i, tile, err);
         if (st == HANDS_OK)
             blit(sheet, w, tile, o->tile_width, o->tile_height, SHEET_PAD + (i % cols) * (o->tile_width + SHEET_PAD),
                  SHEET_PAD + (i / cols) * (o->tile_height + SHEET_PAD));
         drawn += st == HANDS_OK;
     }
+    for (int i = 0; scenes && i < n; i++)
+        hands_render_scene_destroy(scenes[i]);
+    free(scenes);
     free(tile);
     if (st != HANDS_OK) {
         free(sheet);
