@@ -66,7 +66,7 @@ static int parse_option(int argc, char **argv, int *i, args *a)
     } else if (!strcmp(o, "--time")) {
         if (cli_parse_double(v = cli_take_string(argc, argv, i), &a->time) || !(a->time >= 0))
             return cli_usage(USAGE, "--time takes seconds >= 0, not '%s'", v ? v : "");
-    } else if (!strcmp(o, "--frame") || !strcmp(o, "--samples")) {
+    } else if (!strcmp(o, "--frame") || !strcmp(o, "--samples")) { /* --samples 0: no anti-aliasing */
         if (cli_parse_double(v = cli_take_string(argc, argv, i), &d) || d != (int)d || d < 0)
             return cli_usage(USAGE, "%s takes a whole number >= 0, not '%s'", o, v ? v : "");
         *(!strcmp(o, "--frame") ? &a->frame : &a->o.samples) = (int)d;

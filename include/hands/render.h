@@ -18,7 +18,8 @@
  *
  * The renderer is an EGL context on Mesa's surfaceless platform (no display, no window): a GPU's
  * driver where there is one, else llvmpipe on the CPU; it draws into multisampled framebuffers
- * (anti-aliasing) with a soft shadow of a key light. One renderer is used by one thread at a
+ * (anti-aliasing; FXAA on llvmpipe, see hands_render_options.samples) with a soft shadow of a
+ * key light. One renderer is used by one thread at a
  * time. When EGL or OpenGL 3.3 is missing, hands_renderer_create fails with HANDS_ERR_NOT_FOUND
  * naming what is missing; nothing else in the library needs a renderer. */
 #ifndef HANDS_RENDER_H
@@ -140,8 +141,10 @@ typedef struct hands_render_options {
                                    everything); default false */
     bool labels;                /* each view's name in its top-left corner; default true */
     bool shadows;               /* the key light's soft shadow; default true */
-    int samples;                /* MSAA samples, 0 / 1 (none) .. 16, clamped to what the driver
-                                   offers; default 4 */
+    int samples;                /* anti-aliasing: -1 (default) the renderer's best at speed: 4x
+                                   MSAA on a GPU, FXAA (a post-pass on edges) on llvmpipe, which
+                                   shades every sample; 0 or 1 none; 2 .. 16 that many MSAA
+                                   samples (clamped to the driver's maximum) */
     double grey;                /* 0 (default) .. 1: how much the colours are washed out to
                                    grey (the contact sheet's rejected candidates) */
     char caption[HANDS_RENDER_LABEL_MAX]; /* "" (default) or a line of text under the labels */
@@ -220,7 +223,7 @@ typedef struct hands_render_sheet_options {
     int tile_width, tile_height; /* px, 64 .. 2048; default 256 x 256 */
     int columns;                 /* tiles per row, >= 1; default 6 (a block's 24 in 6 x 4) */
     hands_render_view view;      /* default persp */
-    int samples;                 /* MSAA, default 4 */
+    int samples;                 /* as hands_render_options.samples; default -1 */
 } hands_render_sheet_options;
 
 hands_render_sheet_options hands_render_sheet_options_defaults(void);

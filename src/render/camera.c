@@ -137,8 +137,8 @@ hands_status rs_check_options(const hands_render_options *o, hands_error *err)
     for (int i = 0; i < o->view_count; i++)
         if ((unsigned)o->views[i] >= HANDS_VIEW_COUNT)
             return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "render: views[%d] = %d is no view", i, (int)o->views[i]);
-    if (!(o->grey >= 0 && o->grey <= 1) || o->samples < 0 || o->samples > 16)
-        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "render: grey %g (0 .. 1) or samples %d (0 .. 16)",
+    if (!(o->grey >= 0 && o->grey <= 1) || o->samples < -1 || o->samples > 16)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "render: grey %g (0 .. 1) or samples %d (-1 .. 16)",
                            o->grey, o->samples);
     if ((unsigned)o->fit > HANDS_RENDER_FIT_MOTION)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "render: fit %d", (int)o->fit);

@@ -92,6 +92,7 @@ hands_status rs_gl_create(rs_gl **out, hands_error *err)
     if (st == HANDS_OK) {
         const char *name = (const char *)glGetString(GL_RENDERER);
         snprintf(g->name, sizeof g->name, "%s", name ? name : "unknown");
+        g->software = strstr(g->name, "llvmpipe") || strstr(g->name, "softpipe") || strstr(g->name, "swrast");
         st = rs_gl_setup(g, err);
     }
     if (st != HANDS_OK) {

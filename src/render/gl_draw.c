@@ -32,12 +32,18 @@ static const char *const LIT_FS =
     "  vec3 p = v_light.xyz / v_light.w * 0.5 + 0.5;\n"
     "  if (u_use_shadow < 0.5 || any(lessThan(p, vec3(0.0))) || any(greaterThan(p, vec3(1.0)))) return 1.0;\n"
     "  float bias = 0.0008 + 0.002 * (1.0 - ndl), s = 0.0;\n"
-    "  for (int x = -2; x <= 2; x++) for (int y = -2; y <= 2; y++)\n"
-    "    s += texture(u_shadow, vec3(p.xy + vec2(x, y) * u_texel * 1.6, p.z - bias));\n"
-    "  return s / 25.0;\n"
+    "  vec2 d = vec2(u_texel * 1.5);\n"
+    "  s += texture(u_shadow, vec3(p.xy + vec2(-d.x, -d.y * 0.4), p.z - bias));\n"
+    "  s += texture(u_shadow, vec3(p.xy + vec2(d.x * 0.4, -d.y), p.z - bias));\n"
+    "  s += texture(u_shadow, vec3(p.xy + vec2(d.x, d.y * 0.4), p.z - bias));\n"
+    "  s += texture(u_shadow, vec3(p.xy + vec2(-d.x * 0.4, d.y), p.z - bias));\n"
+    "  return s * 0.25;\n"
     "}\n"
     "void main() {\n"
     "  vec3 n = normalize(v_nrm);\n"
+    "  /* a crease: where the smooth normal strays far from the face's, the face is flat (a box) */\n"
+    "  vec3 f = cross(dFdx(v_pos), dFdy(v_pos));\n"
+    "  if (dot(f, f) > 1e-24) { f = normalize(f); if (abs(dot(n, f)) < 0.75) n = dot(n, f) < 0.0 ? -f : f; }\n"
     "  vec3 v = u_ortho == 1 ? u_viewdir : normalize(u_eye - v_pos);\n"
     "  if (dot(n, v) < 0.0) n = -n;\n"
     "  vec3 base = v_col.rgb; float rough = clamp(v_col.a, 0.05, 1.0);\n"
@@ -46,12 +52,12 @@ static const char *const LIT_FS =
     "  float fill = max(dot(n, u_fill), 0.0);\n"
     "  vec3 h = normalize(u_key + v);\n"
     "  float spec = pow(max(dot(n, h), 0.0), mix(90.0, 6.0, rough)) * 0.35 * (1.0 - rough) * ndl * sh;\n"
-    "  float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.12;\n"
+    "  float rv = 1.0 - max(dot(n, v), 0.0), rim = rv * rv * rv * 0.12;\n"
     "  vec3 c = base * (amb + vec3(1.0, 0.97, 0.92) * 0.95 * ndl * sh + vec3(0.55, 0.62, 0.75) * 0.28 * fill)\n"
     "         + vec3(spec) + vec3(rim);\n"
     "  float l = dot(c, vec3(0.2126, 0.7152, 0.0722));\n"
     "  c = mix(c, vec3(0.22 + 0.62 * l), u_grey);\n"
-    "  o_col = vec4(pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);\n"
+    "  o_col = vec4(sqrt(clamp(c, 0.0, 1.0)), 1.0); /* gamma 2: sRGB's 2.2 without pow */\n"
     "}\n";
 
 static const char *const DEPTH_VS = "#version 330 core\n"
@@ -87,6 +93,35 @@ static const char *const BG_FS = "#version 330 core\n"
                                  "  vec3 c = mix(vec3(0.965, 0.965, 0.960), vec3(0.835, 0.865, 0.905), v_y);\n"
                                  "  o_col = vec4(mix(c, vec3(dot(c, vec3(0.333))), u_grey), 1.0);\n"
                                  "}\n";
+
+/* Anti-aliasing after the fact (after Lottes' FXAA): where the luminance has an edge, blend
+ * along it. llvmpipe shades every sample of a multisampled pixel, so 4x MSAA costs it about
+ * three times the frame; this pass costs a tenth of one. */
+static const char *const FXAA_VS = "#version 330 core\n"
+                                   "out vec2 v_uv;\n"
+                                   "void main() {\n"
+                                   "  vec2 p = vec2(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2 ? 3.0 : -1.0);\n"
+                                   "  v_uv = p * 0.5 + 0.5; gl_Position = vec4(p, 0.0, 1.0);\n"
+                                   "}\n";
+static const char *const FXAA_FS =
+    "#version 330 core\n"
+    "in vec2 v_uv; uniform sampler2D u_img; uniform vec2 u_px; out vec4 o_col;\n"
+    "const vec3 L = vec3(0.299, 0.587, 0.114);\n"
+    "vec3 at(vec2 d) { return texture(u_img, v_uv + d * u_px).rgb; }\n"
+    "void main() {\n"
+    "  vec3 m = at(vec2(0.0));\n"
+    "  float nw = dot(at(vec2(-1.0, -1.0)), L), ne = dot(at(vec2(1.0, -1.0)), L);\n"
+    "  float sw = dot(at(vec2(-1.0, 1.0)), L), se = dot(at(vec2(1.0, 1.0)), L), lm = dot(m, L);\n"
+    "  float lo = min(lm, min(min(nw, ne), min(sw, se))), hi = max(lm, max(max(nw, ne), max(sw, se)));\n"
+    "  if (hi - lo < max(0.03, hi * 0.1)) { o_col = vec4(m, 1.0); return; }\n"
+    "  vec2 dir = vec2((sw + se) - (nw + ne), (nw + sw) - (ne + se));\n"
+    "  float reduce = max((nw + ne + sw + se) * 0.03125, 1.0 / 128.0);\n"
+    "  dir = clamp(dir / (min(abs(dir.x), abs(dir.y)) + reduce), vec2(-8.0), vec2(8.0));\n"
+    "  vec3 a = 0.5 * (at(dir * (1.0 / 3.0 - 0.5)) + at(dir * (2.0 / 3.0 - 0.5)));\n"
+    "  vec3 b = 0.5 * a + 0.25 * (at(dir * -0.5) + at(dir * 0.5));\n"
+    "  float lb = dot(b, L);\n"
+    "  o_col = vec4(lb < lo || lb > hi ? a : b, 1.0);\n"
+    "}\n";
 
 /* ---- programs ---- */
 
@@ -180,7 +215,8 @@ hands_status rs_gl_setup(rs_gl *g, hands_error *err)
     g->depth = g->lit ? program(DEPTH_VS, DEPTH_FS, err) : 0;
     g->dots = g->depth ? program(DOTS_VS, DOTS_FS, err) : 0;
     g->bg = g->dots ? program(BG_VS, BG_FS, err) : 0;
-    if (!g->bg)
+    g->fxaa = g->bg ? program(FXAA_VS, FXAA_FS, err) : 0;
+    if (!g->fxaa)
         return err ? err->code : HANDS_ERR_INTERNAL;
     glGetIntegerv(GL_MAX_SAMPLES, &g->max_samples);
     setup_buffers(g);
@@ -189,18 +225,19 @@ hands_status rs_gl_setup(rs_gl *g, hands_error *err)
 
 static void free_targets(rs_gl *g)
 {
-    GLuint fb[2] = {g->fbo_ms, g->fbo}, rb[3] = {g->rb_color_ms, g->rb_depth_ms, g->rb_color};
-    glDeleteFramebuffers(2, fb);
-    glDeleteRenderbuffers(3, rb);
-    g->fbo_ms = g->fbo = g->rb_color_ms = g->rb_depth_ms = g->rb_color = 0;
+    GLuint fb[3] = {g->fbo_ms, g->fbo_tex, g->fbo}, rb[4] = {g->rb_color_ms, g->rb_depth_ms, g->rb_depth, g->rb_color};
+    glDeleteFramebuffers(3, fb);
+    glDeleteRenderbuffers(4, rb);
+    glDeleteTextures(1, &g->tex_color);
+    g->fbo_ms = g->fbo_tex = g->fbo = g->rb_color_ms = g->rb_depth_ms = g->rb_depth = g->rb_color = g->tex_color = 0;
     g->fb_w = g->fb_h = 0;
 }
 
 void rs_gl_teardown(rs_gl *g)
 {
     free_targets(g);
-    GLuint p[4] = {g->lit, g->depth, g->dots, g->bg};
-    for (int i = 0; i < 4; i++)
+    GLuint p[5] = {g->lit, g->depth, g->dots, g->bg, g->fxaa};
+    for (int i = 0; i < 5; i++)
         if (p[i])
             glDeleteProgram(p[i]);
     GLuint va[3] = {g->vao, g->dot_vao, g->bg_vao}, b[3] = {g->vbo, g->ibo, g->dot_vbo};
@@ -212,37 +249,60 @@ void rs_gl_teardown(rs_gl *g)
 
 /* ---- framebuffers ---- */
 
+static GLenum attach(GLuint fbo, GLenum point, GLuint rb)
+{
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, point, GL_RENDERBUFFER, rb);
+    return glCheckFramebufferStatus(GL_FRAMEBUFFER);
+}
+
+static GLuint renderbuffer(int samples, GLenum format, int w, int h)
+{
+    GLuint rb;
+    glGenRenderbuffers(1, &rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, w, h);
+    return rb;
+}
+
+/* The framebuffers for w x h: multisampled colour and depth (when samples >= 2) resolved into a
+ * colour texture (drawn into directly without MSAA), and the anti-aliased picture. */
 static hands_status targets(rs_gl *g, int w, int h, int samples, hands_error *err)
 {
-    if (samples > g->max_samples)
-        samples = g->max_samples;
-    if (samples < 2)
-        samples = 0;
+    samples = samples > g->max_samples ? g->max_samples : samples < 2 ? 0 : samples;
     if (g->fb_w == w && g->fb_h == h && g->fb_samples == samples)
         return HANDS_OK;
     free_targets(g);
-    GLuint rb[3];
-    glGenRenderbuffers(3, rb);
-    g->rb_color_ms = rb[0], g->rb_depth_ms = rb[1], g->rb_color = rb[2];
-    glGenFramebuffers(1, &g->fbo_ms), glGenFramebuffers(1, &g->fbo);
-    glBindRenderbuffer(GL_RENDERBUFFER, g->rb_color_ms);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
-    glBindRenderbuffer(GL_RENDERBUFFER, g->rb_depth_ms);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
-    glBindRenderbuffer(GL_RENDERBUFFER, g->rb_color);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-    glBindFramebuffer(GL_FRAMEBUFFER, g->fbo_ms);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g->rb_color_ms);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g->rb_depth_ms);
-    GLenum s1 = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-    glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g->rb_color);
-    GLenum s2 = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-    if (s1 != GL_FRAMEBUFFER_COMPLETE || s2 != GL_FRAMEBUFFER_COMPLETE) {
-        free_targets(g);
-        return hands__fail(err, HANDS_ERR_INTERNAL, "OpenGL: a %d x %d framebuffer (%d samples) is incomplete", w, h,
-                           samples);
+    GLenum ok = GL_FRAMEBUFFER_COMPLETE, st[5] = {ok, ok, ok, ok, ok};
+    if (samples) {
+        glGenFramebuffers(1, &g->fbo_ms);
+        g->rb_color_ms = renderbuffer(samples, GL_RGBA8, w, h);
+        g->rb_depth_ms = renderbuffer(samples, GL_DEPTH_COMPONENT24, w, h);
+        st[0] = attach(g->fbo_ms, GL_COLOR_ATTACHMENT0, g->rb_color_ms);
+        st[1] = attach(g->fbo_ms, GL_DEPTH_ATTACHMENT, g->rb_depth_ms);
     }
+    glGenTextures(1, &g->tex_color);
+    glBindTexture(GL_TEXTURE_2D, g->tex_color);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, NULL);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glGenFramebuffers(1, &g->fbo_tex);
+    glBindFramebuffer(GL_FRAMEBUFFER, g->fbo_tex);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g->tex_color, 0);
+    g->rb_depth = renderbuffer(0, GL_DEPTH_COMPONENT24, w, h);
+    st[2] = attach(g->fbo_tex, GL_DEPTH_ATTACHMENT, g->rb_depth);
+    glGenFramebuffers(1, &g->fbo);
+    g->rb_color = renderbuffer(0, GL_RGBA8, w, h);
+    st[3] = attach(g->fbo, GL_COLOR_ATTACHMENT0, g->rb_color);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    for (int i = 0; i < 4; i++)
+        if (st[i] != GL_FRAMEBUFFER_COMPLETE) {
+            free_targets(g);
+            return hands__fail(err, HANDS_ERR_INTERNAL, "OpenGL: a %d x %d framebuffer (%d samples) is incomplete",
+                               w, h, samples);
+        }
     g->fb_w = w, g->fb_h = h, g->fb_samples = samples;
     return HANDS_OK;
 }
@@ -342,13 +402,37 @@ static void draw_view(rs_gl *g, const rs_draw *d, const rs_camera *c, const hand
     }
 }
 
-/* Resolves the multisampled picture and reads it back top row first. */
-static hands_status read_back(rs_gl *g, int w, int h, unsigned char *rgb, hands_error *err)
+/* The finished picture: the multisampled one resolved, then (fxaa) the FXAA pass. */
+static void finish(rs_gl *g, int w, int h, int fxaa)
 {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo_ms);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g->fbo);
-    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    if (g->fb_samples) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo_ms);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g->fbo_tex);
+        glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    if (!fxaa) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo_tex);
+        return;
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, g->fbo);
+    glViewport(0, 0, w, h);
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(g->fxaa);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, g->tex_color);
+    glUniform1i(glGetUniformLocation(g->fxaa, "u_img"), 1);
+    glUniform2f(glGetUniformLocation(g->fxaa, "u_px"), 1.0f / w, 1.0f / h);
+    glBindVertexArray(g->bg_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindTexture(GL_TEXTURE_2D, 0); /* the next frame draws into it */
+    glActiveTexture(GL_TEXTURE0);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, g->fbo);
+}
+
+/* Reads the picture back top row first. */
+static hands_status read_back(rs_gl *g, int w, int h, int fxaa, unsigned char *rgb, hands_error *err)
+{
+    finish(g, w, h, fxaa);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, rgb);
     size_t row = 3 * (size_t)w;
@@ -370,8 +454,11 @@ hands_status rs_gl_render(rs_gl *g, const rs_draw *d, const rs_frame_box *b, con
                           const float (*contacts)[3], int n, unsigned char *rgb, hands_error *err)
 {
     hands_status st = rs_gl_current(g, err);
+    /* samples < 0: 4x MSAA on a GPU; on the CPU (llvmpipe shades every sample) FXAA instead */
+    int samples = o->samples >= 0 ? o->samples : g->software ? 0 : 4;
+    int fxaa = o->samples < 0 ? g->software : 0;
     if (st == HANDS_OK)
-        st = targets(g, o->width, o->height, o->samples, err);
+        st = targets(g, o->width, o->height, samples, err);
     if (st != HANDS_OK)
         return st;
     while (glGetError() != GL_NO_ERROR)
@@ -385,7 +472,7 @@ hands_status rs_gl_render(rs_gl *g, const rs_draw *d, const rs_frame_box *b, con
     glDisable(GL_CULL_FACE);
     if (o->shadows)
         draw_shadow(g, d, light);
-    glBindFramebuffer(GL_FRAMEBUFFER, g->fbo_ms);
+    glBindFramebuffer(GL_FRAMEBUFFER, g->fb_samples ? g->fbo_ms : g->fbo_tex);
     glViewport(0, 0, o->width, o->height);
     glClearColor(1, 1, 1, 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -396,5 +483,5 @@ hands_status rs_gl_render(rs_gl *g, const rs_draw *d, const rs_frame_box *b, con
         rs_camera_make(o, i, b, &c);
         draw_view(g, d, &c, o, i, light, key, o->contacts ? n : 0);
     }
-    return read_back(g, o->width, o->height, rgb, err);
+    return read_back(g, o->width, o->height, fxaa, rgb, err);
 }

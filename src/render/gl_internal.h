@@ -10,19 +10,20 @@
 
 #include "render/render_internal.h"
 
-#define RS_SHADOW_SIZE 2048
+#define RS_SHADOW_SIZE 1024
 
 struct rs_gl {
     EGLDisplay dpy;
     EGLContext ctx;
     char name[128];
     int max_samples;
+    int software;   /* llvmpipe / softpipe: the CPU draws */
     /* programs */
-    GLuint lit, depth, dots, bg;
+    GLuint lit, depth, dots, bg, fxaa;
     GLuint vao, vbo, ibo, dot_vao, dot_vbo, bg_vao;
     size_t vbo_bytes, ibo_bytes;
     /* framebuffers: multisampled colour + depth, the resolved colour, the shadow map */
-    GLuint fbo_ms, rb_color_ms, rb_depth_ms, fbo, rb_color;
+    GLuint fbo_ms, rb_color_ms, rb_depth_ms, fbo_tex, tex_color, rb_depth, fbo, rb_color;
     int fb_w, fb_h, fb_samples;
     GLuint shadow_fbo, shadow_tex;
     unsigned char *row; /* one row, for flipping the read-back picture */

@@ -50,7 +50,7 @@ hands_render_options hands_render_options_defaults(void)
     o.fit = HANDS_RENDER_FIT_FRAME;
     o.labels = true;
     o.shadows = true;
-    o.samples = 4;
+    o.samples = -1;
     return o;
 }
 
@@ -126,6 +126,26 @@ static hands_status pose_and_frame(const hands_render_scene *s, const hands_rend
         for (int k = 0; k < 3; k++)
             box->lo[k] = (float)o->box_lo[k], box->hi[k] = (float)o->box_hi[k];
     }
+    return st;
+}
+
+hands_status rs_motion_options(const hands_render_scene *s, const hands_render_options *o, hands_render_options *out,
+                               hands_error *err)
+{
+    hands_status st = rs_check_options(o, err);
+    if (st != HANDS_OK)
+        return st;
+    *out = *o;
+    out->fit = HANDS_RENDER_FIT_MOTION;
+    if (o->use_box)
+        return HANDS_OK;
+    rs_draw d = {0};
+    rs_frame_box box;
+    st = rs_frame_box_for(s, out, 0, &d, &box, err);
+    rs_draw_free(&d);
+    for (int k = 0; st == HANDS_OK && k < 3; k++)
+        out->box_lo[k] = box.lo[k], out->box_hi[k] = box.hi[k];
+    out->use_box = st == HANDS_OK;
     return st;
 }
 

@@ -4,6 +4,8 @@
 #ifndef HANDS_SRC_RENDER_RENDER_INTERNAL_H
 #define HANDS_SRC_RENDER_RENDER_INTERNAL_H
 
+/* Our float arrays (keys, vertices) are not 16-byte aligned: cglm must not use aligned SIMD loads. */
+#define CGLM_ALL_UNALIGNED
 #include <cglm/cglm.h>
 #include <stdint.h>
 
@@ -119,6 +121,12 @@ hands_status rs_check_options(const hands_render_options *o, hands_error *err);
 /* The framing box of the options at time t (posing every keyframe for FIT_MOTION). */
 hands_status rs_frame_box_for(const hands_render_scene *s, const hands_render_options *o, double t, rs_draw *scratch,
                               rs_frame_box *b, hands_error *err);
+
+/* ---- image.c ---- */
+/* o for drawing a whole motion: its cameras framed once on every keyframe (use_box), so that
+ * each frame costs one pose, not one per keyframe. */
+hands_status rs_motion_options(const hands_render_scene *s, const hands_render_options *o, hands_render_options *out,
+                               hands_error *err);
 
 /* ---- font.c ---- */
 /* Draws text into rgb (w x h) at (x, y) (top-left of the first glyph, px) with glyphs `scale`

@@ -14,7 +14,7 @@
 
 hands_render_sheet_options hands_render_sheet_options_defaults(void)
 {
-    hands_render_sheet_options o = {256, 256, 6, HANDS_VIEW_PERSP, 4};
+    hands_render_sheet_options o = {256, 256, 6, HANDS_VIEW_PERSP, -1};
     return o;
 }
 

@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
-#include "hands/render.h"
+#include "render/render_internal.h"
 
 static int executable(const char *path)
 {
@@ -42,13 +42,6 @@ char *hands_render_find_ffmpeg(void)
     return NULL;
 }
 
-static hands_render_options motion_options(const hands_render_options *o)
-{
-    hands_render_options m = *o;
-    m.fit = HANDS_RENDER_FIT_MOTION;
-    return m;
-}
-
 hands_status hands_render_png_sequence(hands_renderer *r, const hands_render_scene *s, const hands_render_options *o,
                                        const char *dir, int *written, hands_error *err)
 {
@@ -59,10 +52,13 @@ hands_status hands_render_png_sequence(hands_renderer *r, const hands_render_sce
     struct stat sb;
     if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode))
         return hands__fail(err, HANDS_ERR_IO, "%s: no such folder", dir);
-    hands_render_options m = motion_options(o);
-    unsigned char *rgb = malloc(3 * (size_t)(o->width > 0 ? o->width : 1) * (size_t)(o->height > 0 ? o->height : 1));
+    hands_render_options m;
+    hands_status st = rs_motion_options(s, o, &m, err);
+    if (st != HANDS_OK)
+        return st;
+    unsigned char *rgb = malloc(3 * (size_t)o->width * (size_t)o->height);
     char *path = malloc(strlen(dir) + 32);
-    hands_status st = rgb && path ? HANDS_OK : hands__fail(err, HANDS_ERR_NO_MEMORY, "frames: no memory");
+    st = rgb && path ? HANDS_OK : hands__fail(err, HANDS_ERR_NO_MEMORY, "frames: no memory");
     int n = hands_render_scene_frame_count(s);
     for (int k = 0; st == HANDS_OK && k < n; k++) {
         st = hands_render_frame(r, s, &m, k, rgb, err);
@@ -142,11 +138,16 @@ hands_status hands_render_video(hands_renderer *r, const hands_render_scene *s, 
     char *ffmpeg = hands_render_find_ffmpeg();
     if (!ffmpeg)
         return hands__fail(err, HANDS_ERR_NOT_FOUND, "ffmpeg: not found on PATH (install ffmpeg)");
-    hands_render_options m = motion_options(o);
+    hands_render_options m;
+    hands_status st = rs_motion_options(s, o, &m, err);
+    if (st != HANDS_OK) {
+        free(ffmpeg);
+        return st;
+    }
     char *cmd = command(ffmpeg, path, o->width, o->height, scene_fps(s));
     unsigned char *rgb = malloc(3 * (size_t)o->width * (size_t)o->height);
     free(ffmpeg);
-    hands_status st = cmd && rgb ? HANDS_OK : hands__fail(err, HANDS_ERR_NO_MEMORY, "video: no memory");
+    st = cmd && rgb ? HANDS_OK : hands__fail(err, HANDS_ERR_NO_MEMORY, "video: no memory");
     /* a quitting ffmpeg must turn into a write error here, not kill the caller */
     void (*old)(int) = signal(SIGPIPE, SIG_IGN);
     FILE *p = st == HANDS_OK ? popen(cmd, "w") : NULL;
