@@ -77,8 +77,11 @@ static hands_status read_floats(const rd *r, int a, int want, float **out, int *
     if (stride < elem)
         stride = elem;
     size_t at = (size_t)item_int(view, "byteOffset", 0) + (size_t)item_int(acc, "byteOffset", 0);
-    if (n > 0 && at + stride * (size_t)(n - 1) + elem > r->bin_size)
-        return hands__fail(r->err, HANDS_ERR_SCHEMA, "%s: accessors[%d]: outside the binary chunk", r->name, a);
+    size_t end = n > 0 ? at + stride * (size_t)(n - 1) + elem : at;
+    size_t view_end = (size_t)item_int(view, "byteOffset", 0) + (size_t)item_int(view, "byteLength", 0);
+    if (end > r->bin_size || end > view_end)
+        return hands__fail(r->err, HANDS_ERR_SCHEMA, "%s: accessors[%d]: outside its buffer view or the binary chunk",
+                           r->name, a);
     float *f = malloc(sizeof(float) * (size_t)want * (size_t)(n ? n : 1));
     if (!f)
         return hands__fail(r->err, HANDS_ERR_NO_MEMORY, "%s: no memory for accessors[%d]", r->name, a);
