@@ -2,6 +2,9 @@
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 
+# The sanitizer build: LeakSanitizer ignores what Mesa's driver keeps for the process (lsan-mesa.supp).
+set(HANDS_TEST_LSAN "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-mesa.supp:print_suppressions=0")
+
 # GNU ld and lld take --wrap; elsewhere the allocation checks are skipped.
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   set(HANDS_TEST_COUNT_ALLOCATIONS ON)
@@ -25,7 +28,7 @@ foreach(src ${HANDS_UNIT_TESTS})
   endif()
   add_test(NAME ${t} COMMAND ${t})
   set_tests_properties(${t} PROPERTIES ENVIRONMENT
-    "HANDS_SOURCE_DIR=${PROJECT_SOURCE_DIR};HANDS_EXE=$<TARGET_FILE:hands>;CMOCKA_MESSAGE_OUTPUT=stdout"
+    "HANDS_SOURCE_DIR=${PROJECT_SOURCE_DIR};HANDS_EXE=$<TARGET_FILE:hands>;CMOCKA_MESSAGE_OUTPUT=stdout;${HANDS_TEST_LSAN}"
     TIMEOUT 600)
 endforeach()
 
@@ -39,5 +42,5 @@ foreach(src ${HANDS_E2E_TESTS})
   endif()
   add_test(NAME e2e_${name} COMMAND ${Python3_EXECUTABLE} ${src} $<TARGET_FILE:hands>)
   set_tests_properties(e2e_${name} PROPERTIES ENVIRONMENT
-    "HANDS_SOURCE_DIR=${PROJECT_SOURCE_DIR};HANDS_BUILD_DIR=${PROJECT_BINARY_DIR}" TIMEOUT 600)
+    "HANDS_SOURCE_DIR=${PROJECT_SOURCE_DIR};HANDS_BUILD_DIR=${PROJECT_BINARY_DIR};${HANDS_TEST_LSAN}" TIMEOUT 600)
 endforeach()
