@@ -42,7 +42,8 @@ typedef struct hands_renderer hands_renderer;
 /* A headless OpenGL 3.3 core context (EGL surfaceless). HANDS_ERR_NOT_FOUND naming the missing
  * piece: "EGL: no surfaceless platform (EGL_MESA_platform_surfaceless)", "EGL: cannot
  * initialize the display", "OpenGL 3.3 core: no context (no GL driver: install
- * libgl1-mesa-dri)"; HANDS_ERR_NO_MEMORY. *out: free with hands_renderer_destroy. */
+ * libgl1-mesa-dri)"; HANDS_ERR_NO_MEMORY; HANDS_ERR_INTERNAL when a shader does not compile.
+ * *out: free with hands_renderer_destroy. */
 hands_status hands_renderer_create(hands_renderer **out, hands_error *err);
 void hands_renderer_destroy(hands_renderer *r);
 
@@ -121,7 +122,9 @@ const char *hands_render_view_name(hands_render_view v);
 hands_status hands_render_views_parse(const char *list, hands_render_view *views, int *count, hands_error *err);
 
 /* How the cameras frame the scene: the hand and the object at this time, or over the whole
- * animation (still cameras for a video). */
+ * animation (still cameras for a video; each picture then poses up to 64 keyframes to find the
+ * box: for many pictures use hands_render_png_sequence / hands_render_video, which find it once,
+ * or give the box, use_box). */
 typedef enum hands_render_fit {
     HANDS_RENDER_FIT_FRAME = 0,
     HANDS_RENDER_FIT_MOTION
