@@ -21,7 +21,8 @@ static const char *const LIT_VS =
     "  gl_Position = u_viewproj * vec4(a_pos, 1.0);\n"
     "}\n";
 
-/* Two-sided (meshes may be open, the mug's rim), Blinn-Phong specular from the roughness. */
+/* Two-sided by winding (meshes may be open: the mug's rim), Blinn-Phong specular from the
+ * roughness. */
 static const char *const LIT_FS =
     "#version 330 core\n"
     "in vec3 v_pos, v_nrm; in vec4 v_col, v_light;\n"
@@ -45,7 +46,7 @@ static const char *const LIT_FS =
     "  vec3 f = cross(dFdx(v_pos), dFdy(v_pos));\n"
     "  if (dot(f, f) > 1e-24) { f = normalize(f); if (abs(dot(n, f)) < 0.75) n = dot(n, f) < 0.0 ? -f : f; }\n"
     "  vec3 v = u_ortho == 1 ? u_viewdir : normalize(u_eye - v_pos);\n"
-    "  if (dot(n, v) < 0.0) n = -n;\n"
+    "  if (!gl_FrontFacing) n = -n; /* the inside of an open mesh */\n"
     "  vec3 base = v_col.rgb; float rough = clamp(v_col.a, 0.05, 1.0);\n"
     "  float ndl = max(dot(n, u_key), 0.0), sh = ndl > 0.0 ? lit_fraction(ndl) : 1.0;\n"
     "  vec3 amb = mix(vec3(0.20, 0.18, 0.16), vec3(0.36, 0.40, 0.46), n.z * 0.5 + 0.5);\n"
@@ -53,7 +54,7 @@ static const char *const LIT_FS =
     "  vec3 h = normalize(u_key + v);\n"
     "  float spec = pow(max(dot(n, h), 0.0), mix(90.0, 6.0, rough)) * 0.35 * (1.0 - rough) * ndl * sh;\n"
     "  float rv = 1.0 - max(dot(n, v), 0.0), rim = rv * rv * rv * 0.12;\n"
-    "  vec3 c = base * (amb + vec3(1.0, 0.97, 0.92) * 0.95 * ndl * sh + vec3(0.55, 0.62, 0.75) * 0.28 * fill)\n"
+    "  vec3 c = base * (amb + vec3(1.0, 0.97, 0.92) * 0.95 * ndl * sh + vec3(0.55, 0.62, 0.75) * 0.35 * fill)\n"
     "         + vec3(spec) + vec3(rim);\n"
     "  float l = dot(c, vec3(0.2126, 0.7152, 0.0722));\n"
     "  c = mix(c, vec3(0.22 + 0.62 * l), u_grey);\n"
@@ -358,7 +359,7 @@ static void set_lit_uniforms(rs_gl *g, const rs_camera *c, const hands_render_op
     GLuint p = g->lit;
     mat4 vp;
     glm_mat4_mul((vec4 *)c->proj, (vec4 *)c->view, vp);
-    vec3 fill = {-0.7f, -0.3f, 0.35f}, vdir = {c->view[0][2], c->view[1][2], c->view[2][2]};
+    vec3 fill = {0.75f, -0.45f, 0.3f}, vdir = {c->view[0][2], c->view[1][2], c->view[2][2]};
     glm_vec3_normalize(fill);
     glUseProgram(p);
     glUniformMatrix4fv(glGetUniformLocation(p, "u_viewproj"), 1, GL_FALSE, (float *)vp);
