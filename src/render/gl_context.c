@@ -1,7 +1,6 @@
 /* The headless OpenGL context: EGL on Mesa's surfaceless platform, so that pictures need no
  * display and no window system. Mesa picks a GPU's driver when a render node is there, else
  * llvmpipe. Every failure names what is missing, since that is what the user has to install. */
-#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -11,9 +10,6 @@
 #ifndef EGL_PLATFORM_SURFACELESS_MESA
 #define EGL_PLATFORM_SURFACELESS_MESA 0x31DD
 #endif
-
-/* EGL displays are per process: the last renderer to go terminates it. */
-static atomic_int display_users;
 
 static int has_word(const char *list, const char *word)
 {
@@ -43,7 +39,6 @@ static hands_status open_display(rs_gl *g, hands_error *err)
                            "libgl1-mesa-dri)",
                            (unsigned)eglGetError());
     }
-    atomic_fetch_add(&display_users, 1);
     return HANDS_OK;
 }
 
@@ -113,8 +108,9 @@ void rs_gl_destroy(rs_gl *g)
         eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         if (g->ctx != EGL_NO_CONTEXT)
             eglDestroyContext(g->dpy, g->ctx);
-        if (atomic_fetch_sub(&display_users, 1) == 1)
-            eglTerminate(g->dpy);
+        /* No eglTerminate: the display is the process's, shared with every other renderer and
+         * with any other EGL user in the process, which terminating it would break. Mesa keeps
+         * the driver loaded until exit. */
     }
     free(g->row);
     free(g);
