@@ -2,6 +2,8 @@
  * (24,544 triangles, centimetres, Y up) on the table, the default arm at rest, 1024 x 768:
  *   render_frame_ms         hands_render_image, one perspective view, 4x MSAA, the soft shadow
  *                           (posing and skinning on the CPU, drawing, read-back, labels)
+ *   render_frame_msaa4_ms   the same with 4x MSAA instead of the default anti-aliasing (FXAA on
+ *                           llvmpipe, which shades every sample of a multisampled pixel)
  *   render_3views_ms        the same picture as front, side and persp side by side
  *   png_encode_ms           hands_png_encode of that picture (into memory)
  *   render_encode_fps       1000 / (render_frame_ms + png_encode_ms): pictures per second
@@ -126,6 +128,9 @@ int main(void)
     hands_render_options o = hands_render_options_defaults();
     o.width = W, o.height = H;
     double one = render_ms(r, s, &o, rgb);
+    o.samples = 4;
+    double msaa = render_ms(r, s, &o, rgb);
+    o.samples = -1;
     o.view_count = 3;
     o.views[0] = HANDS_VIEW_FRONT, o.views[1] = HANDS_VIEW_SIDE, o.views[2] = HANDS_VIEW_PERSP;
     double three = render_ms(r, s, &o, rgb);
@@ -134,6 +139,7 @@ int main(void)
     render_ms(r, s, &o, rgb); /* the one-view picture again, to encode it */
     double enc = encode_ms(rgb);
     bench_print("render_frame_ms", one, "ms");
+    bench_print("render_frame_msaa4_ms", msaa, "ms");
     bench_print("render_3views_ms", three, "ms");
     bench_print("png_encode_ms", enc, "ms");
     bench_print("render_encode_fps", 1000 / (one + enc), "1/s");
