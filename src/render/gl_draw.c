@@ -42,9 +42,7 @@ static const char *const LIT_FS =
     "}\n"
     "void main() {\n"
     "  vec3 n = normalize(v_nrm);\n"
-    "  /* a crease: where the smooth normal strays far from the face's, the face is flat (a box) */\n"
-    "  vec3 f = cross(dFdx(v_pos), dFdy(v_pos));\n"
-    "  if (dot(f, f) > 1e-24) { f = normalize(f); if (abs(dot(n, f)) < 0.75) n = dot(n, f) < 0.0 ? -f : f; }\n"
+
     "  vec3 v = u_ortho == 1 ? u_viewdir : normalize(u_eye - v_pos);\n"
     "  if (!gl_FrontFacing) n = -n; /* the inside of an open mesh */\n"
     "  vec3 base = v_col.rgb; float rough = clamp(v_col.a, 0.05, 1.0);\n"

@@ -92,7 +92,7 @@ hands_status hands_render_views_parse(const char *list, hands_render_view *views
 static void labels(const hands_render_options *o, unsigned char *rgb)
 {
     static const unsigned char ink[3] = {250, 250, 250}, plate[3] = {40, 44, 52};
-    int scale = o->height >= 600 ? 2 : 1, pad = 6 * scale;
+    int scale = o->height >= 360 ? 2 : 1, pad = 6 * scale;
     for (int i = 0; i < o->view_count && o->labels; i++) {
         int x = i * (o->width / o->view_count);
         rs_text(rgb, o->width, o->height, x + pad, pad, scale, VIEW_NAMES[o->views[i]], ink, plate);

@@ -163,6 +163,62 @@ static hands_status append_attr(const rd *r, const cJSON *attrs, const char *key
     return st;
 }
 
+#define CREASE_COS 0.766f /* 40 degrees: a vertex normal further from its face's is a crease */
+
+static int creased(const float *n, const float *f) { return glm_vec3_dot((float *)n, (float *)f) < CREASE_COS; }
+
+/* Face normals of p's triangles into f[index_count / 3][3]; the number of corners whose
+ * vertex normal strays from them into *corners. */
+static void face_normals(const hands_render_scene *s, const rs_prim *p, float *f, int *corners)
+{
+    const float *v = s->pos + 3 * (size_t)p->first_vertex, *n = s->nrm + 3 * (size_t)p->first_vertex;
+    *corners = 0;
+    for (int t = 0; t + 2 < p->index_count; t += 3) {
+        const uint32_t *ix = s->indices + p->first_index + t;
+        vec3 a, b;
+        glm_vec3_sub((float *)(v + 3 * ix[1]), (float *)(v + 3 * ix[0]), a);
+        glm_vec3_sub((float *)(v + 3 * ix[2]), (float *)(v + 3 * ix[0]), b);
+        glm_vec3_cross(a, b, f + t);
+        glm_vec3_normalize(f + t);
+        for (int k = 0; k < 3; k++)
+            *corners += creased(n + 3 * ix[k], f + t);
+    }
+}
+
+/* Where a mesh has sharp edges (a box, a table) but shared smooth normals, a corner on the
+ * crease gets a vertex of its own with its face's normal, so flat faces are drawn flat. */
+static hands_status split_creases(const rd *r, hands_render_scene *s, caps *c, rs_prim *p)
+{
+    int corners = 0;
+    float *f = malloc(sizeof(float) * (size_t)(p->index_count + 3));
+    if (!f)
+        return hands__fail(r->err, HANDS_ERR_NO_MEMORY, "%s: no memory", r->name);
+    face_normals(s, p, f, &corners);
+    int need = s->vertex_count + p->vertex_count + corners;
+    if (corners && (grow((void **)&s->pos, 12, need, &c->v) || grow((void **)&s->nrm, 12, need, &c->n) ||
+                    (p->skinned && (grow((void **)&s->joints, 8, need, &c->j) ||
+                                    grow((void **)&s->weights, 16, need, &c->w))))) {
+        free(f);
+        return hands__fail(r->err, HANDS_ERR_NO_MEMORY, "%s: no memory for the meshes", r->name);
+    }
+    for (int t = 0; corners && t + 2 < p->index_count; t += 3)
+        for (int k = 0; k < 3; k++) {
+            uint32_t *ix = s->indices + p->first_index + t + k;
+            size_t from = (size_t)p->first_vertex + *ix, to = (size_t)p->first_vertex + p->vertex_count;
+            if (!creased(s->nrm + 3 * from, f + t))
+                continue; /* each corner is seen once: no split vertex comes back here */
+            memcpy(s->pos + 3 * to, s->pos + 3 * from, 12);
+            memcpy(s->nrm + 3 * to, f + t, 12);
+            if (p->skinned) {
+                memcpy(s->joints + 4 * to, s->joints + 4 * from, 8);
+                memcpy(s->weights + 4 * to, s->weights + 4 * from, 16);
+            }
+            *ix = (uint32_t)p->vertex_count++;
+        }
+    free(f);
+    return HANDS_OK;
+}
+
 /* Reads one triangle primitive (mode 4) into the scene's arrays. */
 static hands_status read_prim(const rd *r, hands_render_scene *s, caps *c, const cJSON *prim)
 {
@@ -205,10 +261,12 @@ static hands_status read_prim(const rd *r, hands_render_scene *s, caps *c, const
         if (st == HANDS_OK)
             st = append_attr(r, attrs, "WEIGHTS_0", 4, n, s->weights + 4 * (size_t)s->vertex_count, 1);
     }
+    if (st == HANDS_OK)
+        st = split_creases(r, s, c, &p);
     if (st == HANDS_OK) {
         material_of(r, item_int(prim, "material", -1), &p);
         s->prims[s->prim_count++] = p;
-        s->vertex_count += n;
+        s->vertex_count += p.vertex_count; /* with the crease vertices */
     }
     free(pos);
     free(idx);

@@ -1,7 +1,9 @@
 /* Reading .glb files (scene_read.c): the exporter's file gives every part by name, the skin's
  * 25 joints and the timeline's keyframes; the WebXR rig itself reads (skinned, no animation);
+ * a box's shared smooth normals are split at its creases (each face flat; the skin nearly untouched);
  * normals are made when a file has none; files that are no glTF binary, or whose accessors
  * point outside the binary chunk or whose indices name no vertex, are refused by name. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -26,6 +28,32 @@ static void test_exported_scene(void **state)
     assert_int_equal(s->skin_joint_count, 25);
     assert_int_equal(s->frame_count, 7);
     assert_near(s->duration, 6.0 / 30, 1e-6);
+    render_fixture_free(&f);
+}
+
+static void test_creases_split(void **state)
+{
+    (void)state;
+    render_fixture f;
+    render_fixture_make(&f, 1, 1, 0);
+    const hands_render_scene *s = f.scene;
+    int cubes = 0;
+    for (int i = 0; i < s->node_count; i++) {
+        const rs_node *n = &s->nodes[i];
+        if (strcmp(n->name, "object") != 0)
+            continue;
+        const rs_prim *p = &s->prims[n->first_prim];
+        assert_int_equal(p->vertex_count, 8 + 36); /* the 8 shared corners, and one per face corner */
+        for (int k = 0; k < p->index_count; k++) {
+            const float *nv = s->nrm + 3 * (size_t)(p->first_vertex + s->indices[p->first_index + k]);
+            assert_near(fabs(nv[0]) + fabs(nv[1]) + fabs(nv[2]), 1.0, 1e-5); /* along an axis */
+        }
+        cubes++;
+    }
+    assert_int_equal(cubes, 1);
+    for (int i = 0; i < s->prim_count; i++)
+        if (s->prims[i].skinned)
+            assert_true(s->prims[i].vertex_count < 1360 * 105 / 100); /* the skin is smooth: few splits */
     render_fixture_free(&f);
 }
 
@@ -119,7 +147,8 @@ static void test_refused(void **state)
 
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_exported_scene), cmocka_unit_test(test_rig_file),
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_exported_scene), cmocka_unit_test(test_creases_split),
+                                       cmocka_unit_test(test_rig_file),
                                        cmocka_unit_test(test_normals_made), cmocka_unit_test(test_refused)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
