@@ -202,7 +202,9 @@ hands_status hands_render_png_sequence(hands_renderer *r, const hands_render_sce
  * PATH, or the program HANDS_FFMPEG names), which writes an H.264 MP4 at the scene's frame rate
  * (keyframes per second of the clip; 30 for a single frame) to path. Width and height must be
  * even (yuv420p). HANDS_ERR_NOT_FOUND "ffmpeg: not found on PATH (install ffmpeg)" before any
- * drawing; HANDS_ERR_IO when ffmpeg fails (its exit status); errors of hands_render_image. */
+ * drawing; HANDS_ERR_IO when ffmpeg fails (its exit status); errors of hands_render_image.
+ * SIGPIPE is ignored while frames are piped (a quitting ffmpeg is an error, not the end of the
+ * process) and restored after. */
 hands_status hands_render_video(hands_renderer *r, const hands_render_scene *s, const hands_render_options *o,
                                 const char *path, int *written, hands_error *err);
 
