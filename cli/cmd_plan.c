@@ -292,7 +292,7 @@ static int run(const args *a, hands_error *err)
             print_text(name, &cls, parts, &plan);
     }
     int sheet_rc = a->sheet && (st == HANDS_OK || st == HANDS_ERR_UNREACHABLE)
-                       ? render_sheet_write(a->sheet, &plan, w, a->json) : CLI_EXIT_OK;
+                       ? render_sheet_write(a->sheet, &plan, parts, part_count, w, a->json) : CLI_EXIT_OK;
     hands_arm_ik_workspace_destroy(ws);
     hands_scene_world_destroy(w);
     if (st != HANDS_OK) {

@@ -26,6 +26,7 @@ void render_world_free(render_world *rw);
 
 /* Draws the plan's contact sheet and writes it as a PNG; prints what it wrote (or the error)
  * unless quiet. 0, or CLI_EXIT_FAIL after printing the error. hands plan calls this. */
-int render_sheet_write(const char *path, const hands_plan *plan, const hands_scene_world *w, bool quiet);
+int render_sheet_write(const char *path, const hands_plan *plan, const hands_plan_part *parts, int part_count,
+                       const hands_scene_world *w, bool quiet);
 
 #endif

@@ -65,7 +65,8 @@ void render_world_free(render_world *rw)
     rw->w = NULL;
 }
 
-int render_sheet_write(const char *path, const hands_plan *plan, const hands_scene_world *w, bool quiet)
+int render_sheet_write(const char *path, const hands_plan *plan, const hands_plan_part *parts, int part_count,
+                       const hands_scene_world *w, bool quiet)
 {
     hands_error err;
     hands_renderer *r = NULL;
@@ -73,7 +74,7 @@ int render_sheet_write(const char *path, const hands_plan *plan, const hands_sce
         fprintf(stderr, "hands: --sheet %s not written: %s\n", path, err.message);
         return CLI_EXIT_FAIL;
     }
-    hands_render_sheet_input in = {plan, w->hand, w->arm, NULL, w->target, &w->support, plan->mode};
+    hands_render_sheet_input in = {plan, w->hand, w->arm, NULL, w->target, &w->support, plan->mode, parts, part_count};
     hands_render_sheet_options o = hands_render_sheet_options_defaults();
     unsigned char *rgb = NULL;
     int width = 0, height = 0, tiles = 0;

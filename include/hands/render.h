@@ -222,6 +222,9 @@ typedef struct hands_render_sheet_input {
     const hands_mesh *object;            /* required: the object's mesh in the world, m */
     const hands_scene_support *support;  /* NULL: no table */
     hands_grasp_mode mode;               /* the grasp mode the hands are placed in (the plan's) */
+    const hands_plan_part *parts;        /* NULL, or the plan's parts [part_count]: the tiles then
+                                            name the thumb's and fingers' surfaces ("-x/+x") */
+    int part_count;
 } hands_render_sheet_input;
 
 typedef struct hands_render_sheet_options {
@@ -237,7 +240,7 @@ hands_render_sheet_options hands_render_sheet_options_defaults(void);
  * candidate's palm pose (the plan's chosen preshape for the chosen one; for the others the
  * preshape of their structure opened to their gap plus 15 mm, placed by hands_plan_place; a
  * rejected candidate whose preshape cannot open that wide shows its two contact points
- * instead), labelled "#index" and, when feasible, "rank R  STRUCTURE  cost C" (the chosen one
+ * instead), labelled "#index family" (and the surfaces "thumb/fingers" with parts) and, when feasible, "rank R  STRUCTURE  cost C" (the chosen one
  * framed), when untested "untested", when rejected "rejected: TEST" on a washed-out tile.
  * *rgb (malloc'd) of *width x *height; *tiles (may be NULL) the number of tiles drawn.
  * Errors of hands_render_image, hands_render_scene_from_export; HANDS_ERR_INVALID_ARGUMENT. */

@@ -67,9 +67,16 @@ static hands_status tile_scene(const hands_render_sheet_input *in, const hands_s
 }
 
 /* The tile's two caption lines. */
-static void captions(const hands_candidate *c, int chosen, char *l1, char *l2, size_t n)
+static void captions(const hands_render_sheet_input *in, const hands_candidate *c, int chosen, char *l1, char *l2,
+                     size_t n)
 {
-    snprintf(l1, n, "#%d %s%s", c->index, hands_candidate_family_name(c->family), chosen ? "  chosen" : "");
+    const hands_environment *env = in->parts && c->part >= 0 && c->part < in->part_count ? &in->parts[c->part].env : NULL;
+    if (env && c->thumb_surface >= 0 && c->thumb_surface < env->surface_count && c->finger_surface >= 0 &&
+        c->finger_surface < env->surface_count)
+        snprintf(l1, n, "#%d %s %s/%s%s", c->index, hands_candidate_family_name(c->family),
+                 env->surfaces[c->thumb_surface].name, env->surfaces[c->finger_surface].name, chosen ? " chosen" : "");
+    else
+        snprintf(l1, n, "#%d %s%s", c->index, hands_candidate_family_name(c->family), chosen ? "  chosen" : "");
     if (c->status == HANDS_CANDIDATE_FEASIBLE)
         snprintf(l2, n, "rank %d %s cost %.3f", c->rank, hands_structure_name(c->structure), c->cost);
     else if (c->status == HANDS_CANDIDATE_UNTESTED)
@@ -105,7 +112,7 @@ static hands_status draw_tile(hands_renderer *r, const hands_render_sheet_input 
     if (st != HANDS_OK)
         return st;
     char l1[64], l2[64];
-    captions(c, chosen, l1, l2, sizeof l1);
+    captions(in, c, chosen, l1, l2, sizeof l1);
     static const unsigned char ink[3] = {250, 250, 250}, plate[3] = {40, 44, 52}, red[3] = {255, 150, 140};
     int scale = o.width >= 320 ? 2 : 1;
     rs_text(tile, o.width, o.height, 6 * scale, 6 * scale, scale, l1, ink, plate);

@@ -8,6 +8,8 @@
 
 static hands_scene_world *W;
 static hands_plan P;
+static hands_plan_part PARTS[HANDS_CLASSIFY_MAX_PARTS];
+static int NPARTS;
 
 /* Plans the scene as `hands plan` does, every candidate tested. */
 static int setup(void **state)
@@ -15,7 +17,7 @@ static int setup(void **state)
     (void)state;
     static hands_scene s;
     static hands_classification cls;
-    static hands_plan_part parts[HANDS_CLASSIFY_MAX_PARTS];
+    hands_plan_part *parts = PARTS;
     int n = 0;
     hands_arm_ik_workspace *ws = NULL;
     assert_int_equal(hands_scene_load(test_source_path("data/scenes/block-on-table.json"), &s, NULL), HANDS_OK);
@@ -36,6 +38,7 @@ static int setup(void **state)
                            W->arm_start.q, NULL, &W->goal};
     assert_int_equal(hands_plan_make(&in, &po, ws, &P, NULL), HANDS_OK);
     hands_arm_ik_workspace_destroy(ws);
+    NPARTS = n;
     return 0;
 }
 
@@ -60,7 +63,7 @@ static void test_block_sheet(void **state)
 {
     (void)state;
     hands_renderer *r = render_fixture_renderer();
-    hands_render_sheet_input in = {&P, W->hand, W->arm, NULL, W->target, &W->support, P.mode};
+    hands_render_sheet_input in = {&P, W->hand, W->arm, NULL, W->target, &W->support, P.mode, PARTS, NPARTS};
     hands_render_sheet_options o = hands_render_sheet_options_defaults();
     o.tile_width = 128, o.tile_height = 96;
     unsigned char *rgb = NULL;
