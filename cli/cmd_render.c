@@ -1,14 +1,16 @@
 /* hands render: a picture (and on request a PNG sequence or a video) of a .glb file or of a
  * scene, with the requested views side by side. Each output is tried even when another one
  * fails (no ffmpeg still leaves the PNG), and the exit code reports any failure. */
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "plan_cli.h"
 #include "render_cli.h"
 
 static const char *const USAGE =
-    "hands render FILE.glb|--scene SCENE [-o OUT.png] [--time T | --frame N] [--views LIST]\n"
+    "hands render FILE.glb|--scene SCENE [-o OUT.png] [--time T | --frame N|last] [--views LIST]\n"
     "             [--size WxH] [--contacts] [--at start|preshape] [--frames DIR] [--video OUT.mp4]\n"
     "             [--samples N] [--no-shadows] [--json]\n"
     "  LIST: front, side, top, persp, comma-separated (default front,side,persp), side by side;\n"
@@ -66,6 +68,9 @@ static int parse_option(int argc, char **argv, int *i, args *a)
     } else if (!strcmp(o, "--time")) {
         if (cli_parse_double(v = cli_take_string(argc, argv, i), &a->time) || !(a->time >= 0))
             return cli_usage(USAGE, "--time takes seconds >= 0, not '%s'", v ? v : "");
+    } else if (!strcmp(o, "--frame") && i[0] + 1 < argc && !strcmp(argv[i[0] + 1], "last")) {
+        a->frame = INT_MAX; /* the clip's last keyframe, once the file is read */
+        ++*i;
     } else if (!strcmp(o, "--frame") || !strcmp(o, "--samples")) { /* --samples 0: no anti-aliasing */
         if (cli_parse_double(v = cli_take_string(argc, argv, i), &d) || d != (int)d || d < 0)
             return cli_usage(USAGE, "%s takes a whole number >= 0, not '%s'", o, v ? v : "");
@@ -132,33 +137,55 @@ static int scene_timeline(const hands_scene_world *w, const double *q, const han
     return 0;
 }
 
-static int scene_render_scene(const args *a, hands_render_scene **out)
+/* The render scene of one frame of the world w (contacts: the chosen candidate's, or none). */
+static int world_scene(const hands_scene_world *w, const double *q, const hands_hand_state *hs,
+                       const hands_candidate *chosen, hands_render_scene **out)
 {
-    static render_world rw;
-    int rc = render_world_load(a->scene, &rw), pre = a->at && !strcmp(a->at, "preshape");
-    if (rc == 0 && pre)
-        rc = render_world_plan(&rw);
-    if (rc == 0 && pre && rw.plan_status != HANDS_OK) {
-        fprintf(stderr, "hands: %s: no feasible grasp to show (--at preshape)\n", a->scene);
-        rc = CLI_EXIT_FAIL;
-    }
     hands_timeline *t = NULL;
-    if (rc == 0)
-        rc = scene_timeline(rw.w, pre ? rw.plan.arm : rw.w->arm_start.q, pre ? &rw.plan.preshape : &rw.w->hand_start, &t);
+    int rc = scene_timeline(w, q, hs, &t);
     hands_error err;
     if (rc == 0) {
-        hands_export_input in = {t, rw.w->hand, rw.w->arm, rw.w->target, &rw.w->support};
+        hands_export_input in = {t, w->hand, w->arm, w->target, &w->support};
         if (hands_render_scene_from_export(&in, out, &err) != HANDS_OK)
             rc = cli_fail(&err);
     }
-    if (rc == 0 && pre) {
-        const hands_candidate *c = &rw.plan.candidates[rw.plan.chosen];
-        hands_vec3 pts[2] = {c->thumb_point, c->finger_point};
+    if (rc == 0 && chosen) {
+        hands_vec3 pts[2] = {chosen->thumb_point, chosen->finger_point};
         hands_render_scene_set_contacts(*out, pts, 2, NULL);
     }
     hands_timeline_destroy(t);
-    if (rw.w)
-        render_world_free(&rw);
+    return rc;
+}
+
+/* --at preshape: planned as `hands plan` plans (every candidate tested). */
+static int preshape_scene(const args *a, hands_render_scene **out)
+{
+    cli_task t;
+    cli_task_defaults(&t);
+    t.scene = a->scene;
+    static cli_planned p;
+    hands_error err;
+    hands_error_clear(&err);
+    int rc = cli_plan_make(&t, true, &p, &err);
+    if (rc < 0 && p.status != HANDS_OK) {
+        fprintf(stderr, "hands: %s: no feasible grasp to show (--at preshape): %s\n", a->scene, err.message);
+        rc = CLI_EXIT_FAIL;
+    }
+    if (rc < 0)
+        rc = world_scene(p.world, p.plan.arm, &p.plan.preshape, &p.plan.candidates[p.plan.chosen], out);
+    cli_planned_free(&p);
+    return rc;
+}
+
+static int scene_render_scene(const args *a, hands_render_scene **out)
+{
+    if (a->at && !strcmp(a->at, "preshape"))
+        return preshape_scene(a, out);
+    hands_scene_world *w = NULL;
+    int rc = render_world_load(a->scene, &w);
+    if (rc == 0)
+        rc = world_scene(w, w->arm_start.q, &w->hand_start, NULL, out);
+    hands_scene_world_destroy(w);
     return rc;
 }
 
@@ -231,12 +258,13 @@ static int run(const args *a)
                       : hands_render_scene_load(a->file, &s, &err) == HANDS_OK ? 0 : cli_fail(&err);
     if (rc)
         return rc;
-    if (a->frame >= hands_render_scene_frame_count(s)) {
+    int last = hands_render_scene_frame_count(s) - 1, frame = a->frame == INT_MAX ? last : a->frame;
+    if (frame > last) {
         rc = cli_usage(USAGE, "--frame %d: the file has %d keyframes", a->frame, hands_render_scene_frame_count(s));
         hands_render_scene_destroy(s);
         return rc;
     }
-    double t = a->frame >= 0 ? hands_render_scene_frame_time(s, a->frame) : a->time >= 0 ? a->time : 0;
+    double t = frame >= 0 ? hands_render_scene_frame_time(s, frame) : a->time >= 0 ? a->time : 0;
     hands_renderer *r = NULL;
     if (hands_renderer_create(&r, &err) != HANDS_OK) {
         fprintf(stderr, "hands: no pictures: %s\n", err.message);

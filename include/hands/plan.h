@@ -7,7 +7,10 @@
  * object the palm is on, the pinch line runs from the thumb's contact to the fingers'):
  *   block     FACES  3 pairs of opposite faces x 2 thumb sides x 4 palm sides = 24 (fig. 12)
  *   cylinder  SIDE   the pinch line across the axis, palm beside it: 8 palm directions around
- *                    the axis x 3 heights (-h/4, 0, +h/4 from the centre) x 2 thumb sides = 48
+ *                    the axis x 3 heights (-h/4, 0, +h/4 from the centre of mass's height,
+ *                    clamped to +-h/4) x 2 thumb sides = 48; when the axis is the longest
+ *                    (h > 2r) the goal's along_axis places them: the middle, 3 heights at 0 and
+ *                    +-h/8 from the centre; an end, 2 heights at +-3h/8 (32)
  *             TOP    the pinch line across the axis at h/4 toward the palm's end, the palm over
  *                    that end: 8 pinch directions x 2 ends = 16
  *             END    thumb on one disc, fingers on the other: 2 thumb ends x 4 palm sides = 8
@@ -122,11 +125,17 @@ typedef struct hands_candidate {
                                                    goal   {thumb allowed, finger allowed, palm
                                                            side allowed}
                                                    wrist  {shoulder-wrist distance, arm length,
-                                                           arm IK position error}
+                                                           the least limit excess (rad) of the
+                                                           closed-form arm solutions of the
+                                                           poses tried (or of the wrist's bend,
+                                                           where that bound refused the pose),
+                                                           0: within; null when no pose was
+                                                           within the length}
                                                    clear  {least distance to the support, to
                                                            an obstacle, to the object} */
     /* filled by hands_plan_make for the candidates that pass tests 1-4 */
-    hands_structure structure;  /* the hand structure (4.4.3) */
+    hands_structure structure;  /* the hand structure (4.4.3); a chosen power wrap's is
+                                   five-TIMRL unless forced (every digit wraps) */
     double cost;                /* weighted wrist translation + rotation from the start (4.4.2):
                                    the nominal pose's until tests 5-6 ran, then the pose's that
                                    passed; +infinity when rejected */
@@ -182,8 +191,8 @@ typedef struct hands_candidate_options {
 } hands_candidate_options;
 
 /* The candidates of part (index part_index in the plan), tested in order 1-4, appended to
- * out[*count .. capacity - 1]; *count grows by how many (24 for a block, 72 for a cylinder, 64
- * for a cone, 104 for a sphere, 40 for a torus arc, 64 for a whole ring) or stops at capacity.
+ * out[*count .. capacity - 1]; *count grows by how many (24 for a block, 72 for a cylinder (56
+ * when the goal wants an end of a long one), 64 for a cone (48), 104 for a sphere, 40 for a torus arc, 64 for a whole ring) or stops at capacity.
  * No allocation. HANDS_ERR_INVALID_ARGUMENT for NULL arguments, an invalid primitive, or a reach
  * or spread that is not a positive number; HANDS_ERR_LIMIT when capacity ran out (the candidates
  * that fit are kept). */
@@ -260,22 +269,35 @@ double hands_structure_strength(hands_structure s, hands_grasp_mode mode, double
  * (hands_plan_candidates), then for each candidate still feasible its structure, preshape and
  * nominal palm pose (the pinch line through the candidate's centre, the palm square to its
  * side), whose cost ranks it; then, in that order, test 5 (the shoulder-wrist distance within
- * the arm length, hands_arm_length, and the arm IK reaching the palm pose inside its limits)
- * and test 6 (the preshaped hand and the arm clear of the support, the obstacles and the
- * object's parts). The palm's side is taken give or take a roll about the pinch line of up to
- * 45 degrees (0, +-15, +-30, +-45 tried in turn, with the preshape opened by 1, 2 and 3
- * clearances, the pinch line moved toward the palm when the fingers would cut the far edge):
- * the first pose that passes both tests is the candidate's, with its cost. Test 5's IK is a
- * screening solve (15 iterations, 12 swivel samples, no extra starts); a pose it misses by
- * less than 1 cm is solved again with the IK's defaults, and one that still misses counts as
- * out of reach. The first candidate to pass (evaluate_all: the cheapest of all that pass, ties
- * to the lower index) or the picked one is chosen. The grasp mode (AUTO): power when holding
- * the object by its weight needs more than 0.3 of the chosen structure's strength (sustained
- * holding; the force with a safety factor of 2 over two opposing contacts: 2 m g / (2
- * friction)), else the preferred one. ws: the arm IK's scratch. HANDS_ERR_UNREACHABLE when no
- * candidate is feasible (the message counts the rejections by test) or the picked one is
- * rejected (the message names its test); HANDS_ERR_INVALID_ARGUMENT for bad input. No
- * allocation. */
+ * the arm length, hands_arm_length, and the arm reaching the palm pose inside its limits) and
+ * test 6 (the preshaped hand and the arm clear of the support, the obstacles and the object's
+ * parts).
+ * Poses: the palm's side is taken give or take a roll about the pinch line of up to 45 degrees
+ * (0, +-15, +-30, +-45 in turn, a roll further one way skipped when the arm's limit excess did
+ * not shrink that way), with the preshape opened by 1, 2 and 3 clearances and the pinch line
+ * moved toward the palm when the fingers would cut a face's far edge; the first pose that
+ * passes both tests is the candidate's, with its cost.
+ * Test 5: the wrist's bend bound (hands_arm_ik_bend_excess), then the closed-form screen
+ * (hands_arm_ik_screen, 12 swivel samples), whose angles are the arm's; a power wrap's pose it
+ * misses, its angles outside the limits by at most 0.1 rad, gets a short least-squares solve
+ * from them (15 iterations), whose miss within 3 mm and 0.1 rad is taken (the palm moved to the
+ * pose reached).
+ * Test 6, on a pose that passed test 5: first the parts that will not move (the palm, the
+ * thumb, the pinch finger, the metacarpals, the arm); then the structure's other fingers move
+ * from rest toward their relaxed pinch until they come within clearance / 5 of the object or
+ * the support (4.4.4; opened toward flat when they cut in at rest) and the whole hand is tested.
+ * Power: the wrap (hands_plan_wrap) at one clearance (it does not use the preshape); a side
+ * wrap of a cylinder is centred on its height, every wrap lifted until the open hand keeps
+ * clearance / 5 from a support plane, and its digits stop at that plane as at the object; the
+ * chosen wrap's structure is five-TIMRL unless forced.
+ * The first candidate to pass (evaluate_all: the cheapest of all that pass, ties to the lower
+ * index) or the picked one is chosen. The grasp mode (AUTO): the goal's modes in turn, then
+ * power; power also when holding the object by its weight needs more than 0.3 of the chosen
+ * structure's strength (sustained holding; the force with a safety factor of 2 over two
+ * opposing contacts: 2 m g / (2 friction)). ws: the arm IK's scratch (the wrap's short solves).
+ * HANDS_ERR_UNREACHABLE when no candidate is feasible (the message counts the rejections by
+ * test) or the picked one is rejected (the message names its test);
+ * HANDS_ERR_INVALID_ARGUMENT for bad input. No allocation. */
 hands_status hands_plan_make(const hands_plan_input *in, const hands_plan_options *opts, hands_arm_ik_workspace *ws,
                              hands_plan *out, hands_error *err);
 
@@ -337,10 +359,11 @@ hands_status hands_plan_place(const hands_hand_model *model, const hands_preshap
  * fingers along pinch (made perpendicular to palm_side), `center` (world) in front of the
  * distal half of the palm, so that a cylinder whose axis is across pinch lies across the palm;
  * the hand moved along palm_side until the palm is `clearance` (m) from target; then each
- * finger and last the thumb closed from rest toward the fist (or opened toward flat where it
- * cuts into the target) to the last posture that keeps clearance / 2 from the target, by
- * tenths of the path, then bisection to 1e-3 of it. A digit clear nowhere on its path stays at
- * rest. state and palm_pose receive the result. No allocation. HANDS_ERR_INVALID_ARGUMENT for
+ * finger and last the thumb closed from rest toward the fist, by tenths of the path to the
+ * first contact, then bisected to 1e-3 of it, to the last posture that keeps clearance / 5 from
+ * the target (3 mm at the planner's default: the fingers end at the surface, not over it); a
+ * digit that cuts into the target at rest opens toward flat (the thumb: its widest opposition)
+ * to the first posture that keeps it. A digit clear nowhere on its path stays at rest. state and palm_pose receive the result. No allocation. HANDS_ERR_INVALID_ARGUMENT for
  * bad input (pinch along palm_side among it). */
 hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
                              hands_vec3 center, hands_vec3 pinch, hands_vec3 palm_side, double clearance,

@@ -6,23 +6,27 @@
 #include "core/error.h"
 #include "core/vecmath.h"
 #include "hands/body.h"
-#include "hands/plan.h"
+#include "grasp/plan_internal.h"
 
-/* Least distance of the links of digit f (f < 0: the palm) to the target. */
+/* Least distance of the links of digit f (f < 0: the palm) to the target and, when given, the
+ * support plane (NULL: none). */
 static double digit_distance(const hands_hand_model *model, const hands_hand_state *s, const hands_transform *palm,
-                             const hands_primitive *target, int f)
+                             const hands_primitive *target, const hands_scene_support *support, int f)
 {
     hands_body b;
     if (hands_body_of_hand(model, s, palm, &b, NULL) != HANDS_OK)
         return -INFINITY;
-    double least = INFINITY;
-    for (int i = 0; i < b.count; i++) {
-        const hands_body_part *p = &b.part[i];
-        int mine = f < 0 ? p->kind == HANDS_BODY_PALM : p->kind == HANDS_BODY_LINK && p->digit == f;
-        double d;
-        if (mine && hands_body_part_primitive_distance(p, target, &d, NULL) == HANDS_OK)
-            least = fmin(least, d);
-    }
+    int n = 0;
+    for (int i = 0; i < b.count; i++)
+        if (f < 0 ? b.part[i].kind == HANDS_BODY_PALM : b.part[i].kind == HANDS_BODY_LINK && b.part[i].digit == f)
+            b.part[n++] = b.part[i];
+    b.count = n;
+    double least = -INFINITY, d;
+    if (hands_body_primitive_distance(&b, target, &least, NULL, NULL) != HANDS_OK)
+        return -INFINITY;
+    if (support && support->kind == HANDS_SUPPORT_PLANE &&
+        hands_body_plane_distance(&b, v3_make(0, 0, 1), support->height, &d, NULL, NULL) == HANDS_OK)
+        least = fmin(least, d);
     return least;
 }
 
@@ -49,49 +53,68 @@ static void along(const hands_hand_model *model, const hands_system_postures *sy
 /* Closes digit f from its posture in *st toward the fist (or opens it toward flat when it cuts
  * into the target already) to the last posture at least `keep` from the target. */
 static void close_digit(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
-                        const hands_transform *palm, int f, double keep, hands_hand_state *st)
+                        const hands_scene_support *support, const hands_transform *palm, int f, double keep,
+                        hands_hand_state *st)
 {
     double from[HANDS_THUMB_DOF];
     int o = hands_finger_offset((hands_finger)f), n = hands_finger_dof((hands_finger)f);
     memcpy(from, st->q + o, n * sizeof(double));
-    double lo = NAN, hi = NAN; /* the last clear step before the first that is not */
-    for (int k = 0; k <= 20 && isnan(hi); k++) {
-        double s = -1 + 0.1 * k;
-        along(model, sys, f, from, s, st);
-        if (digit_distance(model, st, palm, target, f) >= keep)
-            lo = s;
-        else if (!isnan(lo))
-            hi = s;
+#define CLEAR_AT(s) (along(model, sys, f, from, (s), st), digit_distance(model, st, palm, target, support, f) >= keep)
+    /* lo: the most closed clear step, hi: the next, not clear (NAN: the fist is clear) */
+    double lo = 0, hi = NAN;
+    if (CLEAR_AT(0)) { /* clear at rest: close by tenths to the first contact */
+        for (int k = 1; k <= 10 && isnan(hi); k++) {
+            if (CLEAR_AT(0.1 * k))
+                lo = 0.1 * k;
+            else
+                hi = 0.1 * k;
+        }
+    } else { /* cutting in at rest: open by tenths to the first clear posture */
+        hi = 0, lo = NAN;
+        for (int k = 1; k <= 10 && isnan(lo); k++) {
+            if (CLEAR_AT(-0.1 * k))
+                lo = -0.1 * k;
+            else
+                hi = -0.1 * k;
+        }
+        if (isnan(lo)) { /* nowhere clear: leave it as it was */
+            along(model, sys, f, from, 0, st);
+            return;
+        }
     }
-    if (isnan(lo)) { /* nowhere clear: leave it as it was */
-        along(model, sys, f, from, 0, st);
-        return;
-    }
-    for (int i = 0; i < 10 && !isnan(hi); i++) {
+    for (int i = 0; i < 7 && !isnan(hi); i++) { /* to 1e-3 of the path */
         double mid = 0.5 * (lo + hi);
-        along(model, sys, f, from, mid, st);
-        if (digit_distance(model, st, palm, target, f) >= keep)
+        if (CLEAR_AT(mid))
             lo = mid;
         else
             hi = mid;
     }
+#undef CLEAR_AT
     along(model, sys, f, from, lo, st);
 }
 
 /* The palm frame with its back toward palm_side and the fingers along pinch (across palm_side),
  * so that a cylinder's axis lies across the palm, at `center` in front of the distal half of
  * the palm and `away` beyond the palm's surface. */
-static hands_transform wrap_frame(const hands_hand_model *model, const hands_hand_state *state, hands_vec3 center,
-                                  hands_vec3 pinch, hands_vec3 palm_side, double away)
+static hands_transform wrap_frame(const hands_hand_model *model, const hands_hand_state *state,
+                                  const hands_body_part *palm_local, hands_vec3 center, hands_vec3 pinch,
+                                  hands_vec3 palm_side, double away, hands_body_part *palm_part)
 {
     v3 z = palm_side, x = v3_normalize_or(v3_madd(pinch, z, -v3_dot(pinch, z)), v3_make(0, 0, 0)), y = v3_cross(z, x);
     m3 r = {{{x.x, y.x, z.x}, {x.y, y.y, z.y}, {x.z, y.z, z.z}}};
     hands_transform id = xform_make(quat_identity(), v3_make(0, 0, 0)), pose = xform_make(quat_from_m3(&r), center);
     hands_body b;
     v3 at = v3_make(0.06, 0, 0);
-    if (hands_body_of_hand(model, state, &id, &b, NULL) == HANDS_OK) {
-        int k = hands_body_find(&b, HANDS_BODY_PALM, -1, -1);
-        const hands_shape *palm = &b.part[k].shape;
+    memset(palm_part, 0, sizeof *palm_part);
+    palm_part->kind = HANDS_BODY_PALM;
+    palm_part->shape = hands_shape_box(v3_make(0.04, 0.04, 0.01), id);
+    int have = palm_local != NULL;
+    if (have)
+        *palm_part = *palm_local;
+    else if (hands_body_of_hand(model, state, &id, &b, NULL) == HANDS_OK)
+        *palm_part = b.part[hands_body_find(&b, HANDS_BODY_PALM, -1, -1)], have = 1;
+    if (have) {
+        const hands_shape *palm = &palm_part->shape;
         at = v3_make(palm->pose.pos.x + palm->half_extents.x, palm->pose.pos.y,
                      palm->pose.pos.z - palm->half_extents.z - away);
     }
@@ -99,9 +122,10 @@ static hands_transform wrap_frame(const hands_hand_model *model, const hands_han
     return pose;
 }
 
-hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
-                             hands_vec3 center, hands_vec3 pinch, hands_vec3 palm_side, double clearance,
-                             hands_hand_state *state, hands_transform *palm_pose, hands_error *err)
+hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_system_postures *sys,
+                                    const hands_body_part *palm_local, const hands_primitive *target, hands_vec3 center, hands_vec3 pinch,
+                                    hands_vec3 palm_side, double clearance, hands_hand_state *state,
+                                    hands_transform *palm_pose, hands_error *err)
 {
     if (!model || !sys || !target || !state || !palm_pose || !(clearance > 0) || !isfinite(clearance) ||
         !(fabs(v3_norm(palm_side) - 1) < 1e-6) || !v3_isfinite(center) || !(v3_norm(v3_cross(pinch, palm_side)) > 0.1))
@@ -110,14 +134,36 @@ hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_p
     if (st != HANDS_OK)
         return st;
     *state = sys->posture[HANDS_POSTURE_REST];
-    *palm_pose = wrap_frame(model, state, center, pinch, palm_side, 0.1);
+    hands_body_part local, placed;
+    *palm_pose = wrap_frame(model, state, palm_local, center, pinch, palm_side, 0.1, &local);
+    placed = local;
     for (int i = 0; i < 4; i++) { /* the palm to `clearance` from the object, along the palm side */
-        double d = digit_distance(model, state, palm_pose, target, -1);
+        double d = -INFINITY; /* the palm's box moves with the palm frame: no body to rebuild */
+        placed.shape.pose = xform_mul(*palm_pose, local.shape.pose);
+        if (v3_isfinite(placed.shape.pose.pos))
+            hands_body_part_primitive_distance(&placed, target, &d, NULL);
         if (!isfinite(d))
             return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "wrap: the hand's pose is not finite");
         palm_pose->pos = v3_madd(palm_pose->pos, palm_side, clearance - d);
     }
-    for (int f = HANDS_FINGER_COUNT - 1; f >= 0; f--) /* the fingers first, then the thumb over them */
-        close_digit(model, sys, target, palm_pose, f, 0.5 * clearance, state);
     return HANDS_OK;
+}
+
+void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_postures *sys,
+                            const hands_primitive *target, const hands_scene_support *support,
+                            const hands_transform *palm_pose, double clearance, hands_hand_state *state)
+{
+    for (int f = HANDS_FINGER_COUNT - 1; f >= 0; f--) /* the fingers first, then the thumb over them */
+        close_digit(model, sys, target, support, palm_pose, f, 0.2 * clearance, state);
+}
+
+hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
+                             hands_vec3 center, hands_vec3 pinch, hands_vec3 palm_side, double clearance,
+                             hands_hand_state *state, hands_transform *palm_pose, hands_error *err)
+{
+    hands_status st =
+        hands__plan_wrap_place(model, sys, NULL, target, center, pinch, palm_side, clearance, state, palm_pose, err);
+    if (st == HANDS_OK)
+        hands__plan_wrap_close(model, sys, target, NULL, palm_pose, clearance, state);
+    return st;
 }

@@ -1,5 +1,6 @@
 """End-to-end: `hands render` draws a scene or a .glb with the asked views and size, a PNG
-sequence with one file per keyframe and an MP4 with as many frames (ffprobe); `hands plan
+sequence with one file per keyframe and an MP4 with as many frames (ffprobe), also of a `hands
+grasp` motion (its timeline's frame count); `hands plan
 --sheet` draws the block's 24 candidates; without EGL, without a GL driver or without ffmpeg
 the command says what is missing, exits 1 without crashing and still writes its other outputs.
 Run: python3 tests/e2e/test_render.py PATH/TO/hands"""
@@ -80,6 +81,20 @@ if probe and os.path.exists(mp4):
     s = json.loads(p.stdout)['streams'][0]
     check(int(s['nb_read_frames']) == FRAMES and s['width'] == 320 and s['height'] == 240,
           f'the video has the {FRAMES} keyframes at 320 x 240 ({s})')
+
+# the grasp of the block (hands grasp) as a video: the timeline's frame count
+g_glb, g_json, g_mp4 = (os.path.join(tmp, 'grasp' + x) for x in ('.glb', '.json', '.mp4'))
+rc, o, e = run('grasp', SCENE, '-o', g_glb, '--json', g_json, '--quiet')
+check(rc == 0, f'hands grasp writes the motion ({rc}, {e.strip()[:200]})')
+if rc == 0 and probe:
+    frames_in = len(json.load(open(g_json))['wrist'])
+    rc, o, e = run('render', g_glb, '--video', g_mp4, '--size', '320x240', '--views', 'front,persp')
+    p = subprocess.run([probe, '-v', 'error', '-count_frames', '-select_streams', 'v:0', '-show_entries',
+                        'stream=nb_read_frames', '-of', 'json', g_mp4], capture_output=True, text=True)
+    n = int(json.loads(p.stdout)['streams'][0]['nb_read_frames']) if rc == 0 else -1
+    check(n == frames_in, f'the grasp\'s video has the timeline\'s {frames_in} frames ({n})')
+    rc, o, e = run('render', g_glb, '--frame', 'last', '-o', one, '--json')
+    check(rc == 0 and json.loads(o)['time'] > 0, f'--frame last draws the end of the grasp ({rc}, {e.strip()})')
 
 # the contact sheet of the block: 24 tiles of 256 x 256 in 6 x 4
 sheet = os.path.join(tmp, 'sheet.png')
