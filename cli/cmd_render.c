@@ -265,6 +265,9 @@ static int run(const args *a)
         return rc;
     }
     double t = frame >= 0 ? hands_render_scene_frame_time(s, frame) : a->time >= 0 ? a->time : 0;
+    if (a->o.contacts && a->file) /* glTF has no place for them: say so rather than draw none silently */
+        fprintf(stderr, "hands: --contacts: %s carries no contact points (pictures made from a timeline,"
+                        " as hands grasp makes them, have them)\n", a->file);
     hands_renderer *r = NULL;
     if (hands_renderer_create(&r, &err) != HANDS_OK) {
         fprintf(stderr, "hands: no pictures: %s\n", err.message);
