@@ -6,21 +6,24 @@
 #include <string.h>
 
 #include "plan_cli.h"
+#include "render_cli.h"
 
 static const char *const USAGE =
     "hands plan FILE|--scene SCENE [--units m|cm|mm|in] [--scale S] [--up y|z] [--goal G]\n"
     "           [--mode lateral|palmar|power] [--structure NAME] [--pick N]\n"
     "           [--weight-translation W] [--weight-rotation W] [--first] [--side left|right]\n"
-    "           [--hand webxr|default] [--json]\n"
+    "           [--hand webxr|default] [--json] [--sheet OUT.png]\n"
     "  FILE: a mesh placed on the default scene's table (the default right arm and shoulder);\n"
     "  --pick N chooses candidate N (it must be feasible) instead of the cheapest;\n"
     "  cost = W_t x wrist travel (m) + W_r x wrist rotation (rad), defaults 1 and 0.1;\n"
-    "  --first stops testing at the first candidate that passes (the others: untested)";
+    "  --first stops testing at the first candidate that passes (the others: untested);\n"
+    "  --sheet writes a contact sheet: a picture of every candidate (hands render)";
 
-static int parse_args(int argc, char **argv, cli_task *t, bool *json)
+static int parse_args(int argc, char **argv, cli_task *t, bool *json, const char **sheet)
 {
     cli_task_defaults(t);
     *json = false;
+    *sheet = NULL;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i];
         int k;
@@ -29,6 +32,9 @@ static int parse_args(int argc, char **argv, cli_task *t, bool *json)
             return CLI_EXIT_OK;
         } else if (!strcmp(o, "--json")) {
             *json = true;
+        } else if (!strcmp(o, "--sheet")) {
+            if (!(*sheet = cli_take_string(argc, argv, &i)))
+                return cli_usage(USAGE, "--sheet needs a file (.png)");
         } else if ((k = cli_task_option(argc, argv, &i, t, USAGE)) != 0) {
             if (k != 1)
                 return k;
@@ -66,7 +72,8 @@ int cli_cmd_plan(int argc, char **argv)
 {
     cli_task t;
     bool json;
-    int rc = parse_args(argc, argv, &t, &json);
+    const char *sheet;
+    int rc = parse_args(argc, argv, &t, &json, &sheet);
     if (rc >= 0)
         return rc;
     hands_error err;
@@ -78,7 +85,7 @@ int cli_cmd_plan(int argc, char **argv)
             cli_print_json(cli_plan_json(&p));
         else if (p.status == HANDS_OK)
             print_text(p.name, &p.cls, p.parts, &p.plan);
-        rc = CLI_EXIT_OK;
+        rc = sheet ? render_sheet_write(sheet, &p.plan, p.parts, p.part_count, p.world, json) : CLI_EXIT_OK;
         if (p.status != HANDS_OK) {
             fprintf(stderr, "hands: %s: %s\n", p.name, err.message);
             rc = CLI_EXIT_FAIL;
