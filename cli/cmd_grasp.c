@@ -9,21 +9,24 @@
 
 #include "hands/export.h"
 #include "hands/motion.h"
+#include "hands/render.h"
 #include "plan_cli.h"
 
 static const char *const USAGE =
     "hands grasp FILE|--scene SCENE [-o out.glb] [--bvh out.bvh] [--json report.json]\n"
     "            [--units m|cm|mm|in] [--scale S] [--up y|z] [--goal G] [--mode lateral|palmar|power]\n"
     "            [--structure NAME] [--pick N] [--fps N] [--duration S] [--lift H] [--place X Y Z]\n"
-    "            [--side left|right] [--hand webxr|default] [--quiet]\n"
+    "            [--side left|right] [--hand webxr|default] [--png out.png] [--video out.mp4]\n"
+    "            [--frames DIR] [--quiet]\n"
     "  plans the grasp (hands plan), then approaches, preshapes, closes on the real mesh and holds;\n"
     "  --lift H raises the object H metres, --place X Y Z then carries its centre there (world, m);\n"
-    "  --duration S sets the transport time (default from the distance); --hand: the WebXR generic hand (default: its skin is drawn in the glTF) or\n"
+    "  --duration S sets the transport time (default from the distance); --png: the final grasp\n"
+    "  from three views; --video: an MP4 through ffmpeg; --frames: a PNG per frame; --hand: the WebXR generic hand (default: its skin is drawn in the glTF) or\n"
     "  the scene's sized model; progress goes to stderr, --quiet silences it";
 
 typedef struct args {
     cli_task task;
-    const char *glb, *bvh, *json;
+    const char *glb, *bvh, *json, *png, *video, *frames;
     hands_motion_options motion;
     bool quiet;
 } args;
@@ -41,10 +44,13 @@ static int parse_args(int argc, char **argv, args *a)
         if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
             printf("usage: %s\n", USAGE);
             return CLI_EXIT_OK;
-        } else if (!strcmp(o, "-o") || !strcmp(o, "--bvh") || !strcmp(o, "--json")) {
+        } else if (!strcmp(o, "-o") || !strcmp(o, "--bvh") || !strcmp(o, "--json") || !strcmp(o, "--png") ||
+                   !strcmp(o, "--video") || !strcmp(o, "--frames")) {
             if (!(v = cli_take_string(argc, argv, &i)))
                 return cli_usage(USAGE, "%s needs a file", o);
-            *(!strcmp(o, "-o") ? &a->glb : !strcmp(o, "--bvh") ? &a->bvh : &a->json) = v;
+            const char **to = !strcmp(o, "-o") ? &a->glb : !strcmp(o, "--bvh") ? &a->bvh : !strcmp(o, "--json") ? &a->json
+                              : !strcmp(o, "--png") ? &a->png : !strcmp(o, "--video") ? &a->video : &a->frames;
+            *to = v;
         } else if (!strcmp(o, "--place")) {
             double xyz[3];
             if (cli_take_doubles(argc, argv, &i, 3, xyz) != 0)
@@ -206,6 +212,53 @@ static int write_outputs(job *j, hands_error *err)
     return CLI_EXIT_OK;
 }
 
+/* The pictures: the final grasp from three views, the video, the frames. A missing display,
+ * GL driver or ffmpeg is reported and fails the command, after the other outputs. */
+static int pictures(job *j, hands_error *err)
+{
+    const args *a = j->a;
+    if (!a->png && !a->video && !a->frames)
+        return CLI_EXIT_OK;
+    hands_scene_world *w = j->p->world;
+    hands_export_input ex = {j->t, w->hand, w->arm, w->target, &w->support};
+    hands_renderer *r = NULL;
+    hands_render_scene *sc = NULL;
+    int rc = CLI_EXIT_OK;
+    if (hands_renderer_create(&r, err) != HANDS_OK || hands_render_scene_from_export(&ex, &sc, err) != HANDS_OK) {
+        fprintf(stderr, "hands: %s: pictures: %s\n", j->p->name, err->message);
+        hands_renderer_destroy(r);
+        return CLI_EXIT_FAIL;
+    }
+    hands_render_options o = hands_render_options_defaults();
+    if (a->png) {
+        o.width = 1536, o.height = 512, o.contacts = true;
+        int n = 3;
+        hands_render_views_parse("front,side,persp", o.views, &n, NULL);
+        o.view_count = n;
+        static unsigned char rgb[1536 * 512 * 3];
+        if (hands_render_frame(r, sc, &o, j->t->frame_count - 1, rgb, err) != HANDS_OK ||
+            hands_png_write(a->png, rgb, o.width, o.height, err) != HANDS_OK) {
+            fprintf(stderr, "hands: %s: --png: %s\n", j->p->name, err->message);
+            rc = CLI_EXIT_FAIL;
+        } else if (!a->quiet) {
+            fprintf(stderr, "  wrote %s\n", a->png);
+        }
+    }
+    hands_render_options m = hands_render_options_defaults();
+    m.width = 960, m.height = 540;
+    if (a->frames && hands_render_png_sequence(r, sc, &m, a->frames, NULL, err) != HANDS_OK) {
+        fprintf(stderr, "hands: %s: --frames: %s\n", j->p->name, err->message);
+        rc = CLI_EXIT_FAIL;
+    }
+    if (a->video && hands_render_video(r, sc, &m, a->video, NULL, err) != HANDS_OK) {
+        fprintf(stderr, "hands: %s: --video: %s\n", j->p->name, err->message);
+        rc = CLI_EXIT_FAIL;
+    }
+    hands_render_scene_destroy(sc);
+    hands_renderer_destroy(r);
+    return rc;
+}
+
 static void summary(const job *j)
 {
     if (j->a->quiet)
@@ -281,7 +334,8 @@ static int run(job *j, hands_error *err)
     rc = write_outputs(j, err);
     if (rc == CLI_EXIT_OK)
         summary(j);
-    return rc;
+    int pics = rc == CLI_EXIT_OK ? pictures(j, err) : CLI_EXIT_OK;
+    return rc != CLI_EXIT_OK ? rc : pics;
 }
 
 int cli_cmd_grasp(int argc, char **argv)

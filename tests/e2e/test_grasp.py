@@ -133,6 +133,21 @@ if side['right'] and side['left']:
     check(d < 1e-3 and arm < 0.01, f'mirror: wrists mirrored within 1 mm ({d}), arm angles equal within 0.01 rad ({arm})')
     check(len(r['contacts']) == len(l['contacts']), 'mirror: as many contacts')
 
+# pictures: the final grasp from three views, and a video with the timeline's frames (ffprobe)
+png, mp4 = os.path.join(tmp, 'block.png'), os.path.join(tmp, 'block.mp4')
+rc, _, err = run('grasp', scene('pictured', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}), '--png', png, '--video', mp4,
+                 '--json', os.path.join(tmp, 'pictured.json'), '--quiet', timeout=300)
+check(rc == 0, f'grasp --png --video: exit 0 ({err.strip()[-200:]})')
+if rc == 0:
+    with open(png, 'rb') as f:
+        head = f.read(24)
+    w, h = int.from_bytes(head[16:20], 'big'), int.from_bytes(head[20:24], 'big')
+    check(head[:8] == b'\x89PNG\r\n\x1a\n' and (w, h) == (1536, 512), f'--png: a 1536 x 512 PNG ({w} x {h})')
+    frames = len(json.load(open(os.path.join(tmp, 'pictured.json')))['tracks']['hand'])
+    p = subprocess.run(['ffprobe', '-v', 'error', '-count_frames', '-select_streams', 'v:0', '-show_entries',
+                        'stream=nb_read_frames', '-of', 'csv=p=0', mp4], capture_output=True, text=True)
+    check(p.stdout.strip() == str(frames), f'--video: {frames} frames ({p.stdout.strip()})')
+
 # unreachable: exit 1, a message naming the tests, no file written
 far = scene('far', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}, pose={'position': [1.6, 0, 0.03]})
 out = os.path.join(tmp, 'far.glb')
