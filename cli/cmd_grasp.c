@@ -9,7 +9,9 @@
 
 #include "hands/export.h"
 #include "hands/motion.h"
+#include "hands/quality.h"
 #include "hands/render.h"
+#include "hands/simulate.h"
 #include "plan_cli.h"
 
 static const char *const USAGE =
@@ -17,18 +19,19 @@ static const char *const USAGE =
     "            [--units m|cm|mm|in] [--scale S] [--up y|z] [--goal G] [--mode lateral|palmar|power]\n"
     "            [--structure NAME] [--pick N] [--fps N] [--duration S] [--lift H] [--place X Y Z]\n"
     "            [--side left|right] [--hand webxr|default] [--png out.png] [--video out.mp4]\n"
-    "            [--frames DIR] [--quiet]\n"
+    "            [--frames DIR] [--validate] [--quiet]\n"
     "  plans the grasp (hands plan), then approaches, preshapes, closes on the real mesh and holds;\n"
     "  --lift H raises the object H metres, --place X Y Z then carries its centre there (world, m);\n"
     "  --duration S sets the transport time (default from the distance); --png: the final grasp\n"
-    "  from three views; --video: an MP4 through ffmpeg; --frames: a PNG per frame; --hand: the WebXR generic hand (default: its skin is drawn in the glTF) or\n"
+    "  from three views; --video: an MP4 through ffmpeg; --frames: a PNG per frame; --validate: the\n"
+    "  MuJoCo six-direction hold test and the Ferrari-Canny Q1 into the report; --hand: the WebXR generic hand (default: its skin is drawn in the glTF) or\n"
     "  the scene's sized model; progress goes to stderr, --quiet silences it";
 
 typedef struct args {
     cli_task task;
     const char *glb, *bvh, *json, *png, *video, *frames;
     hands_motion_options motion;
-    bool quiet;
+    bool quiet, validate;
 } args;
 
 static int parse_args(int argc, char **argv, args *a)
@@ -59,6 +62,8 @@ static int parse_args(int argc, char **argv, args *a)
             a->motion.place_at = (hands_vec3){xyz[0], xyz[1], xyz[2]};
         } else if (!strcmp(o, "--quiet")) {
             a->quiet = true;
+        } else if (!strcmp(o, "--validate")) {
+            a->validate = true;
         } else if (!strcmp(o, "--fps") || !strcmp(o, "--duration") || !strcmp(o, "--lift")) {
             if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || !(d >= 0))
                 return cli_usage(USAGE, "%s takes a number >= 0, not '%s'", o, v ? v : "");
@@ -171,6 +176,80 @@ static cJSON *json_report(const cli_planned *p, const hands_timeline *t, const h
     return o;
 }
 
+/* ---- validation (issue 13's measures on the final grasp) ---- */
+
+typedef struct validation {
+    hands_sim_result sim;
+    hands_quality quality;
+    double max_penetration;
+    int contacts;
+} validation;
+
+static cJSON *json_validation(const validation *v)
+{
+    cJSON *o = cJSON_CreateObject(), *dirs = cJSON_CreateArray();
+    cJSON_AddBoolToObject(o, "stable", v->sim.stable);
+    for (int i = 0; i < HANDS_SIM_DIRECTIONS; i++) {
+        const hands_sim_direction *d = &v->sim.direction[i];
+        cJSON *q = cJSON_CreateObject();
+        cJSON_AddStringToObject(q, "axis", d->axis);
+        cJSON_AddNumberToObject(q, "moved", d->moved);
+        cJSON_AddNumberToObject(q, "turned", d->turned);
+        cJSON_AddBoolToObject(q, "ok", d->ok);
+        cJSON_AddItemToArray(dirs, q);
+    }
+    cJSON_AddItemToObject(o, "directions", dirs);
+    cJSON_AddNumberToObject(o, "q1", v->quality.q1);
+    cJSON_AddNumberToObject(o, "gws_volume", v->quality.gws_volume);
+    cJSON_AddBoolToObject(o, "force_closure", v->quality.force_closure);
+    cJSON_AddNumberToObject(o, "max_penetration", v->max_penetration);
+    cJSON_AddNumberToObject(o, "contacts", v->contacts);
+    return o;
+}
+
+/* The hold test and the quality of the grasp at the end of the closing. */
+static int validate(const cli_planned *p, const hands_timeline *t, const hands_motion_report *rep, validation *v,
+                    hands_error *err)
+{
+    hands_scene_world *w = p->world;
+    const hands_timeline_phase *close = hands_timeline_find_phase(t, "close");
+    int k = close ? (int)lround(close->end * t->fps) : t->frame_count - 1;
+    const hands_timeline_frame *f = &t->frames[k < t->frame_count ? k : t->frame_count - 1];
+    hands_arm_pose ap;
+    hands_mass_options mo = hands_mass_options_defaults();
+    mo.density = p->scene.target.density, mo.mass = p->scene.target.mass;
+    hands_mass_properties mp;
+    hands_status st = hands_arm_fk(w->arm, f->arm, &ap, err);
+    if (st == HANDS_OK)
+        st = hands_mesh_mass_properties(w->target, &mo, &mp, err);
+    if (st == HANDS_OK) {
+        hands_sim_input in = {w->hand, &f->hand, f->palm, &ap, w->target, mp.mass, p->scene.target.friction};
+        st = hands_sim_hold_test(&in, NULL, &v->sim, err);
+    }
+    hands_vec3 points[HANDS_TIMELINE_MAX_CONTACTS], inward[HANDS_TIMELINE_MAX_CONTACTS];
+    for (int i = 0; i < t->contact_count; i++)
+        points[i] = t->contacts[i].point, inward[i] = (hands_vec3){-t->contacts[i].normal.x, -t->contacts[i].normal.y,
+                                                                  -t->contacts[i].normal.z};
+    hands_quality_options qo = hands_quality_options_defaults();
+    qo.friction = p->scene.target.friction;
+    for (int i = 0; i < w->target->vertex_count; i++) { /* GraspIt!'s: the object's largest radius */
+        const double *x = w->target->vertices + 3 * i;
+        hands_vec3 c = mp.center_of_mass;
+        qo.torque_scale = fmax(qo.torque_scale, sqrt((x[0] - c.x) * (x[0] - c.x) + (x[1] - c.y) * (x[1] - c.y) +
+                                                     (x[2] - c.z) * (x[2] - c.z)));
+    }
+    hands_quality_input qi = {t->contact_count, points, inward, mp.center_of_mass, NULL, 0};
+    if (st == HANDS_OK)
+        st = hands_quality_evaluate(&qi, &qo, &v->quality, err);
+    v->max_penetration = rep->max_penetration;
+    v->contacts = t->contact_count;
+    if (st != HANDS_OK) {
+        fprintf(stderr, "hands: %s: --validate: %s\n", p->name, err->message);
+        return CLI_EXIT_FAIL;
+    }
+    return CLI_EXIT_OK;
+}
+
 /* ---- the job ---- */
 
 typedef struct job {
@@ -180,6 +259,8 @@ typedef struct job {
     hands_timeline *t;
     hands_motion_report rep;
     double ms[6];
+    validation v;
+    bool validated;
 } job;
 
 static int fail(const job *j, const hands_error *err)
@@ -201,6 +282,8 @@ static int write_outputs(job *j, hands_error *err)
     j->ms[5] = now_ms() - t0;
     if (a->json) {
         cJSON *o = json_report(j->p, j->t, &j->rep, j->ms, 6);
+        if (j->validated)
+            cJSON_AddItemToObject(o, "validation", json_validation(&j->v));
         char *text = cJSON_PrintUnformatted(o);
         cJSON_Delete(o);
         hands_status st = text ? hands_file_write_atomic(a->json, text, strlen(text), err) : HANDS_ERR_NO_MEMORY;
@@ -330,6 +413,17 @@ static int run(job *j, hands_error *err)
     for (int i = 0; i < 4; i++) {
         j->ms[1 + i] = j->rep.timings_ms[i];
         progress(a, hands_motion_phase_name((hands_motion_phase)i), j->ms[1 + i]);
+    }
+    if (a->validate) {
+        double tv = now_ms();
+        if ((rc = validate(j->p, j->t, &j->rep, &j->v, err)) != CLI_EXIT_OK)
+            return rc;
+        j->validated = true;
+        progress(a, "validate", now_ms() - tv);
+        if (!a->quiet)
+            fprintf(stderr, "hands grasp: %s in all six directions (%d of 6), Q1 %.3f, %s\n",
+                    j->v.sim.stable ? "stable" : "not stable", j->v.sim.directions_ok, j->v.quality.q1,
+                    j->v.quality.force_closure ? "force closure" : "not force closure");
     }
     rc = write_outputs(j, err);
     if (rc == CLI_EXIT_OK)
