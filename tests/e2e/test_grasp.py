@@ -148,6 +148,20 @@ if rc == 0:
                         'stream=nb_read_frames', '-of', 'csv=p=0', mp4], capture_output=True, text=True)
     check(p.stdout.strip() == str(frames), f'--video: {frames} frames ({p.stdout.strip()})')
 
+# --validate: the report gains the validation object with the issue's keys
+rep = os.path.join(tmp, 'validated.json')
+rc, _, err = run('grasp', scene('validated', 'cylinder', {'r': 0.025, 'h': 0.1}), '--validate', '--json', rep, '--quiet',
+                 timeout=300)
+check(rc == 0, f'grasp --validate: exit 0 ({err.strip()[-200:]})')
+if rc == 0:
+    v = json.load(open(rep)).get('validation', {})
+    for k in ('stable', 'directions', 'q1', 'gws_volume', 'force_closure', 'max_penetration', 'contacts'):
+        check(k in v, f'validation has {k}')
+    check([d['axis'] for d in v.get('directions', [])] == ['+x', '-x', '+y', '-y', '+z', '-z'] and
+          all(set(d) >= {'axis', 'moved', 'turned', 'ok'} for d in v['directions']), 'six directions, each with its numbers')
+    check(v.get('stable') == all(d['ok'] for d in v.get('directions', [])) and v.get('q1', -1) >= 0,
+          'stable = all six directions; q1 >= 0')
+
 # unreachable: exit 1, a message naming the tests, no file written
 far = scene('far', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}, pose={'position': [1.6, 0, 0.03]})
 out = os.path.join(tmp, 'far.glb')
