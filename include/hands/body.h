@@ -92,10 +92,10 @@ hands_status hands_body_plane_distance(const hands_body *body, hands_vec3 normal
  * axis local z): the distance from the capsule's core segment to the torus' core circle, less
  * both radii; < 0 the depth of the overlap along that line. capsule_point / torus_point (may
  * be NULL) receive the closest points on the two surfaces (the core points when the cores are
- * within the radii's sum of each other: deep overlaps). The segment is sampled at 64 points and
- * the three best are refined by golden sections to 1e-12 of its length, which finds the
- * minimum unless a segment many times the torus' size passes a narrow minimum between two
- * samples. No allocation. HANDS_ERR_INVALID_ARGUMENT for a primitive that is not a valid torus
+ * within the radii's sum of each other: deep overlaps). The segment is sampled every R / 8 (8 to
+ * 64 points) and the three best are refined (Brent's method) to 1e-9 of its length, which finds
+ * the minimum unless a segment more than 8 times the torus' size passes a narrow minimum between
+ * two samples. No allocation. HANDS_ERR_INVALID_ARGUMENT for a primitive that is not a valid torus
  * or a bad capsule. */
 hands_status hands_capsule_torus_distance(const hands_capsule *capsule, const hands_primitive *torus,
                                           double *distance, hands_vec3 *capsule_point, hands_vec3 *torus_point,

@@ -309,8 +309,12 @@ hands_status hands_capsule_torus_distance(const hands_capsule *capsule, const ha
     double R = torus->dims[0], r = torus->dims[1];
     hands_transform inv = xform_inv(torus->pose);
     v3 a = xform_apply(inv, capsule->p0), b = xform_apply(inv, capsule->p1);
-    enum { S = 64, KEEP = 3 };
-    double f[S + 1];
+    /* the distance to the core circle along the segment has its minima at least about R apart:
+     * samples R / 8 apart (8 .. 64 of them) separate them, the refinement does the rest */
+    enum { SMAX = 64, KEEP = 3 };
+    int S = (int)ceil(v3_dist(a, b) / (R / 8));
+    S = S < 8 ? 8 : S > SMAX ? SMAX : S;
+    double f[SMAX + 1];
     for (int i = 0; i <= S; i++)
         f[i] = along(a, b, (double)i / S, R);
     double best_t = 0, best = INFINITY;
