@@ -30,6 +30,14 @@ extern "C" {
 #endif
 
 #define HANDS_SCENE_PATH_MAX 1024
+/* The default support (hands_scene_defaults): a table top HANDS_SCENE_TABLE_DEPTH x _WIDTH m
+ * and _THICKNESS thick, its top at z = 0, its near edge at x = HANDS_SCENE_TABLE_EDGE (18 cm
+ * before the default shoulder at x = -0.30), centred on y = 0. */
+#define HANDS_SCENE_TABLE_DEPTH 1.2
+#define HANDS_SCENE_TABLE_WIDTH 1.2
+#define HANDS_SCENE_TABLE_THICKNESS 0.03
+#define HANDS_SCENE_TABLE_EDGE (-0.12)
+
 #define HANDS_SCENE_NAME_MAX 64
 #define HANDS_SCENE_MAX_OBSTACLES 16
 #define HANDS_SCENE_ARM_DOF 7

@@ -58,6 +58,7 @@ typedef struct build {
     double start_clearance; /* m: of the start pose from the support and the obstacles */
     double start_core;      /* m: the start arm's lowest joint centre over a table top */
     hands_hand_state wide;  /* the widest the hand opens on the way */
+    hands_hand_state given; /* the hand's start posture as given (rest by default) */
     hands_arm_model *reaching; /* the arm with the plan's posture as its natural one: the IK's
                                   null space pulls the elbow toward where it ends, not back to
                                   rest (where it lies on the table) */
@@ -260,6 +261,7 @@ static hands_status schedule(build *b, hands_error *err)
     else
         hands_hand_state_rest(in->hand, &start);
     /* closed as far as the table lets the hand at its start */
+    b->given = start;
     const hands_hand_state *pinch = &in->postures->posture[hands_pinch_posture(b->pinch)];
     for (double k = b->o.start_closure;; k *= 0.5) {
         hands__hand_blend(&start, pinch, k, &b->sched.start);
@@ -514,6 +516,26 @@ static hands_status begin(build *b, hands_error *err)
     return st;
 }
 
+/* A hand that starts wider than it will open on the way starts more closed, so that the
+ * aperture still rises to its peak (as far as the table lets it). */
+static void fit_start(build *b)
+{
+    double peak = hands__aperture(b->in->hand, &b->sched.peak, b->pinch);
+    const hands_hand_state *pinch = &b->in->postures->posture[hands_pinch_posture(b->pinch)];
+    for (double k = b->o.start_closure; k <= 1 + 1e-9; k += 0.1) {
+        if (hands__aperture(b->in->hand, &b->sched.start, b->pinch) < peak - 0.005)
+            return;
+        hands_hand_state s;
+        hands__hand_blend(&b->given, pinch, k, &s);
+        hands_body body;
+        double world, object;
+        const char *who;
+        if (hands_body_of_hand(b->in->hand, &s, &b->start.palm, &body, NULL) == HANDS_OK &&
+            hands__body_clearance(b->in, &body, &world, &object, &who, NULL) == HANDS_OK && world >= 0)
+            b->sched.start = s, b->t->frames[0].hand = s;
+    }
+}
+
 /* The transport, trying approach positions raised and moved back until one is clear; a path
  * the arm cannot follow so fast is tried again slower (up to 2.25 times the time). */
 static hands_status approach(build *b, hands_error *err)
@@ -534,6 +556,7 @@ static hands_status approach(build *b, hands_error *err)
         static const double opens[] = {1, 0.6, 0.3};
         for (int w = 0; w < 3; w++) {
             hands__hand_blend(&b->sched.preshape, &b->wide, opens[w], &b->sched.peak);
+            fit_start(b);
             for (int k = 0; k < 4; k++) {
                 v3 dir = v3_normalize_or(v3_madd(b->c->palm, v3_make(0, 0, 1), 0.3 + 0.4 * k), b->c->palm);
                 v3 at = v3_madd(b->grasp.pos, dir, b->o.approach_distance * (1 + 0.5 * k));

@@ -31,8 +31,14 @@ void hands_scene_defaults(hands_scene *s)
     hands_scene_object_defaults(&s->target);
     strcpy(s->target.name, "target");
     s->classify.pose = hands_transform_identity();
-    s->support.kind = HANDS_SUPPORT_PLANE;
-    s->support.box.pose = hands_transform_identity();
+    /* a table top with its near edge 18 cm before the default shoulder: a forearm rests on it
+     * and the elbow drops past its edge, as at a real table (an endless plane would hold the
+     * elbow up where people's hang) */
+    s->support.kind = HANDS_SUPPORT_BOX;
+    s->support.box = (hands_primitive){HANDS_PRIMITIVE_BLOCK, {HANDS_SCENE_TABLE_DEPTH, HANDS_SCENE_TABLE_WIDTH,
+                                                               HANDS_SCENE_TABLE_THICKNESS},
+                                       {{1, 0, 0, 0}, {HANDS_SCENE_TABLE_EDGE + 0.5 * HANDS_SCENE_TABLE_DEPTH, 0,
+                                                       -0.5 * HANDS_SCENE_TABLE_THICKNESS}}};
     s->arm.stature = HANDS_ARM_DEFAULT_STATURE;
     s->arm.shoulder = hands_transform_identity();
     hands_hand_params hand = hands_hand_params_defaults(); /* the hand model's default size */

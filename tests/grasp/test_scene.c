@@ -27,8 +27,11 @@ static void test_minimal_scene_gets_defaults(void **state)
     assert_near(hands_length_unit_metres(s.target.units), 0.01, 0);
     assert_true(s.target.y_up);
     assert_false(s.target.has_pose);
-    assert_int_equal(s.support.kind, HANDS_SUPPORT_PLANE);
-    assert_near(s.support.height, 0, 0);
+    /* the default table: its top at z = 0, its near edge 18 cm before the default shoulder */
+    assert_int_equal(s.support.kind, HANDS_SUPPORT_BOX);
+    assert_near(hands_scene_support_top(&s.support), 0, 1e-15);
+    assert_near(s.support.box.pose.pos.x - 0.5 * s.support.box.dims[0], -0.12, 1e-15);
+    assert_near(hands_arm_default_shoulder(HANDS_ARM_RIGHT).pos.x + 0.18, -0.12, 1e-12);
     assert_string_equal(s.task.goal, "pick");
     assert_int_equal(s.task.mode, HANDS_GRASP_MODE_AUTO);
     assert_int_equal(s.task.structure, HANDS_STRUCTURE_AUTO);
