@@ -98,6 +98,7 @@ block = grasp('block', scene('block', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.
 grasp('sphere', scene('sphere', 'sphere', {'r': 0.03}))
 grasp('cylinder', scene('cylinder', 'cylinder', {'r': 0.025, 'h': 0.1}))
 grasp('cone', scene('cone', 'cone', {'r': 0.035, 'h': 0.08}))
+mug = grasp('mug', MUG, '--units', 'cm', '--up', 'y')
 
 # Blender reads the block's files
 if block and shutil.which('blender'):
