@@ -1,6 +1,6 @@
 """End-to-end: `hands render` draws a scene or a .glb with the asked views and size, a PNG
-sequence with one file per keyframe and an MP4 with as many frames (ffprobe), also of a `hands
-grasp` motion (its timeline's frame count); `hands plan
+sequence with one file per keyframe and an MP4 with as many frames (ffprobe), also of the demo's
+`hands grasp` motion of the sample mug (its timeline's frame count); `hands plan
 --sheet` draws the block's 24 candidates; without EGL, without a GL driver or without ffmpeg
 the command says what is missing, exits 1 without crashing and still writes its other outputs.
 Run: python3 tests/e2e/test_render.py PATH/TO/hands"""
@@ -82,9 +82,10 @@ if probe and os.path.exists(mp4):
     check(int(s['nb_read_frames']) == FRAMES and s['width'] == 320 and s['height'] == 240,
           f'the video has the {FRAMES} keyframes at 320 x 240 ({s})')
 
-# the grasp of the block (hands grasp) as a video: the timeline's frame count
+# the demo (make demo: hands grasp on the sample mug) as a video: the timeline's frame count
 g_glb, g_json, g_mp4 = (os.path.join(tmp, 'grasp' + x) for x in ('.glb', '.json', '.mp4'))
-rc, o, e = run('grasp', SCENE, '-o', g_glb, '--json', g_json, '--quiet')
+rc, o, e = run('grasp', '/usr/share/mujoco/model/mug/mug.obj', '--units', 'cm', '--up', 'y', '-o', g_glb, '--json',
+               g_json, '--quiet', timeout=300)
 check(rc == 0, f'hands grasp writes the motion ({rc}, {e.strip()[:200]})')
 if rc == 0 and probe:
     frames_in = len(json.load(open(g_json))['wrist'])

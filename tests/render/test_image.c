@@ -1,10 +1,14 @@
 /* Pictures (image.c): the skinned hand over a cube, seen in every view: the picture has the
  * requested size and layout; the hand's and the arm's warm colour appear inside the projections
  * of their bounding boxes, the cube's blue inside its box's, and the backdrop everywhere else;
- * the picture is neither blank nor uniform. Views parse by name; bad options are refused. */
+ * the picture is neither blank nor uniform; the same of the demo (the sample mug grasped on the
+ * default table). Views parse by name; bad options are refused. */
 #include <math.h>
+#include <stdio.h>
 
 #include "render_fixture.h"
+
+#include "hands/motion.h"
 
 #define W 1200
 #define H 400
@@ -37,16 +41,18 @@ static hands_render_options four_views(void)
     return o;
 }
 
-static void check_view(const unsigned char *rgb, const hands_render_options *o, int v, double t)
+static void check_view_of(const hands_render_scene *scene, const unsigned char *rgb, const hands_render_options *o, int v,
+                          double t)
 {
     double lo[3][3], hi[3][3];
     const hands_render_part parts[3] = {HANDS_RENDER_HAND, HANDS_RENDER_ARM, HANDS_RENDER_OBJECT};
     px_rect box[3];
     for (int p = 0; p < 3; p++) {
-        assert_int_equal(hands_render_scene_part_bounds(F.scene, parts[p], t, lo[p], hi[p], NULL), HANDS_OK);
-        box[p] = render_fixture_project_box(F.scene, o, t, v, lo[p], hi[p], 3);
+        assert_int_equal(hands_render_scene_part_bounds(scene, parts[p], t, lo[p], hi[p], NULL), HANDS_OK);
+        box[p] = render_fixture_project_box(scene, o, t, v, lo[p], hi[p], 3);
     }
-    int x0 = v * (W / 4), x1 = v == 3 ? W : x0 + W / 4, warm_in = 0, blue_in = 0, stray = 0, outside = 0;
+    int n = o->view_count, x0 = v * (W / n), x1 = v == n - 1 ? W : x0 + W / n, warm_in = 0, blue_in = 0, stray = 0,
+        outside = 0;
     for (int y = 0; y < H; y++)
         for (int x = x0 + 1; x < x1; x++) { /* column x0 is the rule between views */
             const unsigned char *p = rgb + 3 * ((size_t)y * W + x);
@@ -63,6 +69,69 @@ static void check_view(const unsigned char *rgb, const hands_render_options *o, 
     assert_true(warm_in > 200);
     assert_true(blue_in > 50);
     assert_int_equal(stray, 0);
+}
+
+static void check_view(const unsigned char *rgb, const hands_render_options *o, int v, double t)
+{
+    check_view_of(F.scene, rgb, o, v, t);
+}
+
+/* The demo (make demo): the sample mug on the default table grasped by `hands grasp`'s pipeline
+ * (scene, classification, plan, motion), drawn at its last frame from the front, the side and in
+ * perspective with the table hidden: each part's colour inside its box, backdrop elsewhere. */
+static void test_the_demo(void **state)
+{
+    (void)state;
+    static hands_scene sc;
+    hands_scene_defaults(&sc);
+    sc.target.is_mesh = true;
+    snprintf(sc.target.mesh_path, sizeof sc.target.mesh_path, "/usr/share/mujoco/model/mug/mug.obj");
+    sc.target.units = HANDS_UNIT_CM;
+    sc.target.y_up = true;
+    sc.hand.webxr = true;
+    hands_scene_world *w = NULL;
+    assert_int_equal(hands_scene_world_create(&sc, NULL, &w, NULL), HANDS_OK);
+    hands_classify_options co = hands_classify_options_defaults();
+    co.override = w->classify;
+    static hands_classification cls;
+    static hands_plan_part parts[HANDS_CLASSIFY_MAX_PARTS];
+    static hands_system_postures sys;
+    static hands_plan plan;
+    int n = 0;
+    hands_arm_ik_workspace *ws = NULL;
+    assert_int_equal(hands_classify(w->target, &co, &cls, NULL), HANDS_OK);
+    assert_int_equal(hands_plan_parts_from_classification(&cls, &w->support, w->obstacles, w->obstacle_count, w->shoulder,
+                                                          &w->goal, parts, HANDS_CLASSIFY_MAX_PARTS, &n, NULL),
+                     HANDS_OK);
+    assert_int_equal(hands_system_postures_compute(w->hand, &sys, NULL), HANDS_OK);
+    assert_int_equal(hands_arm_ik_workspace_create(&ws, NULL), HANDS_OK);
+    hands_plan_input in = {w->hand, w->arm, parts, n, &w->support, w->obstacles, w->obstacle_count, w->arm_start.q, &sys,
+                           &w->goal};
+    assert_int_equal(hands_plan_make(&in, NULL, ws, &plan, NULL), HANDS_OK);
+    hands_bvh *bvh = NULL;
+    assert_int_equal(hands_bvh_build(w->target, NULL, &bvh, NULL), HANDS_OK);
+    hands_motion_input mi = {w->hand, w->arm, &sys, &plan, parts, n, bvh, &w->support, w->obstacles, w->obstacle_count,
+                             w->arm_start.q, &w->hand_start};
+    hands_timeline *t = NULL;
+    assert_int_equal(hands_motion_make(&mi, NULL, ws, &t, NULL, NULL), HANDS_OK);
+    hands_export_input ex = {t, w->hand, w->arm, w->target, &w->support};
+    hands_render_scene *scene = NULL;
+    assert_int_equal(hands_render_scene_from_export(&ex, &scene, NULL), HANDS_OK);
+    hands_render_scene_hide(scene, HANDS_RENDER_TABLE, true);
+    hands_render_options o = hands_render_options_defaults();
+    o.width = W, o.height = H, o.view_count = 3, o.labels = false;
+    o.views[0] = HANDS_VIEW_FRONT, o.views[1] = HANDS_VIEW_SIDE, o.views[2] = HANDS_VIEW_PERSP;
+    unsigned char *rgb = malloc(3 * W * H);
+    int last = hands_render_scene_frame_count(scene) - 1;
+    assert_int_equal(hands_render_frame(R, scene, &o, last, rgb, NULL), HANDS_OK);
+    for (int v = 0; v < 3; v++)
+        check_view_of(scene, rgb, &o, v, hands_render_scene_frame_time(scene, last));
+    free(rgb);
+    hands_render_scene_destroy(scene);
+    hands_timeline_destroy(t);
+    hands_bvh_destroy(bvh);
+    hands_arm_ik_workspace_destroy(ws);
+    hands_scene_world_destroy(w);
 }
 
 static void test_parts_inside_their_boxes(void **state)
@@ -163,7 +232,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_parts_inside_their_boxes), cmocka_unit_test(test_not_blank_nor_uniform),
         cmocka_unit_test(test_label_drawn),             cmocka_unit_test(test_views_parse),
-        cmocka_unit_test(test_bad_options),
+        cmocka_unit_test(test_bad_options),              cmocka_unit_test(test_the_demo),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
