@@ -307,6 +307,34 @@ static hands_status schedule(build *b, hands_error *err)
     return HANDS_OK;
 }
 
+/* The point of a primitive nearest to world point x (x outside; a cone and a torus as their
+ * boxes: near enough to aim a finger at). */
+static v3 nearest_on(const hands_primitive *p, v3 x)
+{
+    v3 l = xform_apply(xform_inv(p->pose), x), h = hands_primitive_local_half_extents(p), q = l;
+    if (p->type == HANDS_PRIMITIVE_SPHERE) {
+        q = v3_scale(v3_normalize_or(l, v3_make(0, 0, 1)), p->dims[0]);
+    } else if (p->type == HANDS_PRIMITIVE_CYLINDER) {
+        double rho = hypot(l.x, l.y), r = p->dims[0];
+        double k = rho > r ? r / rho : 1;
+        q = v3_make(l.x * k, l.y * k, fmax(-h.z, fmin(h.z, l.z)));
+    } else {
+        q = v3_make(fmax(-h.x, fmin(h.x, l.x)), fmax(-h.y, fmin(h.y, l.y)), fmax(-h.z, fmin(h.z, l.z)));
+    }
+    return xform_apply(p->pose, q);
+}
+
+/* The point of a primitive's core (a cylinder's or cone's axis, else its centre) level with x:
+ * what a thumb opposing the wrapped fingers presses toward. */
+static v3 core_point(const hands_primitive *p, v3 x)
+{
+    if (p->type != HANDS_PRIMITIVE_CYLINDER && p->type != HANDS_PRIMITIVE_CONE)
+        return p->pose.pos;
+    v3 a = quat_rotate(p->pose.rot, v3_make(0, 0, 1));
+    double h = 0.5 * p->dims[1], z = v3_dot(v3_sub(x, p->pose.pos), a);
+    return v3_madd(p->pose.pos, a, fmax(-h, fmin(h, z)));
+}
+
 /* Digit f's angles that put its tip at world point `at` (IK from its angles in *to). */
 static void aim(const build *b, int f, hands_vec3 at, hands_hand_state *to)
 {
@@ -328,8 +356,13 @@ static unsigned closing_target(const build *b, hands_hand_state *to)
     const hands_plan *p = b->in->plan;
     unsigned digits = hands_structure_fingers(p->structure) | HANDS_FINGER_BIT_THUMB;
     *to = b->sched.preshape;
-    if (p->mode == HANDS_GRASP_MODE_POWER) {
+    if (p->mode == HANDS_GRASP_MODE_POWER) { /* the fingers wrap to the fist, the thumb onto the object */
         *to = b->in->postures->posture[HANDS_POSTURE_FIST];
+        hands_digit_pose dp;
+        if (hands_digit_fk(b->in->hand, HANDS_THUMB, b->sched.preshape.q, &b->grasp, &dp, NULL) == HANDS_OK) {
+            memcpy(to->q, b->sched.preshape.q, HANDS_THUMB_DOF * sizeof(double));
+            aim(b, HANDS_THUMB, core_point(&b->in->parts[b->c->part].primitive, dp.tip), to);
+        }
         return 0x1f;
     }
     aim(b, HANDS_THUMB, b->c->finger_point, to);
@@ -339,8 +372,13 @@ static unsigned closing_target(const build *b, hands_hand_state *to)
             continue;
         hands_digit_pose dp;
         int o = hands_finger_offset((hands_finger)f);
-        if (hands_digit_fk(b->in->hand, (hands_finger)f, b->sched.preshape.q + o, &b->grasp, &dp, NULL) == HANDS_OK)
-            aim(b, f, v3_madd(dp.tip, b->c->pinch, -(b->c->gap + 0.03)), to);
+        if (hands_digit_fk(b->in->hand, (hands_finger)f, b->sched.preshape.q + o, &b->grasp, &dp, NULL) != HANDS_OK)
+            continue;
+        /* toward the part's nearest point and 2 cm on into it: a finger beside a face closes
+         * onto its edge, not past it */
+        v3 near = nearest_on(&b->in->parts[b->c->part].primitive, dp.tip);
+        v3 in = v3_normalize_or(v3_sub(near, dp.tip), v3_neg(b->c->pinch));
+        aim(b, f, v3_madd(near, in, 0.02), to);
     }
     return digits;
 }
