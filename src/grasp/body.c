@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/vecmath.h"
 #include "hands/body.h"
+#include "geom/tri_dist.h"
 
 /* The rotation taking +Z to unit d (the half-way quaternion; d = -Z: a half turn about X). */
 static quat z_to(v3 d)
@@ -386,35 +387,70 @@ hands_status hands_body_part_primitive_distance(const hands_body_part *part, con
     return hands_capsule_torus_distance(&c, p, distance, NULL, NULL, err);
 }
 
-/* The radius of a sphere about the primitive's origin that holds it. */
-static double bounding_radius(const hands_primitive *p)
+/* A part as a segment and a radius that hold it: a link's capsule; the palm's box in the capsule
+ * along its longest axis whose radius reaches the box's far edges. */
+static void part_capsule(const hands_body_part *part, v3 *p0, v3 *p1, double *radius)
+{
+    if (part->kind != HANDS_BODY_PALM) {
+        *p0 = part->capsule.p0, *p1 = part->capsule.p1, *radius = part->capsule.radius;
+        return;
+    }
+    v3 h = part->shape.half_extents, ax;
+    if (h.x >= h.y && h.x >= h.z)
+        ax = v3_make(h.x, 0, 0), *radius = sqrt(h.y * h.y + h.z * h.z);
+    else if (h.y >= h.z)
+        ax = v3_make(0, h.y, 0), *radius = sqrt(h.x * h.x + h.z * h.z);
+    else
+        ax = v3_make(0, 0, h.z), *radius = sqrt(h.x * h.x + h.y * h.y);
+    *p0 = xform_apply(part->shape.pose, v3_neg(ax)), *p1 = xform_apply(part->shape.pose, ax);
+}
+
+/* How far the interval [a, b] lies outside [-h, h] (0 when they overlap). */
+static double outside(double a, double b, double h)
+{
+    return fmax(0, fmax(fmin(a, b) - h, -h - fmax(a, b)));
+}
+
+/* A lower bound of the distance from segment a-b (in the primitive's frame) to the primitive:
+ * each point of the segment is at least as far as the segment's interval lies outside the
+ * solid's along an axis of its frame, and at least as far as it lies from a segment whose
+ * capsule holds the solid (a cylinder's or cone's axis, a torus's ring as its thick disc). */
+static double segment_bound(const hands_primitive *p, v3 a, v3 b)
 {
     const double *d = p->dims;
+    double s, t;
     switch (p->type) {
-    case HANDS_PRIMITIVE_BLOCK: return 0.5 * sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    case HANDS_PRIMITIVE_SPHERE: return d[0];
+    case HANDS_PRIMITIVE_BLOCK:
+        return fmax(outside(a.x, b.x, 0.5 * d[0]), fmax(outside(a.y, b.y, 0.5 * d[1]), outside(a.z, b.z, 0.5 * d[2])));
+    case HANDS_PRIMITIVE_SPHERE:
+        return sqrt(hands__segment_segment(a, b, v3_make(0, 0, 0), v3_make(0, 0, 0), &s, &t)) - d[0];
     case HANDS_PRIMITIVE_CYLINDER:
-    case HANDS_PRIMITIVE_CONE: return sqrt(d[0] * d[0] + 0.25 * d[1] * d[1]);
-    case HANDS_PRIMITIVE_TORUS: return d[0] + d[1];
-    default: return INFINITY;
+    case HANDS_PRIMITIVE_CONE: {
+        double h = 0.5 * d[1];
+        double radial = sqrt(hands__segment_segment(a, b, v3_make(0, 0, -h), v3_make(0, 0, h), &s, &t)) - d[0];
+        return fmax(radial, outside(a.z, b.z, h));
+    }
+    case HANDS_PRIMITIVE_TORUS: {
+        double radial = sqrt(hands__segment_segment(a, b, v3_make(0, 0, -d[1]), v3_make(0, 0, d[1]), &s, &t)) -
+                        (d[0] + d[1]);
+        return fmax(radial, outside(a.z, b.z, d[1]));
+    }
+    default: return -INFINITY;
     }
 }
 
-/* A lower bound of a part's distance to a primitive: its capsule's (the palm's: its bounding
- * sphere's) distance to the primitive's origin, less the primitive's bounding radius. */
+/* A lower bound of a part's distance to a primitive (segment_bound, less the part's radius). */
 static double part_bound(const hands_body_part *part, const hands_primitive *p)
 {
-    v3 c = p->pose.pos;
-    double outer = bounding_radius(p);
-    if (part->kind == HANDS_BODY_PALM)
-        return v3_dist(part->shape.pose.pos, c) - v3_norm(part->shape.half_extents) - outer;
-    v3 a = part->capsule.p0, ab = v3_sub(part->capsule.p1, a);
-    double L2 = v3_dot(ab, ab), u = L2 > 0 ? fmin(1, fmax(0, v3_dot(v3_sub(c, a), ab) / L2)) : 0;
-    return v3_dist(v3_madd(a, ab, u), c) - part->capsule.radius - outer;
+    v3 a, b;
+    double r;
+    part_capsule(part, &a, &b, &r);
+    xform inv = xform_inv(p->pose);
+    return segment_bound(p, xform_apply(inv, a), xform_apply(inv, b)) - r;
 }
 
 /* The least distance over the body to a primitive, branch and bound: the parts in the order
- * of their bounds, stopping where the bound reaches the nearest found (the exact queries, GJK
+ * of their bounds (part_bound), stopping where the bound reaches the nearest found (the exact queries, GJK
  * or the torus's sampling, cost 20 to 100 times as much). */
 static hands_status least_to_primitive(const hands_body *body, const hands_primitive *p, double *distance, int *part,
                                        hands_error *err)

@@ -309,6 +309,47 @@ static void test_primitive_distance(void **state)
     assert_near(d, 0.01, 1e-9);
 }
 
+/* The body's least distance to each kind of primitive, with its bounds pruning parts, is the
+ * least of every part's own exact distance (brute force over the parts): hands in random
+ * postures and poses about each primitive, from clear of it to cutting in. */
+static void test_bounds_prune_nothing(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    static const hands_primitive prims[] = {
+        {HANDS_PRIMITIVE_BLOCK, {0.05, 0.08, 0.03}, {{1, 0, 0, 0}, {0, 0, 0}}},
+        {HANDS_PRIMITIVE_SPHERE, {0.03, 0, 0}, {{1, 0, 0, 0}, {0, 0, 0}}},
+        {HANDS_PRIMITIVE_CYLINDER, {0.045, 0.07, 0}, {{1, 0, 0, 0}, {0, 0, 0}}},
+        {HANDS_PRIMITIVE_CONE, {0.04, 0.09, 0}, {{1, 0, 0, 0}, {0, 0, 0}}},
+        {HANDS_PRIMITIVE_TORUS, {0.03, 0.008, 0}, {{1, 0, 0, 0}, {0, 0, 0}}},
+    };
+    test_rng rng;
+    test_rng_seed(&rng, 5);
+    const hands_hand_spec *spec = hands_hand_model_spec(m);
+    for (int k = 0; k < 400; k++) {
+        hands_primitive p = prims[k % 5];
+        p.pose = random_pose(&rng);
+        hands_hand_state st;
+        for (int f = 0; f < HANDS_FINGER_COUNT; f++)
+            for (int j = 0; j < spec->digit[f].dof; j++)
+                st.q[hands_finger_offset((hands_finger)f) + j] =
+                    test_rng_uniform(&rng, spec->digit[f].lower[j], spec->digit[f].upper[j]);
+        hands_transform palm = random_pose(&rng);
+        palm.pos = test_rng_point(&rng, (hands_vec3){-0.12, -0.12, -0.12}, (hands_vec3){0.12, 0.12, 0.12}, 0);
+        hands_body b;
+        assert_int_equal(hands_body_of_hand(m, &st, &palm, &b, NULL), HANDS_OK);
+        double got, want = INFINITY, d;
+        int at;
+        assert_int_equal(hands_body_primitive_distance(&b, &p, &got, &at, NULL), HANDS_OK);
+        for (int i = 0; i < b.count; i++) {
+            assert_int_equal(hands_body_part_primitive_distance(&b.part[i], &p, &d, NULL), HANDS_OK);
+            want = fmin(want, d);
+        }
+        assert_near(got, want, 1e-12);
+    }
+    hands_hand_model_destroy(m);
+}
+
 /* Building a body and the plane and torus queries allocate nothing. */
 static void test_no_allocation(void **state)
 {
@@ -333,7 +374,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hand_parts), cmocka_unit_test(test_palm),  cmocka_unit_test(test_world_pose),
         cmocka_unit_test(test_arm),        cmocka_unit_test(test_plane), cmocka_unit_test(test_body_plane),
-        cmocka_unit_test(test_torus),      cmocka_unit_test(test_primitive_distance),
+        cmocka_unit_test(test_torus),      cmocka_unit_test(test_primitive_distance), cmocka_unit_test(test_bounds_prune_nothing),
         cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
