@@ -450,13 +450,15 @@ static double part_bound(const hands_body_part *part, const hands_primitive *p)
 }
 
 /* The least distance over the body to a primitive, branch and bound: the parts in the order
- * of their bounds (part_bound), stopping where the bound reaches the nearest found (the exact queries, GJK
- * or the torus's sampling, cost 20 to 100 times as much). */
-static hands_status least_to_primitive(const hands_body *body, const hands_primitive *p, double *distance, int *part,
+ * of their bounds (part_bound), stopping where the bound reaches the nearest found (the exact
+ * queries, GJK or the torus's sampling, cost 20 to 100 times as much). *best comes in as a
+ * distance already found elsewhere (INFINITY: none), which prunes as well; it goes out as the
+ * least of it and the body's, *part the part that lowered it (-1: none did). */
+static hands_status least_to_primitive(const hands_body *body, const hands_primitive *p, double *best, int *part,
                                        hands_error *err)
 {
     hands_status st = hands_primitive_validate(p, err);
-    double bound[HANDS_BODY_MAX_PARTS], best = INFINITY;
+    double bound[HANDS_BODY_MAX_PARTS];
     int order[HANDS_BODY_MAX_PARTS], at = -1, n = body->count < HANDS_BODY_MAX_PARTS ? body->count : HANDS_BODY_MAX_PARTS;
     for (int i = 0; i < n; i++) { /* insertion sort by bound */
         double b = part_bound(&body->part[i], p);
@@ -465,15 +467,22 @@ static hands_status least_to_primitive(const hands_body *body, const hands_primi
             bound[j] = bound[j - 1], order[j] = order[j - 1], j--;
         bound[j] = b, order[j] = i;
     }
-    for (int k = 0; st == HANDS_OK && k < n && !(at >= 0 && bound[k] >= best); k++) {
+    for (int k = 0; st == HANDS_OK && k < n && !(bound[k] >= *best); k++) {
         double d;
-        if ((st = hands_body_part_primitive_distance(&body->part[order[k]], p, &d, err)) == HANDS_OK && d < best)
-            best = d, at = order[k];
+        if ((st = hands_body_part_primitive_distance(&body->part[order[k]], p, &d, err)) == HANDS_OK && d < *best)
+            *best = d, at = order[k];
     }
-    *distance = best;
     if (part)
         *part = at;
     return st;
+}
+
+hands_status hands__body_primitive_least(const hands_body *body, const hands_primitive *p, double *least,
+                                         hands_error *err)
+{
+    if (!body || !p || !least)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "body-primitive distance: NULL argument");
+    return least_to_primitive(body, p, least, NULL, err);
 }
 
 hands_status hands_body_primitive_distance(const hands_body *body, const hands_primitive *p, double *distance,
@@ -483,5 +492,6 @@ hands_status hands_body_primitive_distance(const hands_body *body, const hands_p
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "body-primitive distance: NULL body");
     if (!p)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "body-primitive distance: NULL primitive");
+    *distance = INFINITY;
     return least_to_primitive(body, p, distance, part, err);
 }

@@ -57,17 +57,11 @@ static hands_status clearances(const hands_plan_input *in, const hands_body *b, 
         st = hands_body_plane_distance(b, v3_make(0, 0, 1), in->support->height, &out[0], NULL, err);
     else if (in->support && in->support->kind == HANDS_SUPPORT_BOX)
         st = hands_body_primitive_distance(b, &in->support->box, &out[0], NULL, err);
-    for (int i = 0; st == HANDS_OK && i < in->obstacle_count; i++) {
-        double d;
-        st = hands_body_primitive_distance(b, &in->obstacles[i].primitive, &d, NULL, err);
-        out[1] = fmin(out[1], d);
-    }
+    for (int i = 0; st == HANDS_OK && i < in->obstacle_count; i++)
+        st = hands__body_primitive_least(b, &in->obstacles[i].primitive, &out[1], err);
     out[2] = INFINITY;
-    for (int i = 0; st == HANDS_OK && i < in->part_count; i++) {
-        double d;
-        st = hands_body_primitive_distance(b, &in->parts[i].primitive, &d, NULL, err);
-        out[2] = fmin(out[2], d);
-    }
+    for (int i = 0; st == HANDS_OK && i < in->part_count; i++)
+        st = hands__body_primitive_least(b, &in->parts[i].primitive, &out[2], err);
     return st;
 }
 
@@ -105,8 +99,7 @@ static double finger_clearance(const hands_plan_input *in, const hands_hand_stat
     b.count = n;
     double least = INFINITY, d;
     for (int k = 0; k < in->part_count; k++)
-        if (hands_body_primitive_distance(&b, &in->parts[k].primitive, &d, NULL, NULL) == HANDS_OK)
-            least = fmin(least, d);
+        hands__body_primitive_least(&b, &in->parts[k].primitive, &least, NULL);
     if (in->support && in->support->kind == HANDS_SUPPORT_PLANE &&
         hands_body_plane_distance(&b, v3_make(0, 0, 1), in->support->height, &d, NULL, NULL) == HANDS_OK)
         least = fmin(least, d);

@@ -29,4 +29,10 @@ void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_po
                             const hands_primitive *target, const hands_scene_support *support,
                             const hands_transform *palm_pose, double clearance, hands_hand_state *state);
 
+/* Lowers *least (m, INFINITY: nothing found yet) to the body's least distance to p where that
+ * is less: hands_body_primitive_distance pruned by what other primitives gave already, so
+ * that the least over several costs little more than over the nearest. */
+hands_status hands__body_primitive_least(const hands_body *body, const hands_primitive *p, double *least,
+                                         hands_error *err);
+
 #endif

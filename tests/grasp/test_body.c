@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "grasp/plan_internal.h"
 #include "testutil.h"
 
 #include "hands/body.h"
@@ -346,6 +347,13 @@ static void test_bounds_prune_nothing(void **state)
             want = fmin(want, d);
         }
         assert_near(got, want, 1e-12);
+        /* pruned by a distance found before: the least of the two */
+        double least = want + 0.01;
+        assert_int_equal(hands__body_primitive_least(&b, &p, &least, NULL), HANDS_OK);
+        assert_near(least, want, 1e-12);
+        least = want - 0.01;
+        assert_int_equal(hands__body_primitive_least(&b, &p, &least, NULL), HANDS_OK);
+        assert_near(least, want - 0.01, 0);
     }
     hands_hand_model_destroy(m);
 }
