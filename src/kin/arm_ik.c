@@ -154,9 +154,8 @@ int hands_arm_ik_screen(const hands_arm_model *m, const hands_transform *target,
     }
     /* a quick refusal: no sample within 0.05 rad^2 of the limits (a joint 0.22 rad beyond)
      * leaves the search's refinements nothing to find but a window too narrow to matter */
-    if (hands__arm_seed_least_violation(m, &t, samples, q) > SCREEN_REFUSE)
+    if (!hands__arm_seed_screen(m, &t, samples, SCREEN_REFUSE, q))
         return 0;
-    hands__arm_seed_coarse(m, &t, samples, q);
     if (hands__arm_violation(m, q) > 0)
         return 0;
     /* the seed is exact when the distance is within the elbow's range: check it, as the

@@ -74,9 +74,10 @@ double hands__arm_seed_coarse(const hands_arm_model *m, const rframe *target, in
  * within the wrist's limits reaches the orientation (a necessary condition, in closed form). */
 double hands__arm_bend_excess(const hands_arm_model *m, const rframe *target);
 
-/* The least joint-limit violation (hands__arm_violation, rad^2) over `samples` evenly spaced
- * swivel angles, stopping at the first within the limits (0); its angles in q. */
-double hands__arm_seed_least_violation(const hands_arm_model *m, const rframe *target, int samples, double *q);
+/* The screen's seed: 0 when the least joint-limit violation (hands__arm_violation, rad^2) over
+ * `samples` evenly spaced swivel angles exceeds `refuse` (q: that sample's angles), else 1 with
+ * hands__arm_seed_coarse's seed in q, from the same samples. */
+int hands__arm_seed_screen(const hands_arm_model *m, const rframe *target, int samples, double refuse, double *q);
 
 /* A second seed for targets the sampled search may miss: the swivel angle that brings the
  * humerus nearest to the shoulder's gimbal posture (humerus along the flexion axis), with q0 and

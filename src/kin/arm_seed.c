@@ -215,7 +215,16 @@ typedef struct sample {
  * and refines the best: by parabolic steps where it and its neighbours are within the limits,
  * else by golden section (a limit may bound the optimum). Returns the angle found and its cost
  * in *fbest. */
-static double scan(const seed_ctx *s, double psi0, double step, int n, int circular, double *fbest)
+/* What a screen keeps of a scan's samples: the least joint-limit violation and its angles; a
+ * scan whose least exceeds `refuse` skips its refinement (refused set). */
+typedef struct screen_track {
+    double refuse, least;
+    double q[HANDS_ARM_JOINTS];
+    int refused;
+} screen_track;
+
+static double scan(const seed_ctx *s, double psi0, double step, int n, int circular, double *fbest,
+                   screen_track *track)
 {
     double tmp[HANDS_ARM_JOINTS];
     const double cs = cos(step), ss = sin(step);
@@ -225,7 +234,10 @@ static double scan(const seed_ctx *s, double psi0, double step, int n, int circu
     for (int k = 0; k < n; k++) {
         double t = c * cs - sn * ss;
         sample cur = {solve_cs(s, c, sn, tmp), 0};
-        cur.ok = hands__arm_violation(s->m, tmp) == 0;
+        double v = hands__arm_violation(s->m, tmp);
+        cur.ok = v == 0;
+        if (track && v < track->least)
+            track->least = v, memcpy(track->q, tmp, sizeof tmp);
         if (want_after)
             after = cur, want_after = 0;
         if (cur.f < best.f)
@@ -237,6 +249,11 @@ static double scan(const seed_ctx *s, double psi0, double step, int n, int circu
     }
     if (kb < 0) /* every cost infinite: cannot happen with finite targets */
         kb = 0;
+    if (track && track->least > track->refuse) {
+        track->refused = 1;
+        *fbest = best.f;
+        return psi0 + kb * step;
+    }
     if (circular && kb == 0)
         before = prev;
     if (circular && kb == n - 1)
@@ -274,7 +291,7 @@ static double gimbal_window(const seed_ctx *s, double *f)
         return NAN;
     double beta = acos(fmin(near, 1));
     double half = fmin(HANDS_PI, 3 * fmax(beta, 0.01) * s->m->upper_arm / s->r);
-    return scan(s, gpsi - half, half / 3.5, 8, 0, f);
+    return scan(s, gpsi - half, half / 3.5, 8, 0, f, NULL);
 }
 
 /* Keeps the cheaper of (*psi, *f) and (p, fp). */
@@ -285,9 +302,11 @@ static void keep_best(double *psi, double *f, double p, double fp)
 }
 
 /* The sampled search and, near the gimbal, its window: the best swivel angle and its cost. */
-static double coarse(const seed_ctx *s, int samples, double *q, double *f)
+static double coarse(const seed_ctx *s, int samples, double *q, double *f, screen_track *track)
 {
-    double psi = scan(s, 0, 2 * HANDS_PI / samples, samples, 1, f);
+    double psi = scan(s, 0, 2 * HANDS_PI / samples, samples, 1, f, track);
+    if (track && track->refused)
+        return psi;
     solve_at(s, psi, q);
     /* the best is outside the limits, or its humerus near the gimbal (where the cost is rugged
      * and may hide a narrow cheaper basin): look in the gimbal window */
@@ -303,37 +322,37 @@ double hands__arm_seed(const hands_arm_model *m, const rframe *target, int sampl
 {
     seed_ctx s;
     setup(&s, m, target);
-    double f, psi = coarse(&s, samples, q, &f);
+    double f, psi = coarse(&s, samples, q, &f, NULL);
     solve_at(&s, psi, q);
     /* still outside the limits: on a grid 8 times finer (the feasible interval may fall
      * between coarse samples) */
     if (hands__arm_violation(m, q) > 0) {
-        double ff, pf = scan(&s, 0, 2 * HANDS_PI / (8 * samples), 8 * samples, 1, &ff);
+        double ff, pf = scan(&s, 0, 2 * HANDS_PI / (8 * samples), 8 * samples, 1, &ff, NULL);
         keep_best(&psi, &f, pf, ff);
     }
     return solve_at(&s, psi, q);
-}
-
-double hands__arm_seed_least_violation(const hands_arm_model *m, const rframe *target, int samples, double *q)
-{
-    seed_ctx s;
-    setup(&s, m, target);
-    double tmp[HANDS_ARM_JOINTS], least = INFINITY;
-    for (int k = 0; k < samples && least > 0; k++) {
-        solve_at(&s, 2 * HANDS_PI * k / samples, tmp);
-        double v = hands__arm_violation(m, tmp);
-        if (v < least)
-            least = v, memcpy(q, tmp, sizeof tmp);
-    }
-    return least;
 }
 
 double hands__arm_seed_coarse(const hands_arm_model *m, const rframe *target, int samples, double *q)
 {
     seed_ctx s;
     setup(&s, m, target);
-    double f, psi = coarse(&s, samples, q, &f);
+    double f, psi = coarse(&s, samples, q, &f, NULL);
     return solve_at(&s, psi, q);
+}
+
+int hands__arm_seed_screen(const hands_arm_model *m, const rframe *target, int samples, double refuse, double *q)
+{
+    seed_ctx s;
+    setup(&s, m, target);
+    screen_track track = {refuse, INFINITY, {0}, 0};
+    double f, psi = coarse(&s, samples, q, &f, &track);
+    if (track.refused) {
+        memcpy(q, track.q, sizeof track.q);
+        return 0;
+    }
+    solve_at(&s, psi, q);
+    return 1;
 }
 
 /* The range [lo, hi] of cos over the angle interval [a, b] (b - a < 2 pi). */
