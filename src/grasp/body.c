@@ -99,6 +99,28 @@ hands_status hands_body_of_hand(const hands_hand_model *model, const hands_hand_
     return HANDS_OK;
 }
 
+hands_status hands__body_of_digit(const hands_hand_model *model, hands_finger f, const double *q,
+                                  const hands_transform *palm_pose, hands_body *out)
+{
+    hands_digit_pose dp;
+    hands_status st = hands_digit_fk(model, f, q, palm_pose, &dp, NULL);
+    if (st != HANDS_OK)
+        return st;
+    const hands_digit_spec *d = &hands_hand_model_spec(model)->digit[f];
+    /* the joints hands_hand_joint_positions gives the digit's bones: a finger's MCP, PIP, DIP
+     * and tip (links 1-3), the thumb's CMC, MCP, IP and tip (links 2-4) */
+    int thumb = f == HANDS_THUMB;
+    v3 pts[4] = {dp.base.pos, dp.frame[thumb ? 2 : 1].pos, dp.frame[thumb ? 3 : 2].pos, dp.tip};
+    int first, links[HANDS_MAX_DOF], n = digit_bones(d, f, &first, links);
+    out->count = 0;
+    for (int i = 0; i < n; i++) {
+        int bone = links[i] - (thumb ? 2 : 1);
+        out->part[out->count++] = capsule_part(HANDS_BODY_LINK, (int)f, links[i], pts[bone], pts[bone + 1],
+                                               d->radius[links[i]]);
+    }
+    return HANDS_OK;
+}
+
 hands_body_arm_options hands_body_arm_defaults(void)
 {
     hands_body_arm_options o = {0.045, 0.035};

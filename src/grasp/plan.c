@@ -90,13 +90,8 @@ static double finger_clearance(const hands_plan_input *in, const hands_hand_stat
                                hands_finger f)
 {
     hands_body b;
-    if (hands_body_of_hand(in->hand, s, palm, &b, NULL) != HANDS_OK)
+    if (hands__body_of_digit(in->hand, f, s->q + hands_finger_offset(f), palm, &b) != HANDS_OK)
         return -INFINITY;
-    int n = 0;
-    for (int i = 0; i < b.count; i++)
-        if (b.part[i].kind == HANDS_BODY_LINK && b.part[i].digit == (int)f)
-            b.part[n++] = b.part[i];
-    b.count = n;
     double least = INFINITY, d;
     for (int k = 0; k < in->part_count; k++)
         hands__body_primitive_least(&b, &in->parts[k].primitive, &least, NULL);

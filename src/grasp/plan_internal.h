@@ -29,6 +29,11 @@ void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_po
                             const hands_primitive *target, const hands_scene_support *support,
                             const hands_transform *palm_pose, double clearance, hands_hand_state *state);
 
+/* The links of digit f alone (q: its dof(f) angles) as hands_body_of_hand makes them, in the
+ * same order, at a fifth of the cost: the closing's searches move one digit at a time. */
+hands_status hands__body_of_digit(const hands_hand_model *model, hands_finger f, const double *q,
+                                  const hands_transform *palm_pose, hands_body *out);
+
 /* Lowers *least (m, INFINITY: nothing found yet) to the body's least distance to p where that
  * is less: hands_body_primitive_distance pruned by what other primitives gave already, so
  * that the least over several costs little more than over the nearest. */

@@ -14,13 +14,19 @@ static double digit_distance(const hands_hand_model *model, const hands_hand_sta
                              const hands_primitive *target, const hands_scene_support *support, int f)
 {
     hands_body b;
-    if (hands_body_of_hand(model, s, palm, &b, NULL) != HANDS_OK)
-        return -INFINITY;
-    int n = 0;
-    for (int i = 0; i < b.count; i++)
-        if (f < 0 ? b.part[i].kind == HANDS_BODY_PALM : b.part[i].kind == HANDS_BODY_LINK && b.part[i].digit == f)
-            b.part[n++] = b.part[i];
-    b.count = n;
+    if (f >= 0) {
+        if (hands__body_of_digit(model, (hands_finger)f, s->q + hands_finger_offset((hands_finger)f), palm, &b) !=
+            HANDS_OK)
+            return -INFINITY;
+    } else {
+        if (hands_body_of_hand(model, s, palm, &b, NULL) != HANDS_OK)
+            return -INFINITY;
+        int n = 0;
+        for (int i = 0; i < b.count; i++)
+            if (b.part[i].kind == HANDS_BODY_PALM)
+                b.part[n++] = b.part[i];
+        b.count = n;
+    }
     double least = -INFINITY, d;
     if (hands_body_primitive_distance(&b, target, &least, NULL, NULL) != HANDS_OK)
         return -INFINITY;

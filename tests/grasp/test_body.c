@@ -358,6 +358,49 @@ static void test_bounds_prune_nothing(void **state)
     hands_hand_model_destroy(m);
 }
 
+/* One digit's links alone are the full body's links of that digit, part for part (both sides,
+ * random angles and poses). */
+static void test_body_of_digit(void **state)
+{
+    (void)state;
+    test_rng rng;
+    test_rng_seed(&rng, 9);
+    for (int side = 0; side < 2; side++) {
+        hands_hand_model *m = test_hand_model(side ? HANDS_LEFT : HANDS_RIGHT);
+        const hands_hand_spec *spec = hands_hand_model_spec(m);
+        for (int k = 0; k < 20; k++) {
+            hands_hand_state st;
+            for (int f = 0; f < HANDS_FINGER_COUNT; f++)
+                for (int j = 0; j < spec->digit[f].dof; j++)
+                    st.q[hands_finger_offset((hands_finger)f) + j] =
+                        test_rng_uniform(&rng, spec->digit[f].lower[j], spec->digit[f].upper[j]);
+            hands_transform palm = random_pose(&rng);
+            hands_body all, one;
+            assert_int_equal(hands_body_of_hand(m, &st, &palm, &all, NULL), HANDS_OK);
+            for (int f = 0; f < HANDS_FINGER_COUNT; f++) {
+                assert_int_equal(
+                    hands__body_of_digit(m, (hands_finger)f, st.q + hands_finger_offset((hands_finger)f), &palm, &one),
+                    HANDS_OK);
+                int n = 0;
+                for (int i = 0; i < all.count; i++) {
+                    const hands_body_part *a = &all.part[i];
+                    if (a->kind != HANDS_BODY_LINK || a->digit != f)
+                        continue;
+                    assert_true(n < one.count);
+                    const hands_body_part *b = &one.part[n++];
+                    assert_int_equal(b->kind, HANDS_BODY_LINK);
+                    assert_int_equal(b->link, a->link);
+                    assert_true(test_dist(a->capsule.p0, b->capsule.p0) < 1e-12);
+                    assert_true(test_dist(a->capsule.p1, b->capsule.p1) < 1e-12);
+                    assert_near(a->capsule.radius, b->capsule.radius, 0);
+                }
+                assert_int_equal(n, one.count);
+            }
+        }
+        hands_hand_model_destroy(m);
+    }
+}
+
 /* Building a body and the plane and torus queries allocate nothing. */
 static void test_no_allocation(void **state)
 {
@@ -382,7 +425,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hand_parts), cmocka_unit_test(test_palm),  cmocka_unit_test(test_world_pose),
         cmocka_unit_test(test_arm),        cmocka_unit_test(test_plane), cmocka_unit_test(test_body_plane),
-        cmocka_unit_test(test_torus),      cmocka_unit_test(test_primitive_distance), cmocka_unit_test(test_bounds_prune_nothing),
+        cmocka_unit_test(test_torus),      cmocka_unit_test(test_primitive_distance), cmocka_unit_test(test_bounds_prune_nothing), cmocka_unit_test(test_body_of_digit),
         cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
