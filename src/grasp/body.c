@@ -60,21 +60,21 @@ hands_status hands_body_of_hand(const hands_hand_model *model, const hands_hand_
     if (st != HANDS_OK)
         return st;
     const hands_hand_spec *sp = hands_hand_model_spec(model);
-    hands_body b;
-    b.count = 0;
+    hands_body *b = out; /* built in place: a body is 5 KB, copied on every pose otherwise */
+    b->count = 0;
     for (int f = 0; f < HANDS_FINGER_COUNT; f++) {
         const hands_digit_spec *d = &sp->digit[f];
         int first, links[HANDS_MAX_DOF];
         int n = digit_bones(d, (hands_finger)f, &first, links);
         for (int i = 0; i < n; i++) {
             int bone = first + links[i] - (f == HANDS_THUMB ? 2 : 1);
-            b.part[b.count++] = capsule_part(HANDS_BODY_LINK, f, links[i], j[bone], j[bone + 1], d->radius[links[i]]);
+            b->part[b->count++] = capsule_part(HANDS_BODY_LINK, f, links[i], j[bone], j[bone + 1], d->radius[links[i]]);
         }
     }
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
         const hands_digit_spec *d = &sp->digit[f];
         if (d->metacarpal_radius > 0)
-            b.part[b.count++] = capsule_part(HANDS_BODY_METACARPAL, f, -1, j[5 * f], j[5 * f + 1], d->metacarpal_radius);
+            b->part[b->count++] = capsule_part(HANDS_BODY_METACARPAL, f, -1, j[5 * f], j[5 * f + 1], d->metacarpal_radius);
     }
     /* the palm: a box in the palm frame from the wrist to the nearest knuckle, across them */
     double x1 = INFINITY, y0 = INFINITY, y1 = -INFINITY;
@@ -94,8 +94,7 @@ hands_status hands_body_of_hand(const hands_hand_model *model, const hands_hand_
     memset(&palm, 0, sizeof palm);
     palm.kind = HANDS_BODY_PALM, palm.digit = -1, palm.link = -1;
     palm.shape = hands_shape_box(v3_make(0.5 * x1, 0.5 * (y1 - y0), 0.5 * sp->palm_thickness), pose);
-    b.part[b.count++] = palm;
-    *out = b;
+    b->part[b->count++] = palm;
     return HANDS_OK;
 }
 
