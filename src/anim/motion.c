@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "anim/motion_internal.h"
+#include "grasp/plan_internal.h"
 #include "core/error.h"
 #include "core/vecmath.h"
 
@@ -359,10 +360,13 @@ static unsigned closing_target(const build *b, hands_hand_state *to)
     if (p->mode == HANDS_GRASP_MODE_POWER) { /* the fingers wrap to the fist, the thumb onto the object */
         *to = b->in->postures->posture[HANDS_POSTURE_FIST];
         hands_digit_pose dp;
-        if (hands_digit_fk(b->in->hand, HANDS_THUMB, b->sched.preshape.q, &b->grasp, &dp, NULL) == HANDS_OK) {
-            memcpy(to->q, b->sched.preshape.q, HANDS_THUMB_DOF * sizeof(double));
+        v3 at;
+        memcpy(to->q, b->sched.preshape.q, HANDS_THUMB_DOF * sizeof(double));
+        if (hands__wrap_thumb_point(b->in->hand, &b->in->parts[b->c->part].primitive, &b->grasp, &b->sched.preshape,
+                                    -0.01, &at))
+            aim(b, HANDS_THUMB, at, to);
+        else if (hands_digit_fk(b->in->hand, HANDS_THUMB, b->sched.preshape.q, &b->grasp, &dp, NULL) == HANDS_OK)
             aim(b, HANDS_THUMB, core_point(&b->in->parts[b->c->part].primitive, dp.tip), to);
-        }
         return 0x1f;
     }
     aim(b, HANDS_THUMB, b->c->finger_point, to);

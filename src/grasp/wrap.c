@@ -155,12 +155,57 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
     return HANDS_OK;
 }
 
+int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive *p, const hands_transform *palm_pose,
+                            const hands_hand_state *state, double off, hands_vec3 *out)
+{
+    if (p->type != HANDS_PRIMITIVE_CYLINDER && p->type != HANDS_PRIMITIVE_CONE)
+        return 0;
+    hands_digit_pose index;
+    if (hands_digit_fk(model, HANDS_INDEX, state->q + hands_finger_offset(HANDS_INDEX), palm_pose, &index, NULL) !=
+        HANDS_OK)
+        return 0;
+    const hands_hand_spec *sp = hands_hand_model_spec(model);
+    double h = 0.5 * p->dims[1], pad = sp->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1] + 0.003;
+    v3 a = quat_rotate(p->pose.rot, v3_make(0, 0, 1)), back = v3_neg(quat_rotate(palm_pose->rot, v3_make(1, 0, 0)));
+    double z = v3_dot(v3_sub(index.base.pos, p->pose.pos), a);
+    z = h > pad ? fmax(-h + pad, fmin(h - pad, z)) : 0;
+    v3 dir = v3_madd(back, a, -v3_dot(back, a));
+    if (!(v3_norm(dir) > 1e-6))
+        return 0;
+    dir = v3_normalize_or(dir, dir);
+    double r = p->type == HANDS_PRIMITIVE_CONE ? p->dims[0] * (h - z) / (2 * h) : p->dims[0];
+    *out = v3_madd(v3_madd(p->pose.pos, a, z), dir, r + off);
+    return 1;
+}
+
+/* A wrapping thumb on a cylinder or cone: its tip `keep` beyond its pad from the side facing
+ * the wrist (hands__wrap_thumb_point), where it reaches; 0 when it does not (or another
+ * primitive), the state untouched. */
+static int place_thumb(const hands_hand_model *model, const hands_primitive *target, const hands_transform *palm_pose,
+                       double keep, hands_hand_state *state)
+{
+    double r = hands_hand_model_spec(model)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
+    v3 at;
+    if (!hands__wrap_thumb_point(model, target, palm_pose, state, r + keep, &at))
+        return 0;
+    double q[HANDS_THUMB_DOF];
+    hands_ik_result res;
+    v3 local = xform_apply(xform_inv(*palm_pose), at);
+    if (hands_thumb_ik(model, local, state->q, NULL, q, &res, NULL) != HANDS_OK || !(res.error <= 0.002))
+        return 0;
+    memcpy(state->q, q, sizeof q);
+    return 1;
+}
+
 void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_postures *sys,
                             const hands_primitive *target, const hands_scene_support *support,
                             const hands_transform *palm_pose, double clearance, hands_hand_state *state)
 {
-    for (int f = HANDS_FINGER_COUNT - 1; f >= 0; f--) /* the fingers first, then the thumb over them */
+    for (int f = HANDS_FINGER_COUNT - 1; f > 0; f--)
         close_digit(model, sys, target, support, palm_pose, f, 0.2 * clearance, state);
+    /* the thumb opposite the fingers on a cylinder's or cone's side, else over them */
+    if (!place_thumb(model, target, palm_pose, clearance, state))
+        close_digit(model, sys, target, support, palm_pose, HANDS_THUMB, 0.2 * clearance, state);
 }
 
 hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
