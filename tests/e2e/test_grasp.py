@@ -72,7 +72,9 @@ def grasp(name, *src):
     rcb, b = node('three_check.mjs', bvh)
     check(rcb == 0 and b.get('clips') and b['clips'][0]['keys'] == frames, f'{name}: three.js reads the BVH\'s {frames} frames')
     # the closing: contacts on the surface, nothing deeper than 0.5 mm
-    check(len(r['contacts']) >= 2, f'{name}: at least two contacts ({len(r["contacts"])})')
+    digits = {'pinch': 2, 'three': 3, 'four': 4, 'five': 5}[r['plan']['structure'].split('-')[0]]
+    check(len(r['contacts']) >= digits,
+          f'{name}: at least a contact per digit of {r["plan"]["structure"]} ({len(r["contacts"])})')
     check(all(c['depth'] <= 5e-4 for c in r['contacts']), f'{name}: every contact within 0.5 mm')
     check(r['max_penetration'] <= 5e-4, f'{name}: max penetration {r["max_penetration"]} <= 0.5 mm')
     # limits in every frame

@@ -21,21 +21,27 @@ static double finger_breadth(const hands_hand_model *m)
     return w;
 }
 
-/* 2, 5 and 8 cm faces, a 4 cm gap (every finger's spread covers it): 1, 3 and 4 fingers fit
- * (the default hand's fingers are ~1.5 cm broad), so pinch-TI, four-TIMR, five-TIMRL (the
- * names count the thumb). */
+/* 2, 5 and 8 cm faces, a 4 cm gap (every finger's spread covers it): side by side the fingers
+ * lie a knuckle pitch (~2 cm on the default hand) apart and are ~1.5 cm broad, so 1, 2 and 4
+ * fit: pinch-TI, three-TIM, five-TIMRL (the names count the thumb). */
 static void test_structure_by_face_length(void **state)
 {
     (void)state;
     hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    const hands_hand_spec *sp = hands_hand_model_spec(m);
     double w = finger_breadth(m);
-    assert_true(w > 0.0125 && w < 0.0167); /* so that the counts below follow */
+    double pitch = fabs(sp->digit[HANDS_INDEX].base.pos.y - sp->digit[HANDS_LITTLE].base.pos.y) / 3;
+    assert_true(w > 0.0125 && w < 0.0167);       /* so that the counts below follow */
+    assert_true(pitch > 0.0175 && pitch < 0.022);
     const double lengths[3] = {0.02, 0.05, 0.08};
-    const hands_structure want[3] = {HANDS_STRUCTURE_PINCH_TI, HANDS_STRUCTURE_FOUR_TIMR, HANDS_STRUCTURE_FIVE_TIMRL};
+    const hands_structure want[3] = {HANDS_STRUCTURE_PINCH_TI, HANDS_STRUCTURE_THREE_TIM, HANDS_STRUCTURE_FIVE_TIMRL};
     for (int k = 0; k < 3; k++) {
         hands_structure_choice c;
         assert_int_equal(hands_plan_structure(m, lengths[k], 0.04, HANDS_STRUCTURE_AUTO, &c, NULL), HANDS_OK);
-        assert_int_equal(c.max_fingers, (int)fmin(4, floor(lengths[k] / w)));
+        int fit = 1;
+        while (fit < 4 && fit * pitch + w <= lengths[k]) /* one more finger: another pitch */
+            fit++;
+        assert_int_equal(c.max_fingers, fit);
         assert_int_equal(c.structure, want[k]);
         assert_int_equal(c.spread_ok, 0x1eu);
     }
