@@ -55,7 +55,8 @@ typedef struct hands_sim_options {
                                object's mesh; the others hold their angles without squeezing;
                                default 0.002 */
     double stiffness;       /* N m/rad: position gain of every hand joint; default 2.5, scaled by
-                               the load (below) */
+                               the load (below); a touching thumb's joints have the touching
+                               fingers' gains summed (it opposes them all) */
     double load_scale;      /* the gain is stiffness x max(1, load_scale x m g / 1 N): a heavier
                                object is gripped harder, as hands do; default 1 */
     double damping;         /* N m s/rad per joint; default 0.05 */

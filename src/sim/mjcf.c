@@ -207,6 +207,7 @@ static hands_status put_digit(sbuf *b, const hands_sim_input *in, const hands_si
     int touching = touches(body, bvh, f, o->touch_distance);
     squeeze_delta(in, touching ? o->squeeze : 0, plan->com, f, delta);
     plan->touching += touching;
+    plan->touching_bits |= touching ? 1u << f : 0u;
     const char *name = hands_finger_name(f);
     v3 parent = v3_make(0, 0, 0);
     for (int j = 0; j < dof; j++) {
@@ -304,15 +305,24 @@ static void put_header(sbuf *b, const hands_sim_input *in, const hands_sim_optio
     put(b, "<default class='object'><geom contype='0' conaffinity='1'/></default>\n</default>\n");
 }
 
+/* The thumb's gain is the touching fingers' together: it presses against all of them, so that
+ * their squeezes balance instead of pushing the object out past it. */
 static void put_actuators(sbuf *b, const sim_plan *plan)
 {
+    int fingers = 0;
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
+        fingers += (plan->touching_bits >> f) & 1u;
     put(b, "<actuator>\n");
     for (int i = 0; i < plan->actuators; i++) {
         int s = plan->state_index[i];
         hands_finger f = HANDS_THUMB;
         while (f + 1 < HANDS_FINGER_COUNT && hands_finger_offset((hands_finger)(f + 1)) <= s)
             f = (hands_finger)(f + 1);
-        put(b, "<position joint='%s%d'/>\n", hands_finger_name(f), s - hands_finger_offset(f));
+        if (f == HANDS_THUMB && (plan->touching_bits & HANDS_FINGER_BIT_THUMB))
+            put(b, "<position joint='%s%d' kp='%.9g'/>\n", hands_finger_name(f), s - hands_finger_offset(f),
+                plan->kp * fmax(1, fingers));
+        else
+            put(b, "<position joint='%s%d'/>\n", hands_finger_name(f), s - hands_finger_offset(f));
     }
     /* the squeeze as a keyframe, so that the text alone shows the test in MuJoCo's viewer */
     put(b, "</actuator>\n<keyframe><key name='squeeze' ctrl='");

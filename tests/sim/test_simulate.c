@@ -211,6 +211,23 @@ static void test_mjcf_text(void **state)
     for (const char *p = xml; (p = strstr(p, "<position joint=")); p++)
         actuators++;
     assert_int_equal(actuators, HANDS_HAND_DOF);
+    /* all five digits touch the block: the thumb's five joints take the four fingers' gain
+       together (the default's times four), the fingers the default */
+    double kp = 0;
+    const char *d = strstr(xml, "<position kp='");
+    assert_non_null(d);
+    kp = strtod(d + strlen("<position kp='"), NULL);
+    assert_true(kp > 0);
+    int thumb = 0;
+    for (const char *p = xml; (p = strstr(p, "<position joint='thumb")); p++) {
+        const char *k = strstr(p, "kp='");
+        assert_true(k && k < strchr(p, '>'));
+        assert_true(fabs(strtod(k + 4, NULL) - 4 * kp) <= 1e-6 * kp);
+        thumb++;
+    }
+    assert_int_equal(thumb, HANDS_THUMB_DOF);
+    for (const char *p = xml; (p = strstr(p, "<position joint='index")); p++)
+        assert_true(!strstr(p, "kp='") || strstr(p, "kp='") > strchr(p, '>'));
     free(xml);
 }
 
