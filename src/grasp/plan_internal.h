@@ -29,10 +29,11 @@ void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_po
                             const hands_primitive *target, const hands_scene_support *support,
                             const hands_transform *palm_pose, double clearance, hands_hand_state *state);
 
-/* Where a wrapping thumb presses on a cylinder or cone (world, m): its side facing the wrist,
- * opposite the fingers that wrap its far side, level with the index finger's knuckle (hand
- * `state` at palm_pose) but a pad's breadth inside the ends; `off` metres out from the surface
- * (< 0: into the solid). Returns 0 for the other primitives (out untouched). */
+/* Where a wrapping thumb presses (world, m), opposite the fingers that wrap the far side: on a
+ * cylinder or cone its side facing the wrist, level with the index finger's knuckle (hand
+ * `state` at palm_pose) but a pad's breadth inside the ends; on a sphere the wrist side of its
+ * equator seen from the palm; `off` metres out from the surface (< 0: into the solid). Returns
+ * 0 for the other primitives (out untouched). */
 int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive *p, const hands_transform *palm_pose,
                             const hands_hand_state *state, double off, hands_vec3 *out);
 

@@ -158,6 +158,15 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
 int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive *p, const hands_transform *palm_pose,
                             const hands_hand_state *state, double off, hands_vec3 *out)
 {
+    v3 back = v3_neg(quat_rotate(palm_pose->rot, v3_make(1, 0, 0)));
+    if (p->type == HANDS_PRIMITIVE_SPHERE) { /* on its equator seen from the palm, wrist side */
+        v3 n = quat_rotate(palm_pose->rot, v3_make(0, 0, 1));
+        v3 dir = v3_madd(back, n, -v3_dot(back, n));
+        if (!(v3_norm(dir) > 1e-6))
+            return 0;
+        *out = v3_madd(p->pose.pos, v3_normalize_or(dir, dir), p->dims[0] + off);
+        return 1;
+    }
     if (p->type != HANDS_PRIMITIVE_CYLINDER && p->type != HANDS_PRIMITIVE_CONE)
         return 0;
     hands_digit_pose index;
@@ -166,7 +175,7 @@ int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive
         return 0;
     const hands_hand_spec *sp = hands_hand_model_spec(model);
     double h = 0.5 * p->dims[1], pad = sp->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1] + 0.003;
-    v3 a = quat_rotate(p->pose.rot, v3_make(0, 0, 1)), back = v3_neg(quat_rotate(palm_pose->rot, v3_make(1, 0, 0)));
+    v3 a = quat_rotate(p->pose.rot, v3_make(0, 0, 1));
     double z = v3_dot(v3_sub(index.base.pos, p->pose.pos), a);
     z = h > pad ? fmax(-h + pad, fmin(h - pad, z)) : 0;
     v3 dir = v3_madd(back, a, -v3_dot(back, a));
@@ -191,7 +200,8 @@ static int place_thumb(const hands_hand_model *model, const hands_primitive *tar
     double q[HANDS_THUMB_DOF];
     hands_ik_result res;
     v3 local = xform_apply(xform_inv(*palm_pose), at);
-    if (hands_thumb_ik(model, local, state->q, NULL, q, &res, NULL) != HANDS_OK || !(res.error <= 0.002))
+    /* within 6 mm: the closing brings it the rest of the way */
+    if (hands_thumb_ik(model, local, state->q, NULL, q, &res, NULL) != HANDS_OK || !(res.error <= 0.006))
         return 0;
     memcpy(state->q, q, sizeof q);
     return 1;
