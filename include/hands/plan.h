@@ -142,6 +142,9 @@ typedef struct hands_candidate {
     int rank;                   /* 0 = the cheapest feasible, 1 the next ...; -1 when rejected
                                    or untested */
     hands_transform wrist;      /* the palm frame in the world at the preshape (wrist = pos) */
+    double roll;                /* rad: the turn about the pinch line (right-handed) that took
+                                   `palm` to the palm side of the pose that passed (0 until
+                                   tests 5-6 ran) */
 } hands_candidate;
 
 #define HANDS_CANDIDATE_MAX 192
@@ -237,6 +240,13 @@ typedef struct hands_plan_options {
     bool evaluate_all;         /* false (default): tests 5-6 run on the candidates in the order of
                                   their nominal costs until one passes (the others stay
                                   UNTESTED); true: on every candidate, for a full account */
+    bool oppose_pinch_finger;  /* false (default): with more than one grasp finger the hand moves
+                                  across the fingers until the thumb opposes their middle (the
+                                  fingers as one "virtual finger", Iberall 1987): that line runs
+                                  through the centre of mass, and the fingers' pressure balances
+                                  about it; true: the paper's placement, the line from the thumb to
+                                  the pinch finger through the centre of mass. One grasp finger:
+                                  the same either way */
 } hands_plan_options;
 
 hands_plan_options hands_plan_options_defaults(void);

@@ -325,6 +325,16 @@ static v3 nearest_on(const hands_primitive *p, v3 x)
     return xform_apply(p->pose, q);
 }
 
+/* The point of a block's face nearest to x: x dropped onto the face's plane, inside its edges
+ * by `inset` (a finger's breadth, so that the pad lies on it and not over the edge). */
+static v3 face_point(const hands_surface *f, v3 x, double inset)
+{
+    v3 d = v3_sub(x, f->center), bin = v3_cross(f->normal, f->tangent);
+    double u = v3_dot(d, f->tangent), w = v3_dot(d, bin);
+    double hu = fmax(0, f->half_length - inset), hw = fmax(0, f->half_width - inset);
+    return v3_madd(v3_madd(f->center, f->tangent, fmax(-hu, fmin(hu, u))), bin, fmax(-hw, fmin(hw, w)));
+}
+
 /* The point of a primitive's core (a cylinder's or cone's axis, else its centre) level with x:
  * what a thumb opposing the wrapped fingers presses toward. */
 static v3 core_point(const hands_primitive *p, v3 x)
@@ -379,9 +389,19 @@ static unsigned closing_target(const build *b, hands_hand_state *to)
         if (hands_digit_fk(b->in->hand, (hands_finger)f, b->sched.preshape.q + o, &b->grasp, &dp, NULL) != HANDS_OK)
             continue;
         /* toward the part's nearest point and 2 cm on into it: a finger beside a face closes
-         * onto its edge, not past it */
-        v3 near = nearest_on(&b->in->parts[b->c->part].primitive, dp.tip);
-        v3 in = v3_normalize_or(v3_sub(near, dp.tip), v3_neg(b->c->pinch));
+         * onto its edge, not past it; a block's fingers onto the pinch finger's face, their pads
+         * inside its edges */
+        const hands_plan_part *part = &b->in->parts[b->c->part];
+        v3 near = nearest_on(&part->primitive, dp.tip), in;
+        if (b->c->family == HANDS_FAMILY_FACES && b->c->finger_surface >= 0 &&
+            b->c->finger_surface < part->env.surface_count) {
+            const hands_surface *face = &part->env.surfaces[b->c->finger_surface];
+            double pad = hands_hand_model_spec(b->in->hand)->digit[f].radius[hands_finger_dof((hands_finger)f) - 1];
+            near = face_point(face, dp.tip, pad);
+            in = v3_neg(face->normal);
+        } else {
+            in = v3_normalize_or(v3_sub(near, dp.tip), v3_neg(b->c->pinch));
+        }
         aim(b, f, v3_madd(near, in, 0.02), to);
     }
     return digits;

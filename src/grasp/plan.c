@@ -45,6 +45,7 @@ hands_plan_options hands_plan_options_defaults(void)
     o.structure = HANDS_STRUCTURE_AUTO;
     o.pick = -1;
     o.evaluate_all = false;
+    o.oppose_pinch_finger = false;
     return o;
 }
 
@@ -341,6 +342,35 @@ static hands_status lift_off_support(const context *x, double clearance, hands_t
     return st;
 }
 
+/* A pinch with more fingers than one (unless oppose_pinch_finger): the hand moved across the
+ * fingers (along pinch x palm side) by the offset of the grasp fingers' tips' middle from the
+ * pinch finger's tip in the preshape (`pre`, before the other fingers settle), so that the
+ * thumb opposes their middle, not the pinch finger alone. Their forces then balance about the
+ * opposition line, and the outer ones stay on a face the pinch finger's place at its centre
+ * would leave them half off (a block's three-TIM grasp held in 5 of the six directions, not
+ * force closure, the middle finger on the side face; centred, in all six, Q1 0.032). */
+static void center_fingers(const context *x, const hands_candidate *c, const hands_preshape *pre, v3 side,
+                           hands_transform *palm)
+{
+    unsigned bits = hands_structure_fingers(c->structure) & ~HANDS_FINGER_BIT_THUMB;
+    if (x->mode == HANDS_GRASP_MODE_POWER || x->o->oppose_pinch_finger)
+        return;
+    v3 sum = v3_make(0, 0, 0), pinch = sum;
+    int n = 0;
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+        hands_digit_pose dp;
+        if (!(bits & (1u << f)) || hands_digit_fk(x->in->hand, (hands_finger)f, pre->state.q + hands_finger_offset((hands_finger)f),
+                                                  palm, &dp, NULL) != HANDS_OK)
+            continue;
+        sum = v3_add(sum, dp.tip), n++;
+        if (f == (int)pre->pinch_finger)
+            pinch = dp.tip;
+    }
+    v3 row = v3_normalize_or(v3_cross(c->pinch, side), v3_make(0, 0, 0));
+    if (n >= 2)
+        palm->pos = v3_madd(palm->pos, row, -v3_dot(v3_sub(v3_scale(sum, 1.0 / n), pinch), row));
+}
+
 /* One pose of a candidate, placed: the hand's posture for it (a power wrap closes onto the
  * part; a pinch's other fingers settle), then tests 5 and 6. The wrist's pose is tested before
  * the fingers move, which costs the most. Returns 1 when both pass; *reached when test 5 did. */
@@ -404,6 +434,7 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                 v3 at = v3_madd(c->center, c->palm, shifts[h] * fmax(room, 0));
                 if ((st = hands_plan_place(in->hand, pre, at, c->pinch, side, x->mode, &palm, err)) != HANDS_OK)
                     return st;
+                center_fingers(x, c, pre, side, &palm);
                 reach = v3_dist(palm.pos, in->parts[c->part].env.shoulder);
                 if (reach > limit)
                     continue;
@@ -419,6 +450,7 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                     c->wrist = palm;
                     c->numbers[0] = clear[0], c->numbers[1] = clear[1], c->numbers[2] = clear[2];
                     c->cost = pose_cost(x, &palm);
+                    c->roll = rolls[r];
                     return HANDS_OK;
                 }
                 if (st != HANDS_OK)
@@ -597,7 +629,7 @@ static hands_status plan_in_mode(context *x, hands_grasp_mode mode, const unsign
             continue;
         c->status = HANDS_CANDIDATE_FEASIBLE, c->rejected_by = HANDS_TEST_NONE;
         c->numbers[0] = c->numbers[1] = c->numbers[2] = 1;
-        c->cost = INFINITY, c->rank = -1, c->structure = HANDS_STRUCTURE_AUTO;
+        c->cost = INFINITY, c->rank = -1, c->structure = HANDS_STRUCTURE_AUTO, c->roll = 0;
         hands_status st = prepare(x, c, err);
         if (st != HANDS_OK)
             return st;

@@ -57,6 +57,92 @@ static double quat_angle(hands_quat a, hands_quat b)
     return 2 * acos(fmin(1, d));
 }
 
+/* The part of v across unit d. */
+static hands_vec3 across(hands_vec3 v, hands_vec3 d)
+{
+    double k = v.x * d.x + v.y * d.y + v.z * d.z;
+    return (hands_vec3){v.x - k * d.x, v.y - k * d.y, v.z - k * d.z};
+}
+
+/* How far (m) the pinch line of the chosen preshape (thumb tip - pinch finger tip), moved by
+ * `shift`, passes from the block's centre, leaving out any offset along the palm side (the
+ * shift toward the palm); 0 < along (m) the offset along it, which must lie on the palm's side. */
+static double line_miss(const world *w, const hands_plan *p, hands_vec3 shift, double *along)
+{
+    const hands_candidate *c = &p->candidates[p->chosen];
+    hands_digit_pose tp, fp;
+    hands_digit_fk(w->hand, HANDS_THUMB, p->preshape.q, &c->wrist, &tp, NULL);
+    hands_digit_fk(w->hand, p->pinch_finger, p->preshape.q + hands_finger_offset(p->pinch_finger), &c->wrist, &fp, NULL);
+    hands_vec3 d = {fp.tip.x - tp.tip.x, fp.tip.y - tp.tip.y, fp.tip.z - tp.tip.z};
+    double n = sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+    d.x /= n, d.y /= n, d.z /= n;
+    hands_vec3 off = across((hands_vec3){0.1 - tp.tip.x - shift.x, -0.2 - tp.tip.y - shift.y, 0.03 - tp.tip.z - shift.z}, d);
+    hands_vec3 side = c->palm;
+    *along = off.x * side.x + off.y * side.y + off.z * side.z;
+    hands_vec3 rest = {off.x - *along * side.x, off.y - *along * side.y, off.z - *along * side.z};
+    return sqrt(rest.x * rest.x + rest.y * rest.y + rest.z * rest.z);
+}
+
+/* The chosen preshape's pinch line within 2 degrees of the thumb face's normal, and through the
+ * block's centre (1 mm) when `pinch` (the paper's placement); else moved across the fingers
+ * (pinch x palm side, the side turned by the pose's roll) by the offset of the grasp fingers'
+ * tips' middle from the pinch finger's tip in the preshape before the fingers settled (that
+ * preshape at one of the three apertures tried: the gap plus 1, 2 or 3 clearances), so that
+ * the thumb opposes their middle. */
+static void check_opposition(const world *w, const hands_plan *p, int pinch)
+{
+    const hands_candidate *c = &p->candidates[p->chosen];
+    hands_digit_pose tp, fp;
+    hands_digit_fk(w->hand, HANDS_THUMB, p->preshape.q, &c->wrist, &tp, NULL);
+    hands_digit_fk(w->hand, p->pinch_finger, p->preshape.q + hands_finger_offset(p->pinch_finger), &c->wrist, &fp, NULL);
+    hands_vec3 d = {fp.tip.x - tp.tip.x, fp.tip.y - tp.tip.y, fp.tip.z - tp.tip.z};
+    double n = sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+    d.x /= n, d.y /= n, d.z /= n;
+    hands_vec3 normal = w->part.env.surfaces[c->thumb_surface].normal;
+    assert_true(acos(fmin(1, -(d.x * normal.x + d.y * normal.y + d.z * normal.z))) < 2 * 3.14159265358979 / 180);
+    double best = INFINITY, best_along = 0;
+    if (pinch) {
+        best = line_miss(w, p, (hands_vec3){0, 0, 0}, &best_along);
+    } else {
+        /* the side turned by the roll about the pinch line (Rodrigues), and across it */
+        hands_vec3 k = c->pinch, v = c->palm;
+        double cr = cos(c->roll), sr = sin(c->roll), kv = k.x * v.x + k.y * v.y + k.z * v.z;
+        hands_vec3 kxv = {k.y * v.z - k.z * v.y, k.z * v.x - k.x * v.z, k.x * v.y - k.y * v.x};
+        hands_vec3 side = {v.x * cr + kxv.x * sr + k.x * kv * (1 - cr), v.y * cr + kxv.y * sr + k.y * kv * (1 - cr),
+                           v.z * cr + kxv.z * sr + k.z * kv * (1 - cr)};
+        hands_vec3 row = {k.y * side.z - k.z * side.y, k.z * side.x - k.x * side.z, k.x * side.y - k.y * side.x};
+        double rn = sqrt(row.x * row.x + row.y * row.y + row.z * row.z);
+        row.x /= rn, row.y /= rn, row.z /= rn;
+        hands_system_postures sys;
+        assert_int_equal(hands_system_postures_compute(w->hand, &sys, NULL), HANDS_OK);
+        unsigned bits = hands_structure_fingers(p->structure) & ~HANDS_FINGER_BIT_THUMB;
+        for (int width = 1; width <= 3; width++) {
+            hands_preshape pre;
+            if (hands_plan_preshape(w->hand, &sys, p->structure, c->gap + width * 0.015, &pre, NULL) != HANDS_OK)
+                continue;
+            hands_vec3 sum = {0, 0, 0}, at = {0, 0, 0};
+            int count = 0;
+            for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+                hands_digit_pose dp;
+                if (!(bits & (1u << f)))
+                    continue;
+                hands_digit_fk(w->hand, (hands_finger)f, pre.state.q + hands_finger_offset((hands_finger)f), &c->wrist,
+                               &dp, NULL);
+                sum.x += dp.tip.x, sum.y += dp.tip.y, sum.z += dp.tip.z, count++;
+                if (f == (int)pre.pinch_finger)
+                    at = dp.tip;
+            }
+            assert_true(count >= 2);
+            double s = (sum.x / count - at.x) * row.x + (sum.y / count - at.y) * row.y + (sum.z / count - at.z) * row.z;
+            double a, miss = line_miss(w, p, (hands_vec3){s * row.x, s * row.y, s * row.z}, &a);
+            if (miss < best)
+                best = miss, best_along = a;
+        }
+    }
+    assert_true(best < 1e-3);
+    assert_true(best_along <= 1e-3 && best_along >= -0.03); /* the line lies on the palm's side of the centre */
+}
+
 static void test_block_on_table(void **state)
 {
     (void)state;
@@ -111,24 +197,15 @@ static void test_block_on_table(void **state)
         checked++;
     }
     assert_true(checked >= 3);
-    /* the chosen preshape: the pinch line through the centre along the thumb face's normal */
-    hands_digit_pose tp, fp;
-    hands_digit_fk(w.hand, HANDS_THUMB, p.preshape.q, &c->wrist, &tp, NULL);
-    hands_digit_fk(w.hand, p.pinch_finger, p.preshape.q + hands_finger_offset(p.pinch_finger), &c->wrist, &fp, NULL);
-    hands_vec3 d = {fp.tip.x - tp.tip.x, fp.tip.y - tp.tip.y, fp.tip.z - tp.tip.z};
-    double n = sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-    d.x /= n, d.y /= n, d.z /= n;
-    hands_vec3 rel = {0.1 - tp.tip.x, -0.2 - tp.tip.y, 0.03 - tp.tip.z};
-    double along = rel.x * d.x + rel.y * d.y + rel.z * d.z;
-    hands_vec3 off = {rel.x - along * d.x, rel.y - along * d.y, rel.z - along * d.z};
-    /* within 1 mm of the centre, or of its shift toward the palm: off is along the palm side */
-    hands_vec3 side = c->palm;
-    double o_along = off.x * side.x + off.y * side.y + off.z * side.z;
-    hands_vec3 o_rest = {off.x - o_along * side.x, off.y - o_along * side.y, off.z - o_along * side.z};
-    assert_true(sqrt(o_rest.x * o_rest.x + o_rest.y * o_rest.y + o_rest.z * o_rest.z) < 1e-3);
-    assert_true(o_along <= 1e-3 && o_along >= -0.03); /* the line lies on the palm's side of the centre */
-    hands_vec3 normal = w.part.env.surfaces[c->thumb_surface].normal;
-    assert_true(acos(fmin(1, -(d.x * normal.x + d.y * normal.y + d.z * normal.z))) < 2 * 3.14159265358979 / 180);
+    /* the chosen preshape: the thumb's opposition to the fingers' middle through the centre
+     * along the thumb face's normal; with the paper's placement the pinch line (thumb - pinch
+     * finger) */
+    check_opposition(&w, &p, 0);
+    static hands_plan paper;
+    hands_plan_options po = all;
+    po.oppose_pinch_finger = true;
+    assert_int_equal(hands_plan_make(&w.in, &po, w.ws, &paper, NULL), HANDS_OK);
+    check_opposition(&w, &paper, 1);
     /* nothing inside the block or the table */
     hands_body b;
     hands_body_of_hand(w.hand, &p.preshape, &c->wrist, &b, NULL);
