@@ -22,6 +22,7 @@
 #include "hands/environment.h"
 #include "hands/quality.h"
 #include "hands/simulate.h"
+#include "hands/validate.h"
 #include "hands/timeline.h"
 #include "hands/export.h"
 #include "hands/render.h"

@@ -1,0 +1,161 @@
+/* Grasp validation (validate.h): the object's mass properties, the contacts and penetration when
+ * asked to measure them, the six-direction hold test and the quality of the contacts. */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "core/error.h"
+#include "core/vecmath.h"
+#include "hands/body.h"
+#include "hands/validate.h"
+
+hands_validate_options hands_validate_options_defaults(void)
+{
+    hands_validate_options o;
+    memset(&o, 0, sizeof o);
+    o.sim = hands_sim_options_defaults();
+    o.quality = hands_quality_options_defaults();
+    o.contact_tolerance = 0.0005;
+    o.simulate = true;
+    return o;
+}
+
+static double seconds_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The contacts within the tolerance and the deepest penetration of the hand at its state: each
+ * digit link's capsule, and the palm as the capsule along the core of its box. points, normals
+ * have room for HANDS_BODY_MAX_PARTS. */
+static hands_status measure(const hands_validate_input *in, const hands_validate_options *o, const hands_bvh *tree,
+                            hands_vec3 *points, hands_vec3 *normals, int *count, double *depth, hands_error *err)
+{
+    hands_body b;
+    hands_status st = hands_body_of_hand(in->hand, in->state, &in->palm_pose, &b, err);
+    if (st != HANDS_OK)
+        return st;
+    *count = 0, *depth = 0;
+    for (int k = 0; k < b.count; k++) {
+        const hands_body_part *p = &b.part[k];
+        int palm = p->kind == HANDS_BODY_PALM;
+        if (p->kind != HANDS_BODY_LINK && !palm)
+            continue;
+        hands_capsule cap = p->capsule;
+        if (palm) {
+            v3 x = quat_rotate(p->shape.pose.rot, v3_make(p->shape.half_extents.x, 0, 0));
+            cap.p0 = v3_sub(p->shape.pose.pos, x), cap.p1 = v3_add(p->shape.pose.pos, x);
+            cap.radius = p->shape.half_extents.z;
+        }
+        hands_capsule_result r;
+        if ((st = hands_mesh_capsule_query(tree, &cap, &r, err)) != HANDS_OK)
+            return st;
+        *depth = fmax(*depth, r.depth);
+        if (r.distance <= o->contact_tolerance)
+            points[*count] = r.mesh_point, normals[*count] = r.normal, (*count)++;
+    }
+    return HANDS_OK;
+}
+
+hands_status hands_grasp_validate(const hands_validate_input *in, const hands_validate_options *opts,
+                                  hands_validation *out, hands_error *err)
+{
+    double t0 = seconds_now();
+    hands_validate_options o = opts ? *opts : hands_validate_options_defaults();
+    if (!in || !out || !in->hand || !in->state || !in->object)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "validate: NULL argument");
+    if (in->contact_count < HANDS_VALIDATE_MEASURE)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "validate: contact_count %d is negative",
+                           in->contact_count);
+    if (in->contact_count > 0 && (!in->contact_points || !in->contact_normals))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "validate: %d contacts but no points or normals",
+                           in->contact_count);
+    if (in->contact_count > HANDS_QUALITY_MAX_CONTACTS)
+        return hands__fail(err, HANDS_ERR_LIMIT, "validate: %d contacts, more than %d", in->contact_count,
+                           HANDS_QUALITY_MAX_CONTACTS);
+    if (!(o.contact_tolerance >= 0 && o.contact_tolerance < 0.01))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "validate: contact_tolerance %g m must lie in [0, 0.01)",
+                           o.contact_tolerance);
+    if (!isfinite(in->max_penetration))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "validate: max_penetration is not finite");
+
+    hands_mass_options mo = hands_mass_options_defaults();
+    mo.density = in->density, mo.mass = in->mass;
+    hands_mass_properties mp;
+    hands_status st = hands_mesh_mass_properties(in->object, &mo, &mp, err);
+    if (st != HANDS_OK)
+        return st;
+
+    /* the contacts and the penetration: given, or measured on a tree of the object */
+    hands_vec3 found_points[HANDS_BODY_MAX_PARTS], found_normals[HANDS_BODY_MAX_PARTS];
+    int count = in->contact_count;
+    const hands_vec3 *points = in->contact_points, *outward = in->contact_normals;
+    double depth = in->max_penetration;
+    if (count < 0 || depth < 0) {
+        hands_bvh *own = NULL;
+        const hands_bvh *tree = in->object_tree;
+        if (!tree && (st = hands_bvh_build(in->object, NULL, &own, err)) != HANDS_OK)
+            return st;
+        int n = 0;
+        double d = 0;
+        st = measure(in, &o, tree ? tree : own, found_points, found_normals, &n, &d, err);
+        hands_bvh_destroy(own);
+        if (st != HANDS_OK)
+            return st;
+        if (count < 0)
+            count = n, points = found_points, outward = found_normals;
+        if (depth < 0)
+            depth = d;
+    }
+
+    hands_validation v;
+    memset(&v, 0, sizeof v);
+    if (o.simulate) {
+        hands_sim_input si = {in->hand, in->state, in->palm_pose, in->arm, in->object, mp.mass, in->friction};
+        if ((st = hands_sim_hold_test(&si, &o.sim, &v.sim, err)) != HANDS_OK)
+            return st;
+    } else if (!(in->friction > 0) || !isfinite(in->friction)) {
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "validate: friction %g must be finite and > 0",
+                           in->friction);
+    }
+
+    /* the quality: inward normals; GraspIt!'s torque scale, the object's largest radius */
+    hands_vec3 *inward = NULL;
+    hands_vec3 small[HANDS_BODY_MAX_PARTS];
+    if (count > HANDS_BODY_MAX_PARTS) {
+        if (!(inward = malloc(sizeof *inward * (size_t)count)))
+            return hands__fail(err, HANDS_ERR_NO_MEMORY, "validate: no memory for %d contacts", count);
+    } else {
+        inward = small;
+    }
+    for (int i = 0; i < count; i++)
+        inward[i] = (hands_vec3){-outward[i].x, -outward[i].y, -outward[i].z};
+    hands_quality_options qo = o.quality;
+    qo.friction = in->friction;
+    if (qo.torque_scale == 0) {
+        const hands_mesh *m = in->object;
+        hands_vec3 c = mp.center_of_mass;
+        for (int i = 0; i < m->vertex_count; i++) {
+            const double *x = m->vertices + 3 * i;
+            qo.torque_scale = fmax(qo.torque_scale, sqrt((x[0] - c.x) * (x[0] - c.x) + (x[1] - c.y) * (x[1] - c.y) +
+                                                         (x[2] - c.z) * (x[2] - c.z)));
+        }
+    }
+    hands_quality_input qi = {count, points, inward, mp.center_of_mass, NULL, 0};
+    st = hands_quality_evaluate(&qi, &qo, &v.quality, err);
+    if (inward != small)
+        free(inward);
+    if (st != HANDS_OK)
+        return st;
+    v.max_penetration = depth;
+    v.contacts = count;
+    v.mass = mp.mass;
+    v.centre_of_mass = mp.center_of_mass;
+    v.seconds = seconds_now() - t0;
+    *out = v;
+    return HANDS_OK;
+}

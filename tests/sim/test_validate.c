@@ -1,0 +1,316 @@
+/* Grasp validation (validate.h): a 5 cm block held by a five-finger palmar grasp (the digit IK
+ * puts four finger pads on one face and the thumb on the opposite one, as in test_simulate.c).
+ * With the contacts given, the result is exactly the hold test's and the quality's of the same
+ * input; measured, the contacts are one per touching link and the penetration is the deepest
+ * link's; the fingers alone are not force closure; the mass from the density; bad input. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+#include "core/vecmath.h"
+
+#include "hands/body.h"
+#include "hands/pose.h"
+#include "hands/primitive.h"
+#include "hands/validate.h"
+
+#define HALF 0.025 /* the block's half size, m */
+
+static const hands_vec3 centre = {0.085, -0.010, -0.060}; /* palm frame */
+static const double spread_y[HANDS_FINGER_COUNT] = {0, 0.018, 0.006, -0.006, -0.018};
+static const double raise_z[HANDS_FINGER_COUNT] = {0, 0, 0, 0.006, 0.014};
+
+typedef struct fixture {
+    hands_hand_model *hand;
+    hands_transform palm;      /* palm frame -> world */
+    hands_hand_state grasp;    /* five digits on the block */
+    hands_hand_state one_side; /* the fingers only, the thumb at rest */
+    hands_mesh *block;         /* world */
+    hands_bvh *tree;
+    hands_shape box;           /* the same block as a shape, world */
+} fixture;
+
+static double digit_gap(const hands_body *b, hands_finger f, const hands_shape *box)
+{
+    double best = INFINITY;
+    for (int i = 0; i < b->count; i++) {
+        if (b->part[i].kind != HANDS_BODY_LINK || b->part[i].digit != (int)f)
+            continue;
+        hands_convex_result r;
+        assert_int_equal(hands_convex_query(&b->part[i].shape, box, NULL, &r, NULL), HANDS_OK);
+        best = fmin(best, r.distance);
+    }
+    return best;
+}
+
+/* Digit f's pad onto its face, 0.1 mm into the block (palm frame). */
+static void place_on_face(const hands_hand_model *h, hands_finger f, const hands_shape *box, hands_hand_state *st)
+{
+    const hands_hand_spec *sp = hands_hand_model_spec(h);
+    double n = f == HANDS_THUMB ? -1 : 1, r = sp->digit[f].radius[f == HANDS_THUMB ? 4 : 3];
+    hands_vec3 t = {centre.x + n * (HALF + r), centre.y + spread_y[f], centre.z + raise_z[f]};
+    double gap = INFINITY;
+    for (int it = 0; it < 30 && !(gap > -3e-4 && gap < 1e-4); it++) {
+        assert_int_equal(hands_pose_place_digit(h, f, t, st, NULL, NULL), HANDS_OK);
+        hands_body b;
+        assert_int_equal(hands_body_of_hand(h, st, NULL, &b, NULL), HANDS_OK);
+        gap = digit_gap(&b, f, box);
+        t.x += n * (-1e-4 - gap);
+    }
+    assert_true(gap > -4e-4 && gap < 2e-4);
+}
+
+static int setup(void **state)
+{
+    fixture *fx = calloc(1, sizeof *fx);
+    assert_non_null(fx);
+    fx->hand = test_hand_model(HANDS_RIGHT);
+    double a = 30 * 3.14159265358979323846 / 180; /* palm turned about the vertical, facing down */
+    fx->palm = (hands_transform){{cos(a / 2), 0, 0, sin(a / 2)}, {0.1, 0.2, 0.3}};
+    hands_shape local = hands_shape_box((hands_vec3){HALF, HALF, HALF}, (hands_transform){{1, 0, 0, 0}, centre});
+    hands_hand_state_rest(fx->hand, &fx->grasp);
+    for (int f = 0; f < HANDS_FINGER_COUNT; f++)
+        place_on_face(fx->hand, (hands_finger)f, &local, &fx->grasp);
+    hands_hand_state_rest(fx->hand, &fx->one_side);
+    memcpy(&fx->one_side.q[HANDS_THUMB_DOF], &fx->grasp.q[HANDS_THUMB_DOF],
+           sizeof(double) * (HANDS_HAND_DOF - HANDS_THUMB_DOF));
+    hands_transform world = xform_mul(fx->palm, local.pose);
+    fx->box = hands_shape_box((hands_vec3){HALF, HALF, HALF}, world);
+    hands_primitive p = {HANDS_PRIMITIVE_BLOCK, {2 * HALF, 2 * HALF, 2 * HALF}, world};
+    assert_int_equal(hands_primitive_mesh(&p, 8, &fx->block, NULL), HANDS_OK);
+    assert_int_equal(hands_bvh_build(fx->block, NULL, &fx->tree, NULL), HANDS_OK);
+    *state = fx;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    fixture *fx = *state;
+    hands_bvh_destroy(fx->tree);
+    hands_mesh_destroy(fx->block);
+    hands_hand_model_destroy(fx->hand);
+    free(fx);
+    return 0;
+}
+
+/* 100 g, friction 0.5, contacts and penetration measured by the call. */
+static hands_validate_input input(const fixture *fx, const hands_hand_state *st)
+{
+    hands_validate_input in = {fx->hand, st,   fx->palm, NULL, fx->block, NULL, 0.1, 1000, 0.5, HANDS_VALIDATE_MEASURE,
+                               NULL,     NULL, HANDS_VALIDATE_MEASURE};
+    return in;
+}
+
+/* The deepest any link of the hand lies in the block, and the links within 0.5 mm of it: the
+ * convex queries against the block as a box, independent of the mesh queries. */
+static double links_depth(const fixture *fx, const hands_hand_state *st, int *touching)
+{
+    hands_body b;
+    assert_int_equal(hands_body_of_hand(fx->hand, st, &fx->palm, &b, NULL), HANDS_OK);
+    double depth = 0;
+    *touching = 0;
+    for (int i = 0; i < b.count; i++) {
+        hands_convex_result r;
+        assert_int_equal(hands_convex_query(&b.part[i].shape, &fx->box, NULL, &r, NULL), HANDS_OK);
+        if (b.part[i].kind == HANDS_BODY_PALM) {
+            assert_true(r.distance > 0.001); /* the palm is clear of the block */
+            continue;
+        }
+        if (b.part[i].kind != HANDS_BODY_LINK)
+            continue;
+        depth = fmax(depth, -r.distance);
+        *touching += r.distance <= 0.0005;
+    }
+    return depth;
+}
+
+/* Measured: one contact per touching link, the deepest link's penetration; five digits on
+ * opposite faces are force closure, and the block holds in all six directions. */
+static void test_measured_block_grasp(void **state)
+{
+    fixture *fx = *state;
+    hands_validate_input in = input(fx, &fx->grasp);
+    hands_validation v;
+    hands_error err;
+    assert_int_equal(hands_grasp_validate(&in, NULL, &v, &err), HANDS_OK);
+    int touching;
+    double depth = links_depth(fx, &fx->grasp, &touching);
+    print_message("contacts %d (links touching %d), penetration %.3f mm (%.3f), q1 %.4f, stable %d, %.0f ms\n",
+                  v.contacts, touching, 1e3 * v.max_penetration, 1e3 * depth, v.quality.q1, v.sim.stable,
+                  1e3 * v.seconds);
+    assert_int_equal(v.contacts, touching);
+    assert_true(v.contacts >= HANDS_FINGER_COUNT);
+    assert_near(v.max_penetration, depth, 1e-9);
+    assert_true(v.max_penetration > 0 && v.max_penetration < 4e-4);
+    assert_true(v.quality.force_closure);
+    assert_true(v.quality.q1 > 0);
+    assert_true(v.quality.gws_volume > 0);
+    assert_near(v.quality.torque_scale, sqrt(3) * HALF, 1e-12); /* a corner from the centre */
+    assert_true(v.sim.stable);
+    assert_int_equal(v.sim.directions_ok, HANDS_SIM_DIRECTIONS);
+    assert_near(v.mass, 0.1, 1e-12);
+    hands_vec3 c = fx->box.pose.pos;
+    assert_true(test_dist(v.centre_of_mass, c) < 1e-12);
+    assert_true(v.seconds > 0);
+    /* the caller's tree gives the same */
+    hands_validate_options o = hands_validate_options_defaults();
+    o.simulate = false;
+    hands_validation w;
+    in.object_tree = fx->tree;
+    assert_int_equal(hands_grasp_validate(&in, &o, &w, &err), HANDS_OK);
+    assert_int_equal(w.contacts, v.contacts);
+    assert_true(w.max_penetration == v.max_penetration && w.quality.q1 == v.quality.q1);
+    assert_false(w.sim.stable);
+    assert_int_equal(w.sim.directions_ok, 0);
+}
+
+/* Given contacts and penetration: reported as given, the hold test's and the quality's results
+ * exactly those of the calls on the same input. */
+static void test_given_equals_parts(void **state)
+{
+    fixture *fx = *state;
+    /* the contacts: each link's nearest point on the mesh, its outward normal */
+    hands_body b;
+    assert_int_equal(hands_body_of_hand(fx->hand, &fx->grasp, &fx->palm, &b, NULL), HANDS_OK);
+    hands_vec3 points[HANDS_BODY_MAX_PARTS], outward[HANDS_BODY_MAX_PARTS], inward[HANDS_BODY_MAX_PARTS];
+    int n = 0;
+    for (int i = 0; i < b.count; i++) {
+        hands_capsule_result r;
+        if (b.part[i].kind != HANDS_BODY_LINK)
+            continue;
+        assert_int_equal(hands_mesh_capsule_query(fx->tree, &b.part[i].capsule, &r, NULL), HANDS_OK);
+        if (r.distance > 0.0005)
+            continue;
+        points[n] = r.mesh_point, outward[n] = r.normal, inward[n] = v3_neg(r.normal), n++;
+    }
+    assert_true(n >= HANDS_FINGER_COUNT);
+    hands_validate_input in = input(fx, &fx->grasp);
+    in.contact_count = n, in.contact_points = points, in.contact_normals = outward, in.max_penetration = 0.000123;
+    hands_validation v;
+    assert_int_equal(hands_grasp_validate(&in, NULL, &v, NULL), HANDS_OK);
+    assert_int_equal(v.contacts, n);
+    assert_true(v.max_penetration == 0.000123);
+
+    hands_sim_input si = {fx->hand, &fx->grasp, fx->palm, NULL, fx->block, 0.1, 0.5};
+    hands_sim_result sr;
+    assert_int_equal(hands_sim_hold_test(&si, NULL, &sr, NULL), HANDS_OK);
+    assert_int_equal(v.sim.stable, sr.stable);
+    assert_int_equal(v.sim.directions_ok, sr.directions_ok);
+    for (int k = 0; k < HANDS_SIM_DIRECTIONS; k++) {
+        assert_string_equal(v.sim.direction[k].axis, sr.direction[k].axis);
+        assert_true(v.sim.direction[k].moved == sr.direction[k].moved);
+        assert_true(v.sim.direction[k].turned == sr.direction[k].turned);
+        assert_int_equal(v.sim.direction[k].ok, sr.direction[k].ok);
+    }
+    hands_quality_options qo = hands_quality_options_defaults();
+    qo.friction = 0.5;
+    hands_vec3 verts[8];
+    for (int i = 0; i < 8 && i < fx->block->vertex_count; i++)
+        verts[i] = (hands_vec3){fx->block->vertices[3 * i], fx->block->vertices[3 * i + 1],
+                                fx->block->vertices[3 * i + 2]};
+    assert_int_equal(fx->block->vertex_count, 8);
+    hands_quality_input qi = {n, points, inward, v.centre_of_mass, verts, 8};
+    hands_quality q;
+    assert_int_equal(hands_quality_evaluate(&qi, &qo, &q, NULL), HANDS_OK);
+    assert_int_equal(v.quality.force_closure, q.force_closure);
+    assert_near(v.quality.q1, q.q1, 1e-12);
+    assert_near(v.quality.gws_volume, q.gws_volume, 1e-12);
+    assert_near(v.quality.torque_scale, q.torque_scale, 1e-15);
+}
+
+/* The fingers alone, on one face: not force closure (q1 = 0), whatever the measured contacts. */
+static void test_one_side_not_force_closure(void **state)
+{
+    fixture *fx = *state;
+    hands_validate_input in = input(fx, &fx->one_side);
+    hands_validate_options o = hands_validate_options_defaults();
+    o.simulate = false;
+    hands_validation v;
+    assert_int_equal(hands_grasp_validate(&in, &o, &v, NULL), HANDS_OK);
+    int touching;
+    links_depth(fx, &fx->one_side, &touching);
+    assert_int_equal(v.contacts, touching);
+    assert_true(v.contacts >= 4);
+    assert_false(v.quality.force_closure);
+    assert_true(v.quality.q1 == 0);
+    /* no contact at all: the hand opened at rest, far from the block */
+    hands_hand_state rest;
+    hands_hand_state_rest(fx->hand, &rest);
+    in.state = &rest;
+    in.palm_pose.pos.z += 0.3;
+    assert_int_equal(hands_grasp_validate(&in, &o, &v, NULL), HANDS_OK);
+    assert_int_equal(v.contacts, 0);
+    assert_true(v.max_penetration == 0 && v.quality.q1 == 0 && !v.quality.force_closure);
+}
+
+/* The mass from the density when none is given: 1000 kg/m^3 x (5 cm)^3. */
+static void test_mass_from_density(void **state)
+{
+    fixture *fx = *state;
+    hands_validate_input in = input(fx, &fx->grasp);
+    in.mass = 0;
+    hands_validate_options o = hands_validate_options_defaults();
+    o.simulate = false;
+    hands_validation v;
+    assert_int_equal(hands_grasp_validate(&in, &o, &v, NULL), HANDS_OK);
+    assert_near(v.mass, 1000 * 8 * HALF * HALF * HALF, 1e-9);
+}
+
+/* Bad input: named errors, out untouched. */
+static void test_bad_input(void **state)
+{
+    fixture *fx = *state;
+    hands_validation v;
+    memset(&v, 0x5a, sizeof v);
+    hands_error err;
+    hands_validate_input in = input(fx, &fx->grasp), bad;
+    hands_validate_options o = hands_validate_options_defaults();
+    o.simulate = false;
+    assert_int_equal(hands_grasp_validate(NULL, &o, &v, &err), HANDS_ERR_INVALID_ARGUMENT);
+    assert_true(err.message[0] != '\0');
+    assert_int_equal(hands_grasp_validate(&in, &o, NULL, &err), HANDS_ERR_INVALID_ARGUMENT);
+    bad = in, bad.hand = NULL;
+    assert_int_equal(hands_grasp_validate(&bad, &o, &v, &err), HANDS_ERR_INVALID_ARGUMENT);
+    bad = in, bad.object = NULL;
+    assert_int_equal(hands_grasp_validate(&bad, &o, &v, &err), HANDS_ERR_INVALID_ARGUMENT);
+    bad = in, bad.contact_count = -2;
+    assert_int_equal(hands_grasp_validate(&bad, &o, &v, &err), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(err.message, "contact_count"));
+    bad = in, bad.contact_count = 3;
+    assert_int_equal(hands_grasp_validate(&bad, &o, &v, &err), HANDS_ERR_INVALID_ARGUMENT);
+    bad = in, bad.max_penetration = NAN;
+    assert_int_equal(hands_grasp_validate(&bad, &o, &v, &err), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(err.message, "max_penetration"));
+    bad = in, bad.friction = 0;
+    assert_int_equal(hands_grasp_validate(&bad, &o, &v, &err), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(err.message, "friction"));
+    bad = in, bad.mass = 0, bad.density = 0;
+    assert_int_equal(hands_grasp_validate(&bad, &o, &v, &err), HANDS_ERR_INVALID_ARGUMENT);
+    hands_validate_options bo = o;
+    bo.contact_tolerance = -1;
+    assert_int_equal(hands_grasp_validate(&in, &bo, &v, &err), HANDS_ERR_INVALID_ARGUMENT);
+    assert_non_null(strstr(err.message, "contact_tolerance"));
+    bo = o, bo.quality.cone_edges = 1;
+    assert_int_equal(hands_grasp_validate(&in, &bo, &v, &err), HANDS_ERR_INVALID_ARGUMENT);
+    /* the hold test's own checks: a palm rotation that is not unit, a mass <= 0 */
+    bo = hands_validate_options_defaults();
+    bad = in, bad.palm_pose.rot.w = 2;
+    assert_int_equal(hands_grasp_validate(&bad, &bo, &v, &err), HANDS_ERR_INVALID_ARGUMENT);
+    bad = in, bad.mass = -1;
+    assert_int_equal(hands_grasp_validate(&bad, &bo, &v, &err), HANDS_ERR_INVALID_ARGUMENT);
+    unsigned char pattern[sizeof v];
+    memset(pattern, 0x5a, sizeof pattern);
+    assert_memory_equal(&v, pattern, sizeof v);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_measured_block_grasp),     cmocka_unit_test(test_given_equals_parts),
+        cmocka_unit_test(test_one_side_not_force_closure), cmocka_unit_test(test_mass_from_density),
+        cmocka_unit_test(test_bad_input),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
