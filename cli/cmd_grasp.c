@@ -12,7 +12,7 @@
 #include "hands/quality.h"
 #include "hands/render.h"
 #include "hands/simulate.h"
-#include "plan_cli.h"
+#include "grasp_run.h"
 
 static const char *const USAGE =
     "hands grasp FILE|--scene SCENE [-o out.glb] [--bvh out.bvh] [--json report.json]\n"
@@ -176,114 +176,36 @@ static cJSON *json_report(const cli_planned *p, const hands_timeline *t, const h
     return o;
 }
 
-/* ---- validation (issue 13's measures on the final grasp) ---- */
-
-typedef struct validation {
-    hands_sim_result sim;
-    hands_quality quality;
-    double max_penetration;
-    int contacts;
-} validation;
-
-static cJSON *json_validation(const validation *v)
-{
-    cJSON *o = cJSON_CreateObject(), *dirs = cJSON_CreateArray();
-    cJSON_AddBoolToObject(o, "stable", v->sim.stable);
-    for (int i = 0; i < HANDS_SIM_DIRECTIONS; i++) {
-        const hands_sim_direction *d = &v->sim.direction[i];
-        cJSON *q = cJSON_CreateObject();
-        cJSON_AddStringToObject(q, "axis", d->axis);
-        cJSON_AddNumberToObject(q, "moved", d->moved);
-        cJSON_AddNumberToObject(q, "turned", d->turned);
-        cJSON_AddBoolToObject(q, "ok", d->ok);
-        cJSON_AddItemToArray(dirs, q);
-    }
-    cJSON_AddItemToObject(o, "directions", dirs);
-    cJSON_AddNumberToObject(o, "q1", v->quality.q1);
-    cJSON_AddNumberToObject(o, "gws_volume", v->quality.gws_volume);
-    cJSON_AddBoolToObject(o, "force_closure", v->quality.force_closure);
-    cJSON_AddNumberToObject(o, "max_penetration", v->max_penetration);
-    cJSON_AddNumberToObject(o, "contacts", v->contacts);
-    return o;
-}
-
-/* The hold test and the quality of the grasp at the end of the closing. */
-static int validate(const cli_planned *p, const hands_timeline *t, const hands_motion_report *rep, validation *v,
-                    hands_error *err)
-{
-    hands_scene_world *w = p->world;
-    const hands_timeline_phase *close = hands_timeline_find_phase(t, "close");
-    int k = close ? (int)lround(close->end * t->fps) : t->frame_count - 1;
-    const hands_timeline_frame *f = &t->frames[k < t->frame_count ? k : t->frame_count - 1];
-    hands_arm_pose ap;
-    hands_mass_options mo = hands_mass_options_defaults();
-    mo.density = p->scene.target.density, mo.mass = p->scene.target.mass;
-    hands_mass_properties mp;
-    hands_status st = hands_arm_fk(w->arm, f->arm, &ap, err);
-    if (st == HANDS_OK)
-        st = hands_mesh_mass_properties(w->target, &mo, &mp, err);
-    if (st == HANDS_OK) {
-        hands_sim_input in = {w->hand, &f->hand, f->palm, &ap, w->target, mp.mass, p->scene.target.friction};
-        st = hands_sim_hold_test(&in, NULL, &v->sim, err);
-    }
-    hands_vec3 points[HANDS_TIMELINE_MAX_CONTACTS], inward[HANDS_TIMELINE_MAX_CONTACTS];
-    for (int i = 0; i < t->contact_count; i++)
-        points[i] = t->contacts[i].point, inward[i] = (hands_vec3){-t->contacts[i].normal.x, -t->contacts[i].normal.y,
-                                                                  -t->contacts[i].normal.z};
-    hands_quality_options qo = hands_quality_options_defaults();
-    qo.friction = p->scene.target.friction;
-    for (int i = 0; i < w->target->vertex_count; i++) { /* GraspIt!'s: the object's largest radius */
-        const double *x = w->target->vertices + 3 * i;
-        hands_vec3 c = mp.center_of_mass;
-        qo.torque_scale = fmax(qo.torque_scale, sqrt((x[0] - c.x) * (x[0] - c.x) + (x[1] - c.y) * (x[1] - c.y) +
-                                                     (x[2] - c.z) * (x[2] - c.z)));
-    }
-    hands_quality_input qi = {t->contact_count, points, inward, mp.center_of_mass, NULL, 0};
-    if (st == HANDS_OK)
-        st = hands_quality_evaluate(&qi, &qo, &v->quality, err);
-    v->max_penetration = rep->max_penetration;
-    v->contacts = t->contact_count;
-    if (st != HANDS_OK) {
-        fprintf(stderr, "hands: %s: --validate: %s\n", p->name, err->message);
-        return CLI_EXIT_FAIL;
-    }
-    return CLI_EXIT_OK;
-}
-
 /* ---- the job ---- */
 
 typedef struct job {
     const args *a;
-    cli_planned *p;
-    hands_bvh *bvh;
-    hands_timeline *t;
-    hands_motion_report rep;
-    double ms[6];
-    validation v;
-    bool validated;
+    cli_grasp g;
 } job;
 
 static int fail(const job *j, const hands_error *err)
 {
-    fprintf(stderr, "hands: %s: %s\n", j->p->name, err->message);
+    fprintf(stderr, "hands: %s: %s\n", j->g.p.name, err->message);
     return CLI_EXIT_FAIL;
 }
 
 static int write_outputs(job *j, hands_error *err)
 {
     const args *a = j->a;
-    hands_scene_world *w = j->p->world;
-    hands_export_input ex = {j->t, w->hand, w->arm, w->target, &w->support};
+    hands_scene_world *w = j->g.p.world;
+    hands_export_input ex = {j->g.t, w->hand, w->arm, w->target, &w->support};
     double t0 = now_ms();
     if (a->glb && hands_gltf_write(&ex, a->glb, NULL, err) != HANDS_OK)
         return fail(j, err);
     if (a->bvh && hands_bvh_write(&ex, a->bvh, err) != HANDS_OK)
         return fail(j, err);
-    j->ms[5] = now_ms() - t0;
+    j->g.ms[5] = now_ms() - t0;
     if (a->json) {
-        cJSON *o = json_report(j->p, j->t, &j->rep, j->ms, 6);
-        if (j->validated)
-            cJSON_AddItemToObject(o, "validation", json_validation(&j->v));
+        cJSON *o = json_report(&j->g.p, j->g.t, &j->g.rep, j->g.ms, 6);
+        cJSON_AddItemToObject(o, "source", cli_grasp_source_json(&j->g));
+        cJSON_AddItemToObject(o, "final", cli_grasp_final_json(&j->g));
+        if (j->g.validated)
+            cJSON_AddItemToObject(o, "validation", cli_validation_json(&j->g.v));
         char *text = cJSON_PrintUnformatted(o);
         cJSON_Delete(o);
         hands_status st = text ? hands_file_write_atomic(a->json, text, strlen(text), err) : HANDS_ERR_NO_MEMORY;
@@ -291,7 +213,7 @@ static int write_outputs(job *j, hands_error *err)
         if (st != HANDS_OK)
             return fail(j, err);
     }
-    progress(a, "export", j->ms[5]);
+    progress(a, "export", j->g.ms[5]);
     return CLI_EXIT_OK;
 }
 
@@ -302,13 +224,13 @@ static int pictures(job *j, hands_error *err)
     const args *a = j->a;
     if (!a->png && !a->video && !a->frames)
         return CLI_EXIT_OK;
-    hands_scene_world *w = j->p->world;
-    hands_export_input ex = {j->t, w->hand, w->arm, w->target, &w->support};
+    hands_scene_world *w = j->g.p.world;
+    hands_export_input ex = {j->g.t, w->hand, w->arm, w->target, &w->support};
     hands_renderer *r = NULL;
     hands_render_scene *sc = NULL;
     int rc = CLI_EXIT_OK;
     if (hands_renderer_create(&r, err) != HANDS_OK || hands_render_scene_from_export(&ex, &sc, err) != HANDS_OK) {
-        fprintf(stderr, "hands: %s: pictures: %s\n", j->p->name, err->message);
+        fprintf(stderr, "hands: %s: pictures: %s\n", j->g.p.name, err->message);
         hands_renderer_destroy(r);
         return CLI_EXIT_FAIL;
     }
@@ -319,9 +241,9 @@ static int pictures(job *j, hands_error *err)
         hands_render_views_parse("front,side,persp", o.views, &n, NULL);
         o.view_count = n;
         static unsigned char rgb[1536 * 512 * 3];
-        if (hands_render_frame(r, sc, &o, j->t->frame_count - 1, rgb, err) != HANDS_OK ||
+        if (hands_render_frame(r, sc, &o, j->g.t->frame_count - 1, rgb, err) != HANDS_OK ||
             hands_png_write(a->png, rgb, o.width, o.height, err) != HANDS_OK) {
-            fprintf(stderr, "hands: %s: --png: %s\n", j->p->name, err->message);
+            fprintf(stderr, "hands: %s: --png: %s\n", j->g.p.name, err->message);
             rc = CLI_EXIT_FAIL;
         } else if (!a->quiet) {
             fprintf(stderr, "  wrote %s\n", a->png);
@@ -330,11 +252,11 @@ static int pictures(job *j, hands_error *err)
     hands_render_options m = hands_render_options_defaults();
     m.width = 960, m.height = 540;
     if (a->frames && hands_render_png_sequence(r, sc, &m, a->frames, NULL, err) != HANDS_OK) {
-        fprintf(stderr, "hands: %s: --frames: %s\n", j->p->name, err->message);
+        fprintf(stderr, "hands: %s: --frames: %s\n", j->g.p.name, err->message);
         rc = CLI_EXIT_FAIL;
     }
     if (a->video && hands_render_video(r, sc, &m, a->video, NULL, err) != HANDS_OK) {
-        fprintf(stderr, "hands: %s: --video: %s\n", j->p->name, err->message);
+        fprintf(stderr, "hands: %s: --video: %s\n", j->g.p.name, err->message);
         rc = CLI_EXIT_FAIL;
     }
     hands_render_scene_destroy(sc);
@@ -346,7 +268,7 @@ static void summary(const job *j)
 {
     if (j->a->quiet)
         return;
-    const hands_plan *pl = &j->p->plan;
+    const hands_plan *pl = &j->g.p.plan;
     int feasible = 0;
     for (int i = 0; i < pl->count; i++)
         feasible += pl->candidates[i].status == HANDS_CANDIDATE_FEASIBLE;
@@ -354,11 +276,11 @@ static void summary(const job *j)
     fprintf(stderr,
             "hands grasp: %s: %s (%s), %d feasible of %d tested candidates, chose %d (%s %s): %s, %s grasp;\n"
             "  %d contacts, max penetration %.2f mm, transport %.2f s, aperture peak %.1f cm at %.0f%%, %.2f s in all\n",
-            j->p->name, hands_primitive_type_name(j->p->cls.primitive.type), j->p->parts[c->part].name, feasible,
-            pl->count, pl->chosen, j->p->parts[c->part].name, hands_candidate_family_name(c->family),
-            hands_structure_name(pl->structure), hands_grasp_mode_name(pl->mode), j->rep.contact_count,
-            1e3 * j->rep.max_penetration, j->rep.transport, 1e2 * j->rep.aperture_peak,
-            1e2 * j->rep.aperture_peak_time / j->rep.transport, hands_timeline_duration(j->t));
+            j->g.p.name, hands_primitive_type_name(j->g.p.cls.primitive.type), j->g.p.parts[c->part].name, feasible,
+            pl->count, pl->chosen, j->g.p.parts[c->part].name, hands_candidate_family_name(c->family),
+            hands_structure_name(pl->structure), hands_grasp_mode_name(pl->mode), j->g.rep.contact_count,
+            1e3 * j->g.rep.max_penetration, j->g.rep.transport, 1e2 * j->g.rep.aperture_peak,
+            1e2 * j->g.rep.aperture_peak_time / j->g.rep.transport, hands_timeline_duration(j->g.t));
     if (j->a->glb)
         fprintf(stderr, "  wrote %s (open in Blender: File > Import > glTF 2.0)\n", j->a->glb);
     if (j->a->bvh)
@@ -370,60 +292,20 @@ static void summary(const job *j)
 static int run(job *j, hands_error *err)
 {
     const args *a = j->a;
-    double t0 = now_ms();
-    int rc = cli_plan_make(&a->task, false, j->p, err);
+    int rc = cli_grasp_make(&a->task, &a->motion, a->quiet ? NULL : "hands grasp", &j->g, err);
     if (rc >= 0)
         return rc;
-    j->ms[0] = now_ms() - t0;
-    progress(a, "plan", j->ms[0]);
-    if (j->p->status != HANDS_OK)
-        return fail(j, err);
-    hands_scene_world *w = j->p->world;
-    if (hands_bvh_build(w->target, NULL, &j->bvh, err) != HANDS_OK)
-        return fail(j, err);
-    /* the chosen grasp; when its motion cannot be made, the next ones by their costs */
-    int order[HANDS_CANDIDATE_MAX], n = 0;
-    static hands_plan first;
-    first = j->p->plan;
-    order[n++] = first.chosen;
-    for (int i = 0; i < first.count; i++) {
-        if (first.candidates[i].status != HANDS_CANDIDATE_UNTESTED)
-            continue;
-        int k = n++;
-        while (k > 1 && first.candidates[order[k - 1]].cost > first.candidates[i].cost)
-            order[k] = order[k - 1], k--;
-        order[k] = i;
-    }
-    hands_status st = HANDS_ERR_UNREACHABLE;
-    hands_error why;
-    for (int k = 0; k < n && k < 8 && st != HANDS_OK; k++) {
-        if (k > 0) {
-            cli_plan_pick(&a->task, order[k], j->p, &why);
-            if (j->p->status != HANDS_OK)
-                continue;
-        }
-        hands_motion_input in = {w->hand, w->arm, &j->p->postures, &j->p->plan, j->p->parts, j->p->part_count, j->bvh,
-                                 &w->support, w->obstacles, w->obstacle_count, w->arm_start.q, &w->hand_start};
-        st = hands_motion_make(&in, &a->motion, j->p->ws, &j->t, &j->rep, k == 0 ? err : &why);
-        if (st != HANDS_OK && !a->quiet)
-            fprintf(stderr, "hands grasp: candidate %d: %s\n", order[k], (k == 0 ? err : &why)->message);
-    }
-    if (st != HANDS_OK)
-        return fail(j, err);
-    for (int i = 0; i < 4; i++) {
-        j->ms[1 + i] = j->rep.timings_ms[i];
-        progress(a, hands_motion_phase_name((hands_motion_phase)i), j->ms[1 + i]);
-    }
     if (a->validate) {
         double tv = now_ms();
-        if ((rc = validate(j->p, j->t, &j->rep, &j->v, err)) != CLI_EXIT_OK)
-            return rc;
-        j->validated = true;
+        if (cli_grasp_validate(&j->g, err) != HANDS_OK) {
+            fprintf(stderr, "hands: %s: --validate: %s\n", j->g.p.name, err->message);
+            return CLI_EXIT_FAIL;
+        }
         progress(a, "validate", now_ms() - tv);
         if (!a->quiet)
             fprintf(stderr, "hands grasp: %s in all six directions (%d of 6), Q1 %.3f, %s\n",
-                    j->v.sim.stable ? "stable" : "not stable", j->v.sim.directions_ok, j->v.quality.q1,
-                    j->v.quality.force_closure ? "force closure" : "not force closure");
+                    j->g.v.sim.stable ? "stable" : "not stable", j->g.v.sim.directions_ok, j->g.v.quality.q1,
+                    j->g.v.quality.force_closure ? "force closure" : "not force closure");
     }
     rc = write_outputs(j, err);
     if (rc == CLI_EXIT_OK)
@@ -440,13 +322,10 @@ int cli_cmd_grasp(int argc, char **argv)
         return rc;
     hands_error err;
     hands_error_clear(&err);
-    static cli_planned p;
     static job j;
     memset(&j, 0, sizeof j);
-    j.a = &a, j.p = &p;
+    j.a = &a;
     rc = run(&j, &err);
-    hands_timeline_destroy(j.t);
-    hands_bvh_destroy(j.bvh);
-    cli_planned_free(&p);
+    cli_grasp_free(&j.g);
     return rc;
 }

@@ -1,0 +1,69 @@
+/* What `hands grasp`, `hands validate` and `hands eval` share: the grasp's pipeline (plan, the
+ * motion of the chosen candidate or of the next ones by cost), the grasp frame and its
+ * validation (hands_grasp_validate), the report's keys that let a grasp be rebuilt ("source",
+ * "final") and the validation's JSON. */
+#ifndef HANDS_CLI_GRASP_RUN_H
+#define HANDS_CLI_GRASP_RUN_H
+
+#include <stdbool.h>
+
+#include "hands/motion.h"
+#include "hands/validate.h"
+#include "plan_cli.h"
+
+/* A grasp made by cli_grasp_make. */
+typedef struct cli_grasp {
+    const cli_task *task;     /* what it was made from */
+    cli_planned p;            /* the scene, its world, the plan */
+    hands_bvh *bvh;           /* the object's query tree */
+    hands_timeline *t;        /* the motion */
+    hands_motion_report rep;
+    double ms[6];             /* plan, approach, close, lift, timeline, export */
+    const char *stage;        /* where it failed: "plan", "motion" (NULL when it did not) */
+    hands_validation v;       /* when validated */
+    bool validated;
+} cli_grasp;
+
+/* Plans the task (cli_plan_make) and makes the motion of the chosen candidate; when its motion
+ * cannot be made, of the next untested ones by their costs (up to 8 in all). who: the command's
+ * name for the progress lines on stderr ("hands grasp: plan ... ms"), NULL for none. Errors are
+ * printed ("hands: NAME: message") and left in err. Returns -1 when the motion was made, else an
+ * exit status (g->stage says which step failed). g is zeroed first; free it with
+ * cli_grasp_free. */
+int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const char *who, cli_grasp *g,
+                   hands_error *err);
+
+void cli_grasp_free(cli_grasp *g);
+
+/* The frame of the grasp: the end of the closing (the last frame without a close phase). */
+int cli_grasp_frame(const hands_timeline *t);
+
+/* Validates a grasp in world w (its hand, arm and target; the target's mass, density and
+ * friction from the scene object): the hand at `hand` with the palm at `palm` (world), the arm
+ * at arm_q (7 angles, rad), the contacts (points on the object, outward normals, world) and the
+ * closing's max penetration (m). */
+hands_status cli_validate_state(const hands_scene_world *w, const hands_scene_object *target,
+                                const hands_hand_state *hand, hands_transform palm, const double *arm_q,
+                                int contact_count, const hands_vec3 *points, const hands_vec3 *normals,
+                                double max_penetration, hands_validation *v, hands_error *err);
+
+/* Validates the grasp frame of g's motion into g->v (g->validated set on success). */
+hands_status cli_grasp_validate(cli_grasp *g, hands_error *err);
+
+/* {stable, directions [{axis, moved, turned, ok}], q1, gws_volume, force_closure,
+ * max_penetration, contacts}: the report's "validation" and `hands validate --json`. */
+cJSON *cli_validation_json(const hands_validation *v);
+
+/* The report's "source": what the grasp was made from (the scene or mesh file as an absolute
+ * path, the object's units, up axis and scale, the hand's side and model, the goal, the target's
+ * mass, density, friction and world bounds), and "final": the grasp frame (index, time, hand and
+ * arm angles, palm pose, the contacts and the max penetration), numbers with 17 significant
+ * digits so that they read back exactly. */
+cJSON *cli_grasp_source_json(const cli_grasp *g);
+cJSON *cli_grasp_final_json(const cli_grasp *g);
+
+/* A number that reads back to the same double (17 significant digits); null when not finite. */
+cJSON *cli_json_exact(double v);
+cJSON *cli_json_exact_doubles(const double *v, int n);
+
+#endif
