@@ -137,6 +137,12 @@ hands_status hands_mesh_import_memory(const void *data, size_t size, const char 
                                       hands_mesh **out, hands_import_report *report,
                                       hands_error *err);
 
+/* Whether path (a file name or path) ends in the extension of a format the importer reads
+ * (assimp's list, case-insensitive: .obj, .stl, .ply, .off, .glb, .gltf, .dae, .fbx, ...). The
+ * extension is what follows the last dot of the last path component, a leading dot excluded
+ * (".obj" alone has none). Looks at the name only, not the file; false for NULL. */
+bool hands_mesh_format_supported(const char *path);
+
 /* ---------------------------------------------------------------------------------------- */
 /* Topology                                                                                   */
 

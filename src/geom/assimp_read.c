@@ -234,3 +234,11 @@ hands_status hands__assimp_read(const char *path, const void *data, size_t size,
     pthread_mutex_unlock(&read_lock);
     return st;
 }
+
+bool hands__assimp_extension_supported(const char *ext)
+{
+    pthread_mutex_lock(&read_lock);
+    bool yes = aiIsExtensionSupported(ext) == AI_TRUE;
+    pthread_mutex_unlock(&read_lock);
+    return yes;
+}

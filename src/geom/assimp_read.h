@@ -31,6 +31,10 @@ hands_status hands__assimp_read(const char *path, const void *data, size_t size,
                                 const char *name, int max_triangles, bool strict,
                                 hands_import_report *r, const struct aiScene **out, hands_error *err);
 
+/* Whether assimp has a reader for the extension ext (".obj", case-insensitive). Under the
+ * read lock. */
+bool hands__assimp_extension_supported(const char *ext);
+
 /* Appends a printf-style warning to r (counted in warnings_dropped once the list is full). */
 void hands__import_warn(hands_import_report *r, const char *fmt, ...) HANDS_PRINTF(2, 3);
 

@@ -336,3 +336,15 @@ hands_status hands_mesh_import_memory(const void *data, size_t size, const char 
         format_hint = hands__sniff_format(data, size);
     return import_locked(NULL, data, size, format_hint, name, opts, out, r, err);
 }
+
+bool hands_mesh_format_supported(const char *path)
+{
+    if (!path)
+        return false;
+    const char *base = strrchr(path, '/');
+    base = base ? base + 1 : path;
+    const char *dot = strrchr(base, '.');
+    if (!dot || dot == base || !dot[1] || strlen(dot) > 15)
+        return false;
+    return hands__assimp_extension_supported(dot);
+}

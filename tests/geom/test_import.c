@@ -354,6 +354,19 @@ static void test_units(void **state)
     assert_true(o.strict);
 }
 
+/* The formats the importer takes, by file name. */
+static void test_format_supported(void **state)
+{
+    (void)state;
+    const char *yes[] = {"mug.obj", "/a/b/part.STL", "x.ply", "model.off", "scene.glb", "a.b.gltf", "y.dae", "z.fbx"};
+    const char *no[] = {"report.json", "notes.txt", "README", "image.png", ".obj", "dir.obj/", "x.", "/a.obj/b", ""};
+    for (size_t i = 0; i < sizeof yes / sizeof yes[0]; i++)
+        assert_true(hands_mesh_format_supported(yes[i]));
+    for (size_t i = 0; i < sizeof no / sizeof no[0]; i++)
+        assert_false(hands_mesh_format_supported(no[i]));
+    assert_false(hands_mesh_format_supported(NULL));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -367,6 +380,7 @@ int main(void)
         cmocka_unit_test(test_threads),
         cmocka_unit_test(test_long_off),
         cmocka_unit_test(test_units),
+        cmocka_unit_test(test_format_supported),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
