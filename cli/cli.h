@@ -62,5 +62,6 @@ int cli_cmd_classify(int argc, char **argv);
 int cli_cmd_plan(int argc, char **argv);
 int cli_cmd_grasp(int argc, char **argv);
 int cli_cmd_render(int argc, char **argv);
+int cli_cmd_validate(int argc, char **argv);
 
 #endif

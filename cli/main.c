@@ -21,6 +21,7 @@ static const command commands[] = {
     {"classify", cli_cmd_classify, "classify an object as a primitive; with a scene, its surfaces"},
     {"grasp", cli_cmd_grasp, "the main job: plan, approach, preshape, close on the mesh, hold; glTF, BVH and JSON"},
     {"plan", cli_cmd_plan, "the grasp candidates, the tests that reject them, the chosen grasp and preshape"},
+    {"validate", cli_cmd_validate, "does a grasp hold? the six-direction MuJoCo test and Q1 of a grasp report or a scene"},
     {"render", cli_cmd_render, "pictures of a .glb or a scene: views side by side, PNG frames, video"},
 };
 

@@ -76,9 +76,7 @@ int cli_task_check(cli_task *t, const char *usage)
     return -1;
 }
 
-/* The scene: the file's, or the default one with FILE as its target; the flags override its
- * task. */
-static int load_scene(const cli_task *a, hands_scene *s, hands_error *err)
+int cli_task_scene(const cli_task *a, hands_scene *s, hands_error *err)
 {
     if (a->scene) {
         if (hands_scene_load(a->scene, s, err) != HANDS_OK)
@@ -140,7 +138,7 @@ static hands_plan_options plan_options(const cli_task *a, const cli_planned *p, 
 int cli_plan_make(const cli_task *t, bool evaluate_all, cli_planned *p, hands_error *err)
 {
     memset(p, 0, sizeof *p);
-    int rc = load_scene(t, &p->scene, err);
+    int rc = cli_task_scene(t, &p->scene, err);
     if (rc >= 0)
         return rc;
     p->name = t->scene ? t->scene : t->file;

@@ -34,6 +34,10 @@ int cli_task_option(int argc, char **argv, int *i, cli_task *t, const char *usag
 /* After the options: FILE or --scene, not both; -1 when fine, else an exit status. */
 int cli_task_check(cli_task *t, const char *usage);
 
+/* The task's scene: the scene file's, or the default one with FILE as its target; the options
+ * override its task, hand side and hand. -1 when loaded, else an exit status (reported). */
+int cli_task_scene(const cli_task *t, hands_scene *s, hands_error *err);
+
 /* Everything a plan was made from, and the plan. */
 typedef struct cli_planned {
     hands_scene scene;
