@@ -63,5 +63,6 @@ int cli_cmd_plan(int argc, char **argv);
 int cli_cmd_grasp(int argc, char **argv);
 int cli_cmd_render(int argc, char **argv);
 int cli_cmd_validate(int argc, char **argv);
+int cli_cmd_eval(int argc, char **argv);
 
 #endif

@@ -22,6 +22,7 @@ static const command commands[] = {
     {"grasp", cli_cmd_grasp, "the main job: plan, approach, preshape, close on the mesh, hold; glTF, BVH and JSON"},
     {"plan", cli_cmd_plan, "the grasp candidates, the tests that reject them, the chosen grasp and preshape"},
     {"validate", cli_cmd_validate, "does a grasp hold? the six-direction MuJoCo test and Q1 of a grasp report or a scene"},
+    {"eval", cli_cmd_eval, "plan, grasp and validate every mesh file in a folder: rates, Q1, penetration, failures"},
     {"render", cli_cmd_render, "pictures of a .glb or a scene: views side by side, PNG frames, video"},
 };
 
