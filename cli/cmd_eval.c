@@ -176,7 +176,11 @@ static void failure_keys(cJSON *row, const char *stage, const char *message)
     cJSON_AddStringToObject(row, "stage", stage);
     cJSON_AddStringToObject(row, "error", message && message[0] ? message : "failed");
     char reason[HANDS_ERROR_MESSAGE_MAX + 32];
-    snprintf(reason, sizeof reason, "%s: %s", stage, message && message[0] ? message : "failed");
+    size_t n = strlen(stage);
+    if (message && !strncmp(message, stage, n) && message[n] == ':') /* "motion: ..." already */
+        snprintf(reason, sizeof reason, "%s", message);
+    else
+        snprintf(reason, sizeof reason, "%s: %s", stage, message && message[0] ? message : "failed");
     cJSON_AddStringToObject(row, "reason", reason);
     cJSON_AddFalseToObject(row, "stable");
     cJSON_AddFalseToObject(row, "force_closure");
