@@ -20,6 +20,9 @@ foreach(src ${HANDS_BENCH_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/support)
   # the benchmarks' data (data/generic-hand/, ...) is read from the source tree
   target_compile_definitions(${name} PRIVATE HANDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # bench_eval runs the hands program itself (hands eval -j 2)
+  target_compile_definitions(${name} PRIVATE HANDS_EXE="$<TARGET_FILE:hands>")
+  add_dependencies(${name} hands)
   target_link_libraries(${name} PRIVATE hands_static PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::ASSIMP
                         PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco m)
   if(src MATCHES "\\.cpp$")
