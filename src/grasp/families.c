@@ -169,7 +169,10 @@ static bool cylinder(const sink *s)
     for (int k = 0; k < 8; k++) /* TOP: pinch directions, the palm over either end */
         for (int e = 1; e >= -1; e -= 2) {
             v3 d = v3_add(v3_scale(u, cos(k * PI / 4)), v3_scale(v, sin(k * PI / 4))), tp, tn, fp, fn;
-            double z = e * h / 4, rho = cone ? r * (0.5 * h - z) / h : r;
+            /* a cone's pinch a quarter up from the end the palm is away from (near its
+             * other end it is a point to pinch with one finger); a cylinder's a quarter from
+             * the palm's end */
+            double z = (cone ? -e : e) * h / 4, rho = cone ? r * (0.5 * h - z) / h : r;
             side_contact(p, a, z, d, &tp, &tn);
             side_contact(p, a, z, v3_neg(d), &fp, &fn);
             if (!emit(s, HANDS_FAMILY_TOP, tp, tn, fp, fn, v3_scale(a, e), k, PI * rho / 2, v3_madd(p->pose.pos, a, z)))
