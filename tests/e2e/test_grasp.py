@@ -46,6 +46,38 @@ def limits():
 
 
 HAND_LIMITS = limits()
+# the skin's joints' radii by WebXR name (the model's, as `posture show --json` gives them)
+JOINT_RADIUS = {j['name']: j['radius'] for j in js('posture', 'show', 'rest')['joints']}
+# the default scene's table: a box whose top is z = 0, its near edge at x = -0.12 (world, m)
+TABLE_NEAR_EDGE = -0.12
+
+
+def table_clear(name, r, g):
+    """No frame in which the hand or the arm goes into the table: every skinned joint of the
+    glTF, as three.js poses it, at least its radius above the top (to the closing's 0.5 mm);
+    over the table the arm's elbow and wrist centres, and the forearm between them, 2 cm above
+    it (a forearm rests on a table, its flesh giving; beyond the near edge the elbow may drop)."""
+    low = []
+    for joint, ps in g.get('positions', {}).items():
+        rad = JOINT_RADIUS.get(joint)
+        check(rad is not None, f'{name}: the skin joint {joint} has a radius')
+        low += [(p[1] - (rad or 0), joint, i) for i, p in enumerate(ps)]  # glTF: Y up
+    worst = min(low)
+    check(worst[0] >= -5e-4, f'{name}: the hand stays above the table (least {1e3 * worst[0]:.1f} mm, {worst[1]}, '
+                             f'frame {worst[2]})')
+    arm = r['tracks']['arm']
+    core = []
+    for i in range(0, len(arm), 2):
+        a = js('arm-fk', '--angles', *arm[i])
+        e, w = a['elbow'], a['wrist']
+        for t in (k / 8 for k in range(9)):
+            x, z = e[0] + t * (w[0] - e[0]), e[2] + t * (w[2] - e[2])
+            if x >= TABLE_NEAR_EDGE:
+                core.append((z, i))
+    if core:
+        least = min(core)
+        check(least[0] >= 0.02 - 1e-6, f'{name}: the forearm stays 2 cm over the table (least {1e3 * least[0]:.1f} mm, '
+                                       f'frame {least[1]})')
 
 
 def grasp(name, *src):
@@ -69,6 +101,8 @@ def grasp(name, *src):
     rcg, g = node('three_check.mjs', glb)
     check(rcg == 0 and len(g.get('clips', [])) == 1 and abs(g['clips'][0]['duration'] - r['duration']) < 1e-5,
           f'{name}: three.js loads one clip of {r["duration"]} s')
+    if rcg == 0:
+        table_clear(name, r, g)
     rcb, b = node('three_check.mjs', bvh)
     check(rcb == 0 and b.get('clips') and b['clips'][0]['keys'] == frames, f'{name}: three.js reads the BVH\'s {frames} frames')
     # the closing: contacts on the surface, nothing deeper than 0.5 mm
