@@ -14,13 +14,13 @@ int cli_arm_args_take(cli_arm_args *a, int argc, char **argv, int *i, const char
     const char *opt = argv[*i];
     if (!strcmp(opt, "--model")) {
         if (!(a->model_file = cli_take_string(argc, argv, i)))
-            return cli_usage(usage, "--model needs a file"), -1;
+            return cli_usage_text(usage, "--model needs a file"), -1;
     } else if (!strcmp(opt, "--stature")) {
         if (cli_take_doubles(argc, argv, i, 1, &a->stature) != 0 || a->stature <= 0)
-            return cli_usage(usage, "--stature needs a positive height in metres"), -1;
+            return cli_usage_text(usage, "--stature needs a positive height in metres"), -1;
     } else if (!strcmp(opt, "--shoulder")) {
         if (cli_take_doubles(argc, argv, i, 3, a->shoulder) != 0)
-            return cli_usage(usage, "--shoulder needs three numbers X Y Z (m)"), -1;
+            return cli_usage_text(usage, "--shoulder needs three numbers X Y Z (m)"), -1;
         a->has_shoulder = 1;
     } else if (!strcmp(opt, "--side")) {
         const char *s = cli_take_string(argc, argv, i);
@@ -29,7 +29,7 @@ int cli_arm_args_take(cli_arm_args *a, int argc, char **argv, int *i, const char
         else if (s && !strcmp(s, "left"))
             a->side = HANDS_ARM_LEFT;
         else
-            return cli_usage(usage, "--side needs left or right"), -1;
+            return cli_usage_text(usage, "--side needs left or right"), -1;
     } else {
         return 0;
     }
@@ -51,6 +51,6 @@ int cli_arm_model(const cli_arm_args *a, const char *usage, hands_arm_model **m)
     if (a->has_shoulder)
         p.shoulder.pos = (hands_vec3){a->shoulder[0], a->shoulder[1], a->shoulder[2]};
     if (hands_arm_model_create(&p, m, &err) != HANDS_OK)
-        return a->model_file ? cli_fail(&err) : cli_usage(usage, "%s", err.message);
+        return a->model_file ? cli_fail(&err) : cli_usage_text(usage, "%s", err.message);
     return CLI_EXIT_OK;
 }

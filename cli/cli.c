@@ -1,13 +1,12 @@
 #include "cli.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-int cli_usage(const char *usage, const char *fmt, ...)
+int cli_usage_text(const char *usage, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -23,19 +22,6 @@ int cli_fail(const hands_error *err)
 {
     fprintf(stderr, "hands: %s\n", err->message[0] ? err->message : hands_status_name(err->code));
     return CLI_EXIT_FAIL;
-}
-
-int cli_parse_double(const char *s, double *out)
-{
-    if (!s || !*s)
-        return -1;
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (*end != '\0' || errno == ERANGE || !isfinite(v))
-        return -1;
-    *out = v;
-    return 0;
 }
 
 int cli_take_doubles(int argc, char **argv, int *i, int n, double *out)
@@ -71,15 +57,15 @@ int cli_object_option(int argc, char **argv, int *i, hands_scene_object *obj, co
     const char *o = argv[*i], *v;
     if (!strcmp(o, "--units")) {
         if (hands_length_unit_parse(v = cli_take_string(argc, argv, i), &obj->units, NULL) != HANDS_OK)
-            return cli_usage(usage, "--units takes m, cm, mm or in, not '%s'", v ? v : "");
+            return cli_usage_text(usage, "--units takes m, cm, mm or in, not '%s'", v ? v : "");
     } else if (!strcmp(o, "--up")) {
         v = cli_take_string(argc, argv, i);
         if (!v || (strcmp(v, "y") && strcmp(v, "z")))
-            return cli_usage(usage, "--up takes y or z, not '%s'", v ? v : "");
+            return cli_usage_text(usage, "--up takes y or z, not '%s'", v ? v : "");
         obj->y_up = !strcmp(v, "y");
     } else if (!strcmp(o, "--scale")) {
         if (cli_parse_double(v = cli_take_string(argc, argv, i), &obj->scale) || obj->scale <= 0)
-            return cli_usage(usage, "--scale takes a positive number, not '%s'", v ? v : "");
+            return cli_usage_text(usage, "--scale takes a positive number, not '%s'", v ? v : "");
     } else {
         return 0;
     }

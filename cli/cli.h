@@ -6,16 +6,14 @@
 #include <cjson/cJSON.h>
 
 #include "hands/hands.h"
-
-#define CLI_EXIT_OK 0
-#define CLI_EXIT_FAIL 1
-#define CLI_EXIT_USAGE 2
+#include "options.h"
 
 /* A subcommand: argv[0] is the subcommand's name. Returns the process exit code. */
 typedef int (*cli_command_fn)(int argc, char **argv);
 
-/* Prints "hands CMD: message" and the command's usage line to stderr; returns CLI_EXIT_USAGE. */
-int cli_usage(const char *usage, const char *fmt, ...)
+/* Prints "hands: message" and the usage text to stderr; returns CLI_EXIT_USAGE. (The usage of the
+ * commands not yet read by an option table, cli_usage's for those that are.) */
+int cli_usage_text(const char *usage, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif
@@ -23,9 +21,6 @@ int cli_usage(const char *usage, const char *fmt, ...)
 
 /* Prints "hands: <message>" from a library error to stderr; returns CLI_EXIT_FAIL. */
 int cli_fail(const hands_error *err);
-
-/* Parses a finite double; 0 on success, -1 if s is not a number. */
-int cli_parse_double(const char *s, double *out);
 
 /* Parses n doubles from argv[*i + 1 ...]; advances *i past them. 0 on success. */
 int cli_take_doubles(int argc, char **argv, int *i, int n, double *out);

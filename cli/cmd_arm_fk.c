@@ -37,7 +37,7 @@ int cli_cmd_arm_fk(int argc, char **argv)
             continue;
         if (!strcmp(argv[i], "--angles")) {
             if (cli_take_doubles(argc, argv, &i, HANDS_ARM_JOINTS, q) != 0)
-                return cli_usage(USAGE, "--angles needs seven numbers (rad)");
+                return cli_usage_text(USAGE, "--angles needs seven numbers (rad)");
             has_q = 1;
         } else if (!strcmp(argv[i], "--json")) {
             json = 1;
@@ -45,11 +45,11 @@ int cli_cmd_arm_fk(int argc, char **argv)
             help();
             return CLI_EXIT_OK;
         } else {
-            return cli_usage(USAGE, "unknown option '%s'", argv[i]);
+            return cli_usage_text(USAGE, "unknown option '%s'", argv[i]);
         }
     }
     if (!has_q)
-        return cli_usage(USAGE, "--angles is required");
+        return cli_usage_text(USAGE, "--angles is required");
     hands_arm_model *m;
     int rc = cli_arm_model(&a, USAGE, &m);
     if (rc != CLI_EXIT_OK)

@@ -65,11 +65,11 @@ int cli_cmd_arm_ik(int argc, char **argv)
             continue;
         if (!strcmp(argv[i], "--position")) {
             if (cli_take_doubles(argc, argv, &i, 3, pos) != 0)
-                return cli_usage(USAGE, "--position needs three numbers X Y Z (m)");
+                return cli_usage_text(USAGE, "--position needs three numbers X Y Z (m)");
             has_pos = 1;
         } else if (!strcmp(argv[i], "--orientation")) {
             if (cli_take_doubles(argc, argv, &i, 4, rot) != 0)
-                return cli_usage(USAGE, "--orientation needs four numbers QW QX QY QZ");
+                return cli_usage_text(USAGE, "--orientation needs four numbers QW QX QY QZ");
             has_rot = 1;
         } else if (!strcmp(argv[i], "--json")) {
             json = 1;
@@ -77,11 +77,11 @@ int cli_cmd_arm_ik(int argc, char **argv)
             help();
             return CLI_EXIT_OK;
         } else {
-            return cli_usage(USAGE, "unknown option '%s'", argv[i]);
+            return cli_usage_text(USAGE, "unknown option '%s'", argv[i]);
         }
     }
     if (!has_pos || !has_rot)
-        return cli_usage(USAGE, "--position and --orientation are required");
+        return cli_usage_text(USAGE, "--position and --orientation are required");
     hands_arm_model *m;
     int rc = cli_arm_model(&a, USAGE, &m);
     if (rc != CLI_EXIT_OK)
@@ -102,6 +102,6 @@ int cli_cmd_arm_ik(int argc, char **argv)
     }
     hands_arm_model_destroy(m);
     if (st == HANDS_ERR_INVALID_ARGUMENT) /* a target the library refuses (a non-unit quaternion) */
-        return cli_usage(USAGE, "%s", err.message);
+        return cli_usage_text(USAGE, "%s", err.message);
     return st == HANDS_OK ? CLI_EXIT_OK : cli_fail(&err);
 }

@@ -52,39 +52,39 @@ static int parse_args(int argc, char **argv, args *a)
             a->opts.segment = false;
         } else if (!strcmp(o, "--scene")) {
             if (!(a->scene = cli_take_string(argc, argv, &i)))
-                return cli_usage(USAGE, "--scene needs a file");
+                return cli_usage_text(USAGE, "--scene needs a file");
         } else if ((k = cli_object_option(argc, argv, &i, &a->object, USAGE)) != 0) {
             if (k != 1)
                 return k;
         } else if (!strcmp(o, "--grid")) {
             double g;
             if (cli_parse_double(v = cli_take_string(argc, argv, &i), &g) || g != (int)g || g < 8 || g > 512)
-                return cli_usage(USAGE, "--grid takes a whole number of cells in [8, 512], not '%s'", v ? v : "");
+                return cli_usage_text(USAGE, "--grid takes a whole number of cells in [8, 512], not '%s'", v ? v : "");
             a->opts.grid_cells = (int)g;
         } else if (!strcmp(o, "--primitive")) {
             if (!hands_primitive_type_parse(v = cli_take_string(argc, argv, &i), &a->force.type))
-                return cli_usage(USAGE, "--primitive takes block, sphere, cylinder, cone or torus, not '%s'", v ? v : "");
+                return cli_usage_text(USAGE, "--primitive takes block, sphere, cylinder, cone or torus, not '%s'", v ? v : "");
             a->force.force_type = true;
         } else if (!strcmp(o, "--attributes")) {
             if ((nattr = cli_take_some_doubles(argc, argv, &i, 3, a->force.dims)) == 0)
-                return cli_usage(USAGE, "--attributes takes 1 to 3 lengths in metres");
+                return cli_usage_text(USAGE, "--attributes takes 1 to 3 lengths in metres");
             a->force.force_dims = true;
         } else if (!strcmp(o, "--position")) {
             if (cli_take_doubles(argc, argv, &i, 3, a->position))
-                return cli_usage(USAGE, "--position takes three numbers (metres)");
+                return cli_usage_text(USAGE, "--position takes three numbers (metres)");
             a->have_position = true;
         } else if (!strcmp(o, "--orientation")) {
             if (cli_take_doubles(argc, argv, &i, 4, a->orientation))
-                return cli_usage(USAGE, "--orientation takes four numbers (quaternion w x y z)");
+                return cli_usage_text(USAGE, "--orientation takes four numbers (quaternion w x y z)");
             a->have_orientation = true;
         } else if (!strcmp(o, "--shoulder")) {
             if (cli_take_doubles(argc, argv, &i, 3, a->shoulder))
-                return cli_usage(USAGE, "--shoulder takes three numbers (metres)");
+                return cli_usage_text(USAGE, "--shoulder takes three numbers (metres)");
             a->have_shoulder = true;
         } else if (o[0] == '-' && o[1]) {
-            return cli_usage(USAGE, "unknown option '%s'", o);
+            return cli_usage_text(USAGE, "unknown option '%s'", o);
         } else if (a->file) {
-            return cli_usage(USAGE, "one FILE only ('%s' and '%s')", a->file, o);
+            return cli_usage_text(USAGE, "one FILE only ('%s' and '%s')", a->file, o);
         } else {
             a->file = o;
         }
@@ -92,22 +92,22 @@ static int parse_args(int argc, char **argv, args *a)
     if (a->file && !a->scene && ends_with(a->file, ".json"))
         a->scene = a->file, a->file = NULL;
     if (!a->file == !a->scene)
-        return cli_usage(USAGE, a->file ? "give FILE or --scene, not both" : "no FILE given");
+        return cli_usage_text(USAGE, a->file ? "give FILE or --scene, not both" : "no FILE given");
     if (a->force.force_dims && !a->force.force_type)
-        return cli_usage(USAGE, "--attributes needs --primitive");
+        return cli_usage_text(USAGE, "--attributes needs --primitive");
     if (a->force.force_dims && nattr != hands_primitive_attribute_count(a->force.type))
-        return cli_usage(USAGE, "a %s takes %d attributes, got %d", hands_primitive_type_name(a->force.type),
+        return cli_usage_text(USAGE, "a %s takes %d attributes, got %d", hands_primitive_type_name(a->force.type),
                          hands_primitive_attribute_count(a->force.type), nattr);
     if (a->force.force_dims) {
         hands_primitive p = {a->force.type, {a->force.dims[0], a->force.dims[1], a->force.dims[2]}, hands_transform_identity()};
         hands_error err;
         if (hands_primitive_validate(&p, &err) != HANDS_OK)
-            return cli_usage(USAGE, "--attributes: %s", err.message);
+            return cli_usage_text(USAGE, "--attributes: %s", err.message);
     }
     if (a->have_orientation) {
         double *q = a->orientation, n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
         if (n < 1e-9)
-            return cli_usage(USAGE, "--orientation: a zero quaternion is no rotation");
+            return cli_usage_text(USAGE, "--orientation: a zero quaternion is no rotation");
         for (int k = 0; k < 4; k++)
             q[k] /= n;
     }

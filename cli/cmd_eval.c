@@ -59,31 +59,31 @@ static int parse_args(int argc, char **argv, args *a)
             return CLI_EXIT_OK;
         } else if (!strcmp(o, "--json")) {
             if (!(a->json = cli_take_string(argc, argv, &i)))
-                return cli_usage(USAGE, "--json needs a file (or -)");
+                return cli_usage_text(USAGE, "--json needs a file (or -)");
         } else if (!strcmp(o, "--goal")) {
             if (!(a->goal = cli_take_string(argc, argv, &i)))
-                return cli_usage(USAGE, "--goal needs a goal's name");
+                return cli_usage_text(USAGE, "--goal needs a goal's name");
         } else if (!strcmp(o, "--fit-size")) {
             if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || !(d > 0 && d <= 10))
-                return cli_usage(USAGE, "--fit-size takes a length in (0, 10] m, not '%s'", v ? v : "");
+                return cli_usage_text(USAGE, "--fit-size takes a length in (0, 10] m, not '%s'", v ? v : "");
             a->fit_size = d;
         } else if (!strcmp(o, "-j") || !strcmp(o, "--jobs")) {
             if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || d != (int)d || d < 1 || d > MAX_JOBS)
-                return cli_usage(USAGE, "%s takes 1 .. %d, not '%s'", o, MAX_JOBS, v ? v : "");
+                return cli_usage_text(USAGE, "%s takes 1 .. %d, not '%s'", o, MAX_JOBS, v ? v : "");
             a->jobs = (int)d;
         } else if (!strcmp(o, "--timeout")) {
             if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || !(d > 0 && d <= 86400))
-                return cli_usage(USAGE, "--timeout takes seconds in (0, 86400], not '%s'", v ? v : "");
+                return cli_usage_text(USAGE, "--timeout takes seconds in (0, 86400], not '%s'", v ? v : "");
             a->timeout = d;
         } else if (!strcmp(o, "--side")) {
             v = cli_take_string(argc, argv, &i);
             if (!v || (strcmp(v, "left") && strcmp(v, "right")))
-                return cli_usage(USAGE, "--side takes left or right, not '%s'", v ? v : "");
+                return cli_usage_text(USAGE, "--side takes left or right, not '%s'", v ? v : "");
             a->side = !strcmp(v, "left") ? HANDS_LEFT : HANDS_RIGHT;
         } else if (!strcmp(o, "--hand")) {
             v = cli_take_string(argc, argv, &i);
             if (!v || (strcmp(v, "webxr") && strcmp(v, "default")))
-                return cli_usage(USAGE, "--hand takes webxr or default, not '%s'", v ? v : "");
+                return cli_usage_text(USAGE, "--hand takes webxr or default, not '%s'", v ? v : "");
             a->webxr = !strcmp(v, "webxr");
         } else if (!strcmp(o, "--quiet")) {
             a->quiet = true;
@@ -92,17 +92,17 @@ static int parse_args(int argc, char **argv, args *a)
                 return k;
             a->scale_given |= !strcmp(o, "--scale");
         } else if (o[0] == '-' && o[1]) {
-            return cli_usage(USAGE, "unknown option '%s'", o);
+            return cli_usage_text(USAGE, "unknown option '%s'", o);
         } else if (a->dir) {
-            return cli_usage(USAGE, "one DIR only ('%s' and '%s')", a->dir, o);
+            return cli_usage_text(USAGE, "one DIR only ('%s' and '%s')", a->dir, o);
         } else {
             a->dir = o;
         }
     }
     if (!a->dir)
-        return cli_usage(USAGE, "no DIR given");
+        return cli_usage_text(USAGE, "no DIR given");
     if (a->fit_size > 0 && a->scale_given)
-        return cli_usage(USAGE, "give --scale or --fit-size, not both");
+        return cli_usage_text(USAGE, "give --scale or --fit-size, not both");
     return -1;
 }
 

@@ -24,7 +24,7 @@ static int check_limits(const hands_hand_model *m, hands_finger f, const double 
     if (bad < 0)
         return 0;
     const hands_digit_spec *d = &hands_hand_model_spec(m)->digit[f];
-    return cli_usage(USAGE, "%s q%d = %g is outside its limits [%g, %g]", hands_finger_name(f), bad + 1,
+    return cli_usage_text(USAGE, "%s q%d = %g is outside its limits [%g, %g]", hands_finger_name(f), bad + 1,
                      q[bad], d->lower[bad], d->upper[bad]);
 }
 
@@ -43,7 +43,7 @@ int cli_cmd_fk(int argc, char **argv)
             continue;
         if (!strcmp(argv[i], "--finger")) {
             if (!(finger = cli_take_string(argc, argv, &i)))
-                return cli_usage(USAGE, "--finger needs a name");
+                return cli_usage_text(USAGE, "--finger needs a name");
         } else if (!strcmp(argv[i], "--angles")) {
             if ((nq = hand_cli_numbers(argc, argv, &i, HANDS_MAX_DOF + 1, q, USAGE)) < 0)
                 return CLI_EXIT_USAGE;
@@ -51,18 +51,18 @@ int cli_cmd_fk(int argc, char **argv)
             printf("usage: %s\n", USAGE);
             return CLI_EXIT_OK;
         } else {
-            return cli_usage(USAGE, "unknown argument '%s'", argv[i]);
+            return cli_usage_text(USAGE, "unknown argument '%s'", argv[i]);
         }
     }
     hands_finger f;
     hands_error err;
     if (!finger)
-        return cli_usage(USAGE, "--finger is required");
+        return cli_usage_text(USAGE, "--finger is required");
     if (hands_finger_from_name(finger, &f, &err) != HANDS_OK)
-        return cli_usage(USAGE, "%s", err.message);
+        return cli_usage_text(USAGE, "%s", err.message);
     int want = f == HANDS_THUMB ? HANDS_THUMB_DOF : HANDS_FINGER_DOF - 1;
     if (nq != want)
-        return cli_usage(USAGE, "the %s takes %d angles (--angles), got %d", finger, want, nq < 0 ? 0 : nq);
+        return cli_usage_text(USAGE, "the %s takes %d angles (--angles), got %d", finger, want, nq < 0 ? 0 : nq);
     int mrc = 0;
     hands_hand_model *m = hand_cli_model(&h, USAGE, &mrc);
     if (!m)

@@ -50,14 +50,14 @@ static int parse_args(int argc, char **argv, args *a)
         } else if (!strcmp(o, "-o") || !strcmp(o, "--bvh") || !strcmp(o, "--json") || !strcmp(o, "--png") ||
                    !strcmp(o, "--video") || !strcmp(o, "--frames")) {
             if (!(v = cli_take_string(argc, argv, &i)))
-                return cli_usage(USAGE, "%s needs a file", o);
+                return cli_usage_text(USAGE, "%s needs a file", o);
             const char **to = !strcmp(o, "-o") ? &a->glb : !strcmp(o, "--bvh") ? &a->bvh : !strcmp(o, "--json") ? &a->json
                               : !strcmp(o, "--png") ? &a->png : !strcmp(o, "--video") ? &a->video : &a->frames;
             *to = v;
         } else if (!strcmp(o, "--place")) {
             double xyz[3];
             if (cli_take_doubles(argc, argv, &i, 3, xyz) != 0)
-                return cli_usage(USAGE, "--place takes X Y Z (m, world)");
+                return cli_usage_text(USAGE, "--place takes X Y Z (m, world)");
             a->motion.place = true;
             a->motion.place_at = (hands_vec3){xyz[0], xyz[1], xyz[2]};
         } else if (!strcmp(o, "--quiet")) {
@@ -66,15 +66,15 @@ static int parse_args(int argc, char **argv, args *a)
             a->validate = true;
         } else if (!strcmp(o, "--fps") || !strcmp(o, "--duration") || !strcmp(o, "--lift")) {
             if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || !(d >= 0))
-                return cli_usage(USAGE, "%s takes a number >= 0, not '%s'", o, v ? v : "");
+                return cli_usage_text(USAGE, "%s takes a number >= 0, not '%s'", o, v ? v : "");
             if (!strcmp(o, "--fps") && !(d >= 1 && d <= 240))
-                return cli_usage(USAGE, "--fps takes 1 .. 240, not '%s'", v);
+                return cli_usage_text(USAGE, "--fps takes 1 .. 240, not '%s'", v);
             *(!strcmp(o, "--fps") ? &a->motion.fps : !strcmp(o, "--duration") ? &a->motion.duration : &a->motion.lift) = d;
         } else if ((k = cli_task_option(argc, argv, &i, &a->task, USAGE)) != 0) {
             if (k != 1)
                 return k;
         } else {
-            return cli_usage(USAGE, "unknown option '%s'", o);
+            return cli_usage_text(USAGE, "unknown option '%s'", o);
         }
     }
     return cli_task_check(&a->task, USAGE);

@@ -26,7 +26,7 @@ static int parse(int argc, char **argv, hand_cli *h, ik_args *a)
         const char *o = argv[i];
         if (!strcmp(o, "--finger")) {
             if (!(a->finger = cli_take_string(argc, argv, &i)))
-                return cli_usage(USAGE, "--finger needs a name");
+                return cli_usage_text(USAGE, "--finger needs a name");
         } else if (!strcmp(o, "--target") || !strcmp(o, "--direction")) {
             double *v = o[2] == 't' ? a->target : a->dir;
             double tmp[4];
@@ -34,7 +34,7 @@ static int parse(int argc, char **argv, hand_cli *h, ik_args *a)
             if (n < 0)
                 return CLI_EXIT_USAGE;
             if (n != 3)
-                return cli_usage(USAGE, "%s takes 3 numbers, got %d", o, n);
+                return cli_usage_text(USAGE, "%s takes 3 numbers, got %d", o, n);
             memcpy(v, tmp, 3 * sizeof *v);
             *(o[2] == 't' ? &a->has_target : &a->has_dir) = 1;
         } else if (!strcmp(o, "--start")) {
@@ -43,14 +43,14 @@ static int parse(int argc, char **argv, hand_cli *h, ik_args *a)
             if (n < 0)
                 return CLI_EXIT_USAGE;
             if (n != HANDS_THUMB_DOF)
-                return cli_usage(USAGE, "--start takes %d angles, got %d", HANDS_THUMB_DOF, n);
+                return cli_usage_text(USAGE, "--start takes %d angles, got %d", HANDS_THUMB_DOF, n);
             memcpy(a->start, tmp, sizeof a->start);
             a->has_start = 1;
         } else if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
             printf("usage: %s\n", USAGE);
             return -1;
         } else {
-            return cli_usage(USAGE, "unknown argument '%s'", o);
+            return cli_usage_text(USAGE, "unknown argument '%s'", o);
         }
     }
     return 0;
@@ -89,13 +89,13 @@ int cli_cmd_ik(int argc, char **argv)
     hands_finger f;
     hands_error err;
     if (!a.finger)
-        return cli_usage(USAGE, "--finger is required");
+        return cli_usage_text(USAGE, "--finger is required");
     if (hands_finger_from_name(a.finger, &f, &err) != HANDS_OK)
-        return cli_usage(USAGE, "%s", err.message);
+        return cli_usage_text(USAGE, "%s", err.message);
     if (!a.has_target)
-        return cli_usage(USAGE, "--target x y z is required");
+        return cli_usage_text(USAGE, "--target x y z is required");
     if (f != HANDS_THUMB && (a.has_dir || a.has_start))
-        return cli_usage(USAGE, "--direction and --start are for the thumb only");
+        return cli_usage_text(USAGE, "--direction and --start are for the thumb only");
     int mrc = 0;
     hands_hand_model *m = hand_cli_model(&h, USAGE, &mrc);
     if (!m)

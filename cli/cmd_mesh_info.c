@@ -68,7 +68,7 @@ static int parse_args(int argc, char **argv, args *a)
             a->index = 1;
         } else if (!strcmp(o, "--units")) {
             if (hands_length_unit_parse(v = cli_take_string(argc, argv, &i), &a->import.units, NULL) != HANDS_OK)
-                return cli_usage(USAGE, "--units takes m, cm, mm or in, not '%s'", v ? v : "");
+                return cli_usage_text(USAGE, "--units takes m, cm, mm or in, not '%s'", v ? v : "");
         } else if (!strcmp(o, "--up")) {
             v = cli_take_string(argc, argv, &i);
             if (v && !strcmp(v, "y"))
@@ -76,32 +76,32 @@ static int parse_args(int argc, char **argv, args *a)
             else if (v && !strcmp(v, "z"))
                 a->import.up = HANDS_UP_Z;
             else
-                return cli_usage(USAGE, "--up takes y or z, not '%s'", v ? v : "");
+                return cli_usage_text(USAGE, "--up takes y or z, not '%s'", v ? v : "");
         } else if (!strcmp(o, "--scale")) {
             if (parse_positive(v = cli_take_string(argc, argv, &i), &a->import.scale))
-                return cli_usage(USAGE, "--scale takes a positive number, not '%s'", v ? v : "");
+                return cli_usage_text(USAGE, "--scale takes a positive number, not '%s'", v ? v : "");
         } else if (!strcmp(o, "--density")) {
             if (parse_positive(v = cli_take_string(argc, argv, &i), &a->mass.density))
-                return cli_usage(USAGE, "--density takes a positive number (kg/m^3), not '%s'", v ? v : "");
+                return cli_usage_text(USAGE, "--density takes a positive number (kg/m^3), not '%s'", v ? v : "");
             have_density = 1;
         } else if (!strcmp(o, "--mass")) {
             if (parse_positive(v = cli_take_string(argc, argv, &i), &a->mass.mass))
-                return cli_usage(USAGE, "--mass takes a positive number (kg), not '%s'", v ? v : "");
+                return cli_usage_text(USAGE, "--mass takes a positive number (kg), not '%s'", v ? v : "");
         } else if (!strcmp(o, "--max-triangles")) {
             if (parse_count(v = cli_take_string(argc, argv, &i), &a->import.max_triangles))
-                return cli_usage(USAGE, "--max-triangles takes a positive whole number, not '%s'", v ? v : "");
+                return cli_usage_text(USAGE, "--max-triangles takes a positive whole number, not '%s'", v ? v : "");
         } else if (o[0] == '-' && o[1]) {
-            return cli_usage(USAGE, "unknown option '%s'", o);
+            return cli_usage_text(USAGE, "unknown option '%s'", o);
         } else if (a->file) {
-            return cli_usage(USAGE, "one FILE only ('%s' and '%s')", a->file, o);
+            return cli_usage_text(USAGE, "one FILE only ('%s' and '%s')", a->file, o);
         } else {
             a->file = o;
         }
     }
     if (!a->file)
-        return cli_usage(USAGE, "no FILE given");
+        return cli_usage_text(USAGE, "no FILE given");
     if (have_density && a->mass.mass > 0)
-        return cli_usage(USAGE, "give --density or --mass, not both");
+        return cli_usage_text(USAGE, "give --density or --mass, not both");
     return -1;
 }
 

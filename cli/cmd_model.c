@@ -87,19 +87,19 @@ int cli_cmd_model(int argc, char **argv)
             continue;
         if (!strcmp(argv[i], "--save")) {
             if (!(save = cli_take_string(argc, argv, &i)))
-                return cli_usage(USAGE, "--save needs a file");
+                return cli_usage_text(USAGE, "--save needs a file");
         } else if (!strcmp(argv[i], "--from-rig")) {
             if (!(rig = cli_take_string(argc, argv, &i)))
-                return cli_usage(USAGE, "--from-rig needs a file");
+                return cli_usage_text(USAGE, "--from-rig needs a file");
         } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             printf("usage: %s\n", USAGE);
             return CLI_EXIT_OK;
         } else {
-            return cli_usage(USAGE, "unknown argument '%s'", argv[i]);
+            return cli_usage_text(USAGE, "unknown argument '%s'", argv[i]);
         }
     }
     if (rig && (h.model_path || h.size_given))
-        return cli_usage(USAGE, "--from-rig takes its sizes from the rig: no --model, --hand-length or --hand-breadth");
+        return cli_usage_text(USAGE, "--from-rig takes its sizes from the rig: no --model, --hand-length or --hand-breadth");
     int mrc = 0;
     hands_hand_model *m = rig ? rig_cli_model(rig, &h, &mrc) : hand_cli_model(&h, USAGE, &mrc);
     if (!m)

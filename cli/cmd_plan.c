@@ -34,12 +34,12 @@ static int parse_args(int argc, char **argv, cli_task *t, bool *json, const char
             *json = true;
         } else if (!strcmp(o, "--sheet")) {
             if (!(*sheet = cli_take_string(argc, argv, &i)))
-                return cli_usage(USAGE, "--sheet needs a file (.png)");
+                return cli_usage_text(USAGE, "--sheet needs a file (.png)");
         } else if ((k = cli_task_option(argc, argv, &i, t, USAGE)) != 0) {
             if (k != 1)
                 return k;
         } else {
-            return cli_usage(USAGE, "unknown option '%s'", o);
+            return cli_usage_text(USAGE, "unknown option '%s'", o);
         }
     }
     return cli_task_check(t, USAGE);

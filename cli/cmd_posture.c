@@ -29,7 +29,7 @@ static int take_value(int argc, char **argv, int *i, const char **out)
 {
     const char *o = argv[*i];
     if (!(*out = cli_take_string(argc, argv, i)))
-        return cli_usage(USAGE, "%s needs a value", o);
+        return cli_usage_text(USAGE, "%s needs a value", o);
     return 0;
 }
 
@@ -63,7 +63,7 @@ static int parse_option(int argc, char **argv, int *i, posture_args *a)
     }
     if (!strcmp(o, "--amount")) {
         if (cli_take_doubles(argc, argv, i, 1, &a->amount) != 0)
-            return cli_usage(USAGE, "--amount needs a number");
+            return cli_usage_text(USAGE, "--amount needs a number");
         a->has_amount = 1;
         return 0;
     }
@@ -71,13 +71,13 @@ static int parse_option(int argc, char **argv, int *i, posture_args *a)
         double v[HANDS_HAND_DOF + 1];
         int n = cli_take_some_doubles(argc, argv, i, HANDS_HAND_DOF + 1, v);
         if (n != HANDS_HAND_DOF)
-            return cli_usage(USAGE, "--angles takes %d angles (thumb q1..q5, then index .. little q1..q4), got %d%s",
+            return cli_usage_text(USAGE, "--angles takes %d angles (thumb q1..q5, then index .. little q1..q4), got %d%s",
                              HANDS_HAND_DOF, n, n > HANDS_HAND_DOF ? " or more" : "");
         memcpy(a->angles, v, sizeof a->angles);
         a->has_angles = 1;
         return 0;
     }
-    return cli_usage(USAGE, "unknown option '%s'", o);
+    return cli_usage_text(USAGE, "unknown option '%s'", o);
 }
 
 /* 0 to go on, -1 after --help, else an exit code. Options may come before or after the words. */
@@ -102,14 +102,14 @@ static int parse(int argc, char **argv, posture_args *a)
             continue;
         }
         if (a->nwords == POSTURE_MAX_WORDS)
-            return cli_usage(USAGE, "unexpected argument '%s'", argv[i]);
+            return cli_usage_text(USAGE, "unexpected argument '%s'", argv[i]);
         a->words[a->nwords++] = argv[i];
     }
     if (a->nwords == 0)
-        return cli_usage(USAGE, "a command is required (list, show, save, delete, rename, close, open, spread,"
+        return cli_usage_text(USAGE, "a command is required (list, show, save, delete, rename, close, open, spread,"
                                 " paste, pinch, spreads, import, export)");
     if (a->rig && (a->hand.model_path || a->hand.size_given))
-        return cli_usage(USAGE, "--from-rig takes its sizes from the rig: no --model, --hand-length or --hand-breadth");
+        return cli_usage_text(USAGE, "--from-rig takes its sizes from the rig: no --model, --hand-length or --hand-breadth");
     return 0;
 }
 
@@ -183,9 +183,9 @@ int posture_check_new_name(const char *name)
 {
     hands_error err;
     if (hands_posture_name_check(name, &err) != HANDS_OK)
-        return cli_usage(USAGE, "'%s': %s", name, err.message);
+        return cli_usage_text(USAGE, "'%s': %s", name, err.message);
     if (hands_posture_name_reserved(name))
-        return cli_usage(USAGE, "'%s' is reserved for the system postures (rest, fist, flat, pinch-*)", name);
+        return cli_usage_text(USAGE, "'%s' is reserved for the system postures (rest, fist, flat, pinch-*)", name);
     return 0;
 }
 
@@ -226,7 +226,7 @@ static int cmd_pinch(const posture_ctx *c, const char *pair)
     unsigned g, fingers;
     if (hands_group_parse(pair, &g, NULL) != HANDS_OK || !(g & HANDS_FINGER_BIT_THUMB) ||
         (fingers = g & ~HANDS_FINGER_BIT_THUMB) == 0 || (fingers & (fingers - 1)) != 0)
-        return cli_usage(USAGE, "pinch takes TI, TM, TR or TL, not '%s'", pair);
+        return cli_usage_text(USAGE, "pinch takes TI, TM, TR or TL, not '%s'", pair);
     char letters[8];
     snprintf(name, sizeof name, "pinch-%s", hands_group_format(g, letters));
     return cmd_show(c, name);
@@ -296,7 +296,7 @@ static int cmd_save(const posture_ctx *c, const char *name)
 {
     const posture_args *a = c->a;
     if (!!a->from == !!a->has_angles)
-        return cli_usage(USAGE, "save needs exactly one of --from POSTURE and --angles q1 .. q21");
+        return cli_usage_text(USAGE, "save needs exactly one of --from POSTURE and --angles q1 .. q21");
     int rc = posture_check_new_name(name);
     if (rc)
         return rc;
@@ -351,14 +351,14 @@ static int edit_library(const posture_ctx *c, const char *name, const char *new_
 static int cmd_delete(const posture_ctx *c, const char *name)
 {
     if (hands_system_posture_from_name(name, NULL))
-        return cli_usage(USAGE, "'%s' is a system posture; it cannot be deleted", name);
+        return cli_usage_text(USAGE, "'%s' is a system posture; it cannot be deleted", name);
     return edit_library(c, name, NULL);
 }
 
 static int cmd_rename(const posture_ctx *c, const char *old_name, const char *new_name)
 {
     if (hands_system_posture_from_name(old_name, NULL))
-        return cli_usage(USAGE, "'%s' is a system posture; it cannot be renamed", old_name);
+        return cli_usage_text(USAGE, "'%s' is a system posture; it cannot be renamed", old_name);
     int rc = posture_check_new_name(new_name);
     return rc ? rc : edit_library(c, old_name, new_name);
 }
@@ -370,14 +370,14 @@ static int cmd_control(const posture_ctx *c, const char *cmd, const char *source
     unsigned group;
     hands_error err;
     if (!a->group)
-        return cli_usage(USAGE, "%s needs --group LETTERS (from TIMRL)", cmd);
+        return cli_usage_text(USAGE, "%s needs --group LETTERS (from TIMRL)", cmd);
     if (hands_group_parse(a->group, &group, &err) != HANDS_OK)
-        return cli_usage(USAGE, "--group: %s", err.message);
+        return cli_usage_text(USAGE, "--group: %s", err.message);
     int paste = !strcmp(cmd, "paste"), spread = !strcmp(cmd, "spread");
     if (!paste && !a->has_amount)
-        return cli_usage(USAGE, "%s needs --amount A", cmd);
+        return cli_usage_text(USAGE, "%s needs --amount A", cmd);
     if (!paste && !(a->amount >= -1 && a->amount <= 1))
-        return cli_usage(USAGE, "--amount %g is outside [-1, 1]", a->amount);
+        return cli_usage_text(USAGE, "--amount %g is outside [-1, 1]", a->amount);
     if (a->save) {
         int rc = posture_check_new_name(a->save);
         if (rc)
@@ -428,9 +428,9 @@ static int run(posture_ctx *c)
     const char *cmd = a->words[0];
     int want = words_of(cmd);
     if (want < 0)
-        return cli_usage(USAGE, "unknown command '%s'", cmd);
+        return cli_usage_text(USAGE, "unknown command '%s'", cmd);
     if (a->nwords != want)
-        return cli_usage(USAGE, "%s takes %d argument%s, got %d", cmd, want - 1, want == 2 ? "" : "s", a->nwords - 1);
+        return cli_usage_text(USAGE, "%s takes %d argument%s, got %d", cmd, want - 1, want == 2 ? "" : "s", a->nwords - 1);
     if (!strcmp(cmd, "list"))
         return cmd_list(c);
     if (!strcmp(cmd, "spreads"))
@@ -459,7 +459,7 @@ int cli_cmd_posture(int argc, char **argv)
     if (rc != 0)
         return rc < 0 ? CLI_EXIT_OK : rc;
     if (words_of(a.words[0]) < 0)
-        return cli_usage(USAGE, "unknown command '%s'", a.words[0]);
+        return cli_usage_text(USAGE, "unknown command '%s'", a.words[0]);
     posture_ctx c;
     memset(&c, 0, sizeof c);
     c.a = &a;

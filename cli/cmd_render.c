@@ -51,7 +51,7 @@ static int parse_option(int argc, char **argv, int *i, args *a)
                                                                   : NULL;
     if (str) {
         if (!(*str = cli_take_string(argc, argv, i)))
-            return cli_usage(USAGE, "%s needs a value", o);
+            return cli_usage_text(USAGE, "%s needs a value", o);
     } else if (!strcmp(o, "--contacts")) {
         a->o.contacts = true;
     } else if (!strcmp(o, "--no-shadows")) {
@@ -60,20 +60,20 @@ static int parse_option(int argc, char **argv, int *i, args *a)
         a->json = true;
     } else if (!strcmp(o, "--views")) {
         if (hands_render_views_parse(v = cli_take_string(argc, argv, i), a->o.views, &a->o.view_count, &err) != HANDS_OK)
-            return cli_usage(USAGE, "--views %s: %s", v ? v : "", v ? err.message : "needs a list");
+            return cli_usage_text(USAGE, "--views %s: %s", v ? v : "", v ? err.message : "needs a list");
         a->views_given = true;
     } else if (!strcmp(o, "--size")) {
         if (parse_size(v = cli_take_string(argc, argv, i), &a->o) != 0)
-            return cli_usage(USAGE, "--size takes WxH (1 .. %d each), not '%s'", HANDS_RENDER_MAX_SIZE, v ? v : "");
+            return cli_usage_text(USAGE, "--size takes WxH (1 .. %d each), not '%s'", HANDS_RENDER_MAX_SIZE, v ? v : "");
     } else if (!strcmp(o, "--time")) {
         if (cli_parse_double(v = cli_take_string(argc, argv, i), &a->time) || !(a->time >= 0))
-            return cli_usage(USAGE, "--time takes seconds >= 0, not '%s'", v ? v : "");
+            return cli_usage_text(USAGE, "--time takes seconds >= 0, not '%s'", v ? v : "");
     } else if (!strcmp(o, "--frame") && i[0] + 1 < argc && !strcmp(argv[i[0] + 1], "last")) {
         a->frame = INT_MAX; /* the clip's last keyframe, once the file is read */
         ++*i;
     } else if (!strcmp(o, "--frame") || !strcmp(o, "--samples")) { /* --samples 0: no anti-aliasing */
         if (cli_parse_double(v = cli_take_string(argc, argv, i), &d) || d != (int)d || d < 0)
-            return cli_usage(USAGE, "%s takes a whole number >= 0, not '%s'", o, v ? v : "");
+            return cli_usage_text(USAGE, "%s takes a whole number >= 0, not '%s'", o, v ? v : "");
         *(!strcmp(o, "--frame") ? &a->frame : &a->o.samples) = (int)d;
     } else {
         return 0;
@@ -101,21 +101,21 @@ static int parse_args(int argc, char **argv, args *a)
         if (k != 0)
             return k;
         if (argv[i][0] == '-' && argv[i][1])
-            return cli_usage(USAGE, "unknown option '%s'", argv[i]);
+            return cli_usage_text(USAGE, "unknown option '%s'", argv[i]);
         if (a->file)
-            return cli_usage(USAGE, "one FILE only ('%s' and '%s')", a->file, argv[i]);
+            return cli_usage_text(USAGE, "one FILE only ('%s' and '%s')", a->file, argv[i]);
         a->file = argv[i];
     }
     if (!a->file == !a->scene)
-        return cli_usage(USAGE, a->file ? "give FILE.glb or --scene, not both" : "no FILE.glb or --scene given");
+        return cli_usage_text(USAGE, a->file ? "give FILE.glb or --scene, not both" : "no FILE.glb or --scene given");
     if (!a->output && !a->frames && !a->video)
-        return cli_usage(USAGE, "nothing to write: give -o OUT.png, --frames DIR or --video OUT.mp4");
+        return cli_usage_text(USAGE, "nothing to write: give -o OUT.png, --frames DIR or --video OUT.mp4");
     if (a->frame >= 0 && a->time >= 0)
-        return cli_usage(USAGE, "give --time or --frame, not both");
+        return cli_usage_text(USAGE, "give --time or --frame, not both");
     if (a->at && strcmp(a->at, "start") && strcmp(a->at, "preshape"))
-        return cli_usage(USAGE, "--at takes start or preshape, not '%s'", a->at);
+        return cli_usage_text(USAGE, "--at takes start or preshape, not '%s'", a->at);
     if (a->at && !a->scene)
-        return cli_usage(USAGE, "--at needs --scene");
+        return cli_usage_text(USAGE, "--at needs --scene");
     return -1;
 }
 
@@ -260,7 +260,7 @@ static int run(const args *a)
         return rc;
     int last = hands_render_scene_frame_count(s) - 1, frame = a->frame == INT_MAX ? last : a->frame;
     if (frame > last) {
-        rc = cli_usage(USAGE, "--frame %d: the file has %d keyframes", a->frame, hands_render_scene_frame_count(s));
+        rc = cli_usage_text(USAGE, "--frame %d: the file has %d keyframes", a->frame, hands_render_scene_frame_count(s));
         hands_render_scene_destroy(s);
         return rc;
     }

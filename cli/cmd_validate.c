@@ -42,7 +42,7 @@ static int parse_args(int argc, char **argv, args *a)
             if (k != 1)
                 return k;
         } else {
-            return cli_usage(USAGE, "unknown option '%s'", o);
+            return cli_usage_text(USAGE, "unknown option '%s'", o);
         }
     }
     cli_task *t = &a->task;
@@ -66,7 +66,7 @@ static int parse_args(int argc, char **argv, args *a)
                 t->side >= 0 || t->webxr != 1 || t->first || t->object.units != d.units ||
                 t->object.scale != d.scale || t->object.y_up != d.y_up || isfinite(t->weight_translation) ||
                 isfinite(t->weight_rotation))
-                return cli_usage(USAGE, "a report (%s) is validated as it was grasped: the task options are for "
+                return cli_usage_text(USAGE, "a report (%s) is validated as it was grasped: the task options are for "
                                         "FILE or --scene", t->file);
             a->report = t->file;
             return -1;

@@ -24,42 +24,42 @@ int cli_task_option(int argc, char **argv, int *i, cli_task *t, const char *usag
     int k;
     if (!strcmp(o, "--scene")) {
         if (!(t->scene = cli_take_string(argc, argv, i)))
-            return cli_usage(usage, "--scene needs a file");
+            return cli_usage_text(usage, "--scene needs a file");
     } else if (!strcmp(o, "--goal")) {
         if (!(t->goal = cli_take_string(argc, argv, i)))
-            return cli_usage(usage, "--goal needs a goal's name");
+            return cli_usage_text(usage, "--goal needs a goal's name");
     } else if ((k = cli_object_option(argc, argv, i, &t->object, usage)) != 0) {
         return k;
     } else if (!strcmp(o, "--mode")) {
         if (!hands_grasp_mode_parse(v = cli_take_string(argc, argv, i), &t->mode) || t->mode == HANDS_GRASP_MODE_AUTO)
-            return cli_usage(usage, "--mode takes lateral, palmar or power, not '%s'", v ? v : "");
+            return cli_usage_text(usage, "--mode takes lateral, palmar or power, not '%s'", v ? v : "");
     } else if (!strcmp(o, "--structure")) {
         if (!hands_structure_parse(v = cli_take_string(argc, argv, i), &t->structure))
-            return cli_usage(usage, "--structure takes pinch-TI .. five-TIMRL or auto, not '%s'", v ? v : "");
+            return cli_usage_text(usage, "--structure takes pinch-TI .. five-TIMRL or auto, not '%s'", v ? v : "");
     } else if (!strcmp(o, "--first")) {
         t->first = true;
     } else if (!strcmp(o, "--side")) {
         v = cli_take_string(argc, argv, i);
         if (!v || (strcmp(v, "left") && strcmp(v, "right")))
-            return cli_usage(usage, "--side takes left or right, not '%s'", v ? v : "");
+            return cli_usage_text(usage, "--side takes left or right, not '%s'", v ? v : "");
         t->side = !strcmp(v, "left") ? HANDS_LEFT : HANDS_RIGHT;
     } else if (!strcmp(o, "--hand")) {
         v = cli_take_string(argc, argv, i);
         if (!v || (strcmp(v, "webxr") && strcmp(v, "default")))
-            return cli_usage(usage, "--hand takes webxr or default, not '%s'", v ? v : "");
+            return cli_usage_text(usage, "--hand takes webxr or default, not '%s'", v ? v : "");
         t->webxr = !strcmp(v, "webxr");
     } else if (!strcmp(o, "--weight-translation") || !strcmp(o, "--weight-rotation")) {
         if (cli_parse_double(v = cli_take_string(argc, argv, i), &d) || !(d >= 0))
-            return cli_usage(usage, "%s takes a weight >= 0, not '%s'", o, v ? v : "");
+            return cli_usage_text(usage, "%s takes a weight >= 0, not '%s'", o, v ? v : "");
         *(!strcmp(o, "--weight-translation") ? &t->weight_translation : &t->weight_rotation) = d;
     } else if (!strcmp(o, "--pick")) {
         if (cli_parse_double(v = cli_take_string(argc, argv, i), &d) || d != (int)d || d < 0)
-            return cli_usage(usage, "--pick takes a candidate's index, not '%s'", v ? v : "");
+            return cli_usage_text(usage, "--pick takes a candidate's index, not '%s'", v ? v : "");
         t->pick = (int)d;
     } else if (o[0] == '-' && o[1]) {
         return 0;
     } else if (t->file) {
-        return cli_usage(usage, "one FILE only ('%s' and '%s')", t->file, o);
+        return cli_usage_text(usage, "one FILE only ('%s' and '%s')", t->file, o);
     } else {
         t->file = o;
     }
@@ -72,7 +72,7 @@ int cli_task_check(cli_task *t, const char *usage)
     if (t->file && !t->scene && n > 5 && !strcmp(t->file + n - 5, ".json"))
         t->scene = t->file, t->file = NULL;
     if (!t->file == !t->scene)
-        return cli_usage(usage, t->file ? "give FILE or --scene, not both" : "no FILE given");
+        return cli_usage_text(usage, t->file ? "give FILE or --scene, not both" : "no FILE given");
     return -1;
 }
 

@@ -15,14 +15,14 @@ int posture_export_option(int argc, char **argv, int *i, posture_args *a, const 
     const char *o = argv[*i];
     if (!strcmp(o, "-o") || !strcmp(o, "--output")) {
         if (!(a->output = cli_take_string(argc, argv, i)))
-            return cli_usage(usage, "%s needs a file (.glb or .bvh)", o);
+            return cli_usage_text(usage, "%s needs a file (.glb or .bvh)", o);
         return 1;
     }
     double *v = !strcmp(o, "--duration") ? &a->duration : !strcmp(o, "--fps") ? &a->fps : NULL;
     if (!v)
         return 0;
     if (cli_take_doubles(argc, argv, i, 1, v) != 0 || !(*v > 0))
-        return cli_usage(usage, "%s needs a positive number", o);
+        return cli_usage_text(usage, "%s needs a positive number", o);
     return 1;
 }
 
@@ -59,7 +59,7 @@ static int make_timeline(const posture_ctx *c, const hands_arm_model *arm, const
     double duration = a->duration > 0 ? a->duration : DEFAULT_DURATION, fps = a->fps > 0 ? a->fps : DEFAULT_FPS;
     double frames = floor(duration * fps + 0.5) + 1;
     if (frames > HANDS_TIMELINE_MAX_FRAMES)
-        return cli_usage("hands posture export NAME -o FILE [--duration S] [--fps N]",
+        return cli_usage_text("hands posture export NAME -o FILE [--duration S] [--fps N]",
                          "--duration x --fps gives %.0f frames, over %d", frames, HANDS_TIMELINE_MAX_FRAMES);
     hands_error err;
     hands_arm_state rest = hands_arm_state_rest(arm);
@@ -156,10 +156,10 @@ int posture_cmd_export(const posture_ctx *c, const char *name)
     const char *usage = "hands posture export NAME -o FILE.glb|FILE.bvh [--from POSTURE] [--duration S] [--fps N]"
                         " [--model FILE | --from-rig RIG]";
     if (!a->output)
-        return cli_usage(usage, "export needs -o FILE (.glb or .bvh)");
+        return cli_usage_text(usage, "export needs -o FILE (.glb or .bvh)");
     int glb = ends_with(a->output, ".glb"), bvh = ends_with(a->output, ".bvh");
     if (!glb && !bvh)
-        return cli_usage(usage, "-o %s: the file name must end in .glb or .bvh", a->output);
+        return cli_usage_text(usage, "-o %s: the file name must end in .glb or .bvh", a->output);
     const char *from = a->from ? a->from : "rest";
     posture_view to_v, from_v;
     int rc = resolve(c, name, &to_v);

@@ -19,6 +19,12 @@ foreach(src ${HANDS_UNIT_TESTS})
   add_executable(${t} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/testutil.c)
   target_compile_options(${t} PRIVATE ${HANDS_C_WARNINGS})
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  # tests/cli/test_<file>.c: cli/<file>.c is the program's, not the library's: compiled in here
+  if(layer STREQUAL "cli")
+    string(REGEX REPLACE "^test_" "" unit ${name})
+    target_sources(${t} PRIVATE ${PROJECT_SOURCE_DIR}/cli/${unit}.c)
+    target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+  endif()
   target_link_libraries(${t} PRIVATE hands_static PkgConfig::CMOCKA PkgConfig::CJSON PkgConfig::LAPACKE
                         PkgConfig::ASSIMP PkgConfig::CCD PkgConfig::QHULL mujoco::mujoco m)
   # Count the library's allocations (testutil.c), so "no allocation" claims are tested.
