@@ -24,6 +24,19 @@ int cli_fail(const hands_error *err)
     return CLI_EXIT_FAIL;
 }
 
+const char *const cli_side_names[] = {"left", "right", NULL};
+const int cli_side_values[] = {HANDS_LEFT, HANDS_RIGHT};
+_Static_assert((int)HANDS_LEFT == (int)HANDS_ARM_LEFT && (int)HANDS_RIGHT == (int)HANDS_ARM_RIGHT,
+               "one --side table serves the hand and the arm");
+
+const char *const cli_finger_names[] = {"thumb", "index", "middle", "ring", "little", NULL};
+
+bool cli_ends_with(const char *s, const char *tail)
+{
+    size_t n = strlen(s), m = strlen(tail);
+    return n >= m && !strcmp(s + n - m, tail);
+}
+
 int cli_take_doubles(int argc, char **argv, int *i, int n, double *out)
 {
     for (int k = 0; k < n; k++) {

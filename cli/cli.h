@@ -11,6 +11,9 @@
 /* A subcommand: argv[0] is the subcommand's name. Returns the process exit code. */
 typedef int (*cli_command_fn)(int argc, char **argv);
 
+/* The one-line description of a command, as `hands --help` lists it (main.c). */
+const char *cli_about(const char *name);
+
 /* Prints "hands: message" and the usage text to stderr; returns CLI_EXIT_USAGE. (The usage of the
  * commands not yet read by an option table, cli_usage's for those that are.) */
 int cli_usage_text(const char *usage, const char *fmt, ...)
@@ -35,6 +38,20 @@ const char *cli_take_string(int argc, char **argv, int *i);
  * --scale S, consumes it and its value into obj and returns 1; returns CLI_EXIT_USAGE after
  * printing a usage error; 0 if argv[*i] is none of them. */
 int cli_object_option(int argc, char **argv, int *i, hands_scene_object *obj, const char *usage);
+
+/* --json, as every command but grasp (whose --json names a file) takes it. */
+#define CLI_JSON_OPTION(flag) {"--json", CLI_FLAG, CLI_DEST(flag), "print one JSON object on stdout"}
+
+/* "left", "right": --side of the hand, the arm and the task (HANDS_LEFT and HANDS_ARM_LEFT are
+ * both 1, the rights 0). */
+extern const char *const cli_side_names[];
+extern const int cli_side_values[];
+
+/* "thumb", "index", "middle", "ring", "little": hands_finger's order. */
+extern const char *const cli_finger_names[];
+
+/* Whether s ends with tail. */
+bool cli_ends_with(const char *s, const char *tail);
 
 /* JSON helpers: arrays of doubles and vec3. */
 cJSON *cli_json_doubles(const double *v, int n);

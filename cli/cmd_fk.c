@@ -4,10 +4,7 @@
 
 #include "hand_cli.h"
 
-static const char *const USAGE =
-    "hands fk --finger thumb|index|middle|ring|little --angles q1 q2 q3 [q4 q5] [--hand-length L]"
-    " [--hand-breadth B] [--side left|right] [--model FILE] [--json]\n"
-    "  a finger takes q1 q2 q3 (radians; q4 follows the coupling), the thumb q1 .. q5";
+static const char *const NOTES = "A finger takes q1 q2 q3 (radians; q4 follows the coupling), the thumb q1 .. q5.";
 
 static void print_text(const char *finger, const double *q, int n, const hands_digit_pose *p)
 {
@@ -18,13 +15,13 @@ static void print_text(const char *finger, const double *q, int n, const hands_d
     printf("pad normal: %.4f %.4f %.4f\n", p->pad_normal.x, p->pad_normal.y, p->pad_normal.z);
 }
 
-static int check_limits(const hands_hand_model *m, hands_finger f, const double *q)
+static int check_limits(const cli_command *cmd, const hands_hand_model *m, hands_finger f, const double *q)
 {
     int bad = hands_finger_check_limits(m, f, q, 0);
     if (bad < 0)
         return 0;
     const hands_digit_spec *d = &hands_hand_model_spec(m)->digit[f];
-    return cli_usage_text(USAGE, "%s q%d = %g is outside its limits [%g, %g]", hands_finger_name(f), bad + 1,
+    return cli_usage(cmd, "%s q%d = %g is outside its limits [%g, %g]", hands_finger_name(f), bad + 1,
                      q[bad], d->lower[bad], d->upper[bad]);
 }
 
@@ -32,43 +29,31 @@ int cli_cmd_fk(int argc, char **argv)
 {
     hand_cli h;
     hand_cli_init(&h);
-    const char *finger = NULL;
-    double q[HANDS_MAX_DOF + 1];
-    int nq = -1;
-    for (int i = 1; i < argc; i++) {
-        int r = hand_cli_option(&h, argc, argv, &i, USAGE);
-        if (r < 0)
-            return CLI_EXIT_USAGE;
-        if (r > 0)
-            continue;
-        if (!strcmp(argv[i], "--finger")) {
-            if (!(finger = cli_take_string(argc, argv, &i)))
-                return cli_usage_text(USAGE, "--finger needs a name");
-        } else if (!strcmp(argv[i], "--angles")) {
-            if ((nq = hand_cli_numbers(argc, argv, &i, HANDS_MAX_DOF + 1, q, USAGE)) < 0)
-                return CLI_EXIT_USAGE;
-        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: %s\n", USAGE);
-            return CLI_EXIT_OK;
-        } else {
-            return cli_usage_text(USAGE, "unknown argument '%s'", argv[i]);
-        }
-    }
-    hands_finger f;
-    hands_error err;
-    if (!finger)
-        return cli_usage_text(USAGE, "--finger is required");
-    if (hands_finger_from_name(finger, &f, &err) != HANDS_OK)
-        return cli_usage_text(USAGE, "%s", err.message);
+    hands_finger f = HANDS_THUMB;
+    int nq = 0;
+    double q[HANDS_MAX_DOF];
+    cli_group hand = hand_cli_options(&h);
+    const cli_option options[] = {
+        {"--finger", CLI_ENUM, CLI_DEST(f), "the digit", .names = cli_finger_names, .required = true},
+        {"--angles Q1 Q2 Q3 [Q4 Q5]", CLI_SOME_DOUBLES, CLI_DEST(q), "angles (rad)", .counter = &nq, .required = true},
+        {.kind = CLI_GROUP, .group = hand.options},
+        CLI_JSON_OPTION(h.json),
+        {NULL}};
+    const cli_command cmd = {"fk", .about = cli_about("fk"), .notes = NOTES, .options = options};
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc >= 0)
+        return rc;
+    const char *finger = hands_finger_name(f);
     int want = f == HANDS_THUMB ? HANDS_THUMB_DOF : HANDS_FINGER_DOF - 1;
     if (nq != want)
-        return cli_usage_text(USAGE, "the %s takes %d angles (--angles), got %d", finger, want, nq < 0 ? 0 : nq);
+        return cli_usage(&cmd, "the %s takes %d angles (--angles), got %d", finger, want, nq);
     int mrc = 0;
-    hands_hand_model *m = hand_cli_model(&h, USAGE, &mrc);
+    hands_hand_model *m = hand_cli_model(&h, &cmd, &mrc);
     if (!m)
         return mrc;
+    hands_error err;
     hands_finger_apply_coupling(m, f, q);
-    int rc = check_limits(m, f, q);
+    rc = check_limits(&cmd, m, f, q);
     hands_digit_pose pose;
     if (rc == 0 && hands_digit_fk(m, f, q, NULL, &pose, &err) != HANDS_OK)
         rc = cli_fail(&err);

@@ -4,57 +4,11 @@
 
 #include "hand_cli.h"
 
-static const char *const USAGE =
-    "hands ik --finger thumb|index|middle|ring|little --target x y z [--direction x y z]"
-    " [--start q1 .. q5] [--hand-length L] [--hand-breadth B] [--side left|right] [--model FILE]"
-    " [--json]\n  target in metres, palm frame; --direction and --start: thumb only";
-
 typedef struct ik_args {
-    const char *finger;
+    hands_finger finger;
     double target[3], dir[3], start[HANDS_THUMB_DOF];
-    int has_target, has_dir, has_start;
+    bool has_dir, has_start;
 } ik_args;
-
-static int parse(int argc, char **argv, hand_cli *h, ik_args *a)
-{
-    for (int i = 1; i < argc; i++) {
-        int r = hand_cli_option(h, argc, argv, &i, USAGE);
-        if (r < 0)
-            return CLI_EXIT_USAGE;
-        if (r > 0)
-            continue;
-        const char *o = argv[i];
-        if (!strcmp(o, "--finger")) {
-            if (!(a->finger = cli_take_string(argc, argv, &i)))
-                return cli_usage_text(USAGE, "--finger needs a name");
-        } else if (!strcmp(o, "--target") || !strcmp(o, "--direction")) {
-            double *v = o[2] == 't' ? a->target : a->dir;
-            double tmp[4];
-            int n = hand_cli_numbers(argc, argv, &i, 4, tmp, USAGE);
-            if (n < 0)
-                return CLI_EXIT_USAGE;
-            if (n != 3)
-                return cli_usage_text(USAGE, "%s takes 3 numbers, got %d", o, n);
-            memcpy(v, tmp, 3 * sizeof *v);
-            *(o[2] == 't' ? &a->has_target : &a->has_dir) = 1;
-        } else if (!strcmp(o, "--start")) {
-            double tmp[HANDS_THUMB_DOF + 1];
-            int n = hand_cli_numbers(argc, argv, &i, HANDS_THUMB_DOF + 1, tmp, USAGE);
-            if (n < 0)
-                return CLI_EXIT_USAGE;
-            if (n != HANDS_THUMB_DOF)
-                return cli_usage_text(USAGE, "--start takes %d angles, got %d", HANDS_THUMB_DOF, n);
-            memcpy(a->start, tmp, sizeof a->start);
-            a->has_start = 1;
-        } else if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: %s\n", USAGE);
-            return -1;
-        } else {
-            return cli_usage_text(USAGE, "unknown argument '%s'", o);
-        }
-    }
-    return 0;
-}
 
 static void print(const hand_cli *h, const char *finger, const double *q, int n, const hands_ik_result *r)
 {
@@ -83,21 +37,26 @@ int cli_cmd_ik(int argc, char **argv)
     hand_cli_init(&h);
     ik_args a;
     memset(&a, 0, sizeof a);
-    int rc = parse(argc, argv, &h, &a);
-    if (rc != 0)
-        return rc < 0 ? CLI_EXIT_OK : rc;
-    hands_finger f;
+    cli_group hand = hand_cli_options(&h);
+    const cli_option options[] = {
+        {"--finger", CLI_ENUM, CLI_DEST(a.finger), "the digit", .names = cli_finger_names, .required = true},
+        {"--target X Y Z", CLI_DOUBLES, CLI_DEST(a.target), "where the tip goes (m, palm frame)", .required = true},
+        {"--direction X Y Z", CLI_DOUBLES, CLI_DEST(a.dir), "thumb only: where the pad faces", .seen = &a.has_dir},
+        {"--start Q1 .. Q5", CLI_DOUBLES, CLI_DEST(a.start), "thumb only: the solver's start (rad)",
+         .seen = &a.has_start},
+        {.kind = CLI_GROUP, .group = hand.options},
+        CLI_JSON_OPTION(h.json),
+        {NULL}};
+    const cli_command cmd = {"ik", .about = cli_about("ik"), .options = options};
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc >= 0)
+        return rc;
+    hands_finger f = a.finger;
     hands_error err;
-    if (!a.finger)
-        return cli_usage_text(USAGE, "--finger is required");
-    if (hands_finger_from_name(a.finger, &f, &err) != HANDS_OK)
-        return cli_usage_text(USAGE, "%s", err.message);
-    if (!a.has_target)
-        return cli_usage_text(USAGE, "--target x y z is required");
     if (f != HANDS_THUMB && (a.has_dir || a.has_start))
-        return cli_usage_text(USAGE, "--direction and --start are for the thumb only");
+        return cli_usage(&cmd, "--direction and --start are for the thumb only");
     int mrc = 0;
-    hands_hand_model *m = hand_cli_model(&h, USAGE, &mrc);
+    hands_hand_model *m = hand_cli_model(&h, &cmd, &mrc);
     if (!m)
         return mrc;
     hands_vec3 t = {a.target[0], a.target[1], a.target[2]};
@@ -112,10 +71,9 @@ int cli_cmd_ik(int argc, char **argv)
     } else {
         st = hands_finger_ik(m, f, t, q, &r, &err);
     }
-    if (st != HANDS_OK)
-        rc = cli_fail(&err);
-    else
-        print(&h, a.finger, q, hands_finger_dof(f), &r);
+    rc = st == HANDS_OK ? CLI_EXIT_OK : cli_fail(&err);
+    if (st == HANDS_OK)
+        print(&h, hands_finger_name(f), q, hands_finger_dof(f), &r);
     hands_hand_model_destroy(m);
     return rc;
 }

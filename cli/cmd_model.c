@@ -5,14 +5,9 @@
 #include "hand_cli.h"
 #include "rig_cli.h"
 
-static const char *const USAGE =
-    "hands model [--hand-length L] [--hand-breadth B] [--side left|right] [--preset anatomical|paper]"
-    " [--model FILE] [--from-rig FILE] [--save FILE] [--json]\n"
-    "  lengths in metres (hand length 0.12 .. 0.25)\n"
-    "  --preset paper: the paper's hand (pads square to the flexion plane, a flat palm); the default\n"
-    "    anatomical hand turns the finger pads toward the thumb and arches the knuckles\n"
-    "  --from-rig FILE: the hand of a rig's bind pose (a glTF .glb/.gltf with WebXR hand joint names,\n"
-    "    or a joint list): its knuckles and bone lengths, the default joint axes and limits";
+static const char *const NOTES =
+    "The default anatomical hand turns the finger pads toward the thumb and arches the knuckles.\n"
+    "--from-rig reads a glTF .glb/.gltf with WebXR hand joint names, or a joint list.";
 
 static cJSON *digit_json(const hands_hand_model *m, hands_finger f)
 {
@@ -79,33 +74,26 @@ int cli_cmd_model(int argc, char **argv)
     hand_cli h;
     hand_cli_init(&h);
     const char *save = NULL, *rig = NULL;
-    for (int i = 1; i < argc; i++) {
-        int r = hand_cli_option(&h, argc, argv, &i, USAGE);
-        if (r < 0)
-            return CLI_EXIT_USAGE;
-        if (r > 0)
-            continue;
-        if (!strcmp(argv[i], "--save")) {
-            if (!(save = cli_take_string(argc, argv, &i)))
-                return cli_usage_text(USAGE, "--save needs a file");
-        } else if (!strcmp(argv[i], "--from-rig")) {
-            if (!(rig = cli_take_string(argc, argv, &i)))
-                return cli_usage_text(USAGE, "--from-rig needs a file");
-        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: %s\n", USAGE);
-            return CLI_EXIT_OK;
-        } else {
-            return cli_usage_text(USAGE, "unknown argument '%s'", argv[i]);
-        }
-    }
+    cli_group hand = hand_cli_options(&h);
+    const cli_option options[] = {
+        {.kind = CLI_GROUP, .group = hand.options},
+        {"--from-rig FILE", CLI_STRING, CLI_DEST(rig),
+         "the hand of a rig's bind pose: its knuckles and bone lengths, the default axes and limits"},
+        {"--save FILE", CLI_STRING, CLI_DEST(save), "write the model to FILE (hands.hand-model)"},
+        CLI_JSON_OPTION(h.json),
+        {NULL}};
+    const cli_command cmd = {"model", .about = cli_about("model"), .notes = NOTES, .options = options};
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc >= 0)
+        return rc;
     if (rig && (h.model_path || h.size_given))
-        return cli_usage_text(USAGE, "--from-rig takes its sizes from the rig: no --model, --hand-length or --hand-breadth");
+        return cli_usage(&cmd, "--from-rig takes its sizes from the rig: no --model, --hand-length or --hand-breadth");
     int mrc = 0;
-    hands_hand_model *m = rig ? rig_cli_model(rig, &h, &mrc) : hand_cli_model(&h, USAGE, &mrc);
+    hands_hand_model *m = rig ? rig_cli_model(rig, &h, &mrc) : hand_cli_model(&h, &cmd, &mrc);
     if (!m)
         return mrc;
     hands_error err;
-    int rc = CLI_EXIT_OK;
+    rc = CLI_EXIT_OK;
     if (save && hands_hand_model_save(m, save, &err) != HANDS_OK)
         rc = cli_fail(&err);
     if (rc == CLI_EXIT_OK && h.json) {

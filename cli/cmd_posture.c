@@ -1,130 +1,41 @@
 /* hands posture: system postures, the posture library, and group control (paper section 3). */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "posture_cli.h"
 #include "rig_cli.h"
 
-static const char *const USAGE =
-    "hands posture [--library FILE] [--hand-length L] [--hand-breadth B] [--side left|right] [--preset P]"
-    " [--model FILE] [--json] COMMAND\n"
-    "  list | show NAME | pinch TI|TM|TR|TL | spreads\n"
-    "  save NAME (--from POSTURE | --angles q1 .. q21) [--overwrite] [--description TEXT]\n"
-    "  delete NAME | rename OLD NEW [--overwrite]\n"
-    "  close|open|spread --group LETTERS --amount A [--from POSTURE] [--save NAME]\n"
-    "  paste POSTURE --group LETTERS [--from POSTURE] [--save NAME]\n"
-    "  export NAME -o FILE.glb|FILE.bvh [--from POSTURE] [--duration S] [--fps N] [--from-rig RIG]\n"
-    "    (an animation from --from (rest) to NAME, the arm at rest: glTF with the WebXR hand's skin\n"
-    "    when the model is the rig's (--from-rig data/generic-hand/right.glb), else its own joints)\n"
-    "  import FILE [--name NAME] [--fit-size]   (a glTF .glb/.gltf rig with WebXR hand joint names, or\n"
-    "    a joint list as 'show --json' writes it: fits the angles, --fit-size the hand's size too,\n"
-    "    reports the residual of every joint (m); --name saves the posture)\n"
-    "  angles: thumb q1..q5, then index, middle, ring, little q1..q4 (rad); groups from TIMRL;\n"
-    "  amounts in [-1, 1]: close 0 rest .. 1 fist, open 0 rest .. 1 flat (negative: the other way),\n"
-    "  spread 1 fans the group out, -1 draws it in (rules in include/hands/pose.h)";
+static const char *const NOTES =
+    "Angles: thumb q1..q5, then index, middle, ring, little q1..q4 (rad); groups from TIMRL.\n"
+    "Amounts in [-1, 1]: close 0 rest .. 1 fist, open 0 rest .. 1 flat (negative: the other way),\n"
+    "spread 1 fans the group out, -1 draws it in (rules in include/hands/pose.h).\n"
+    "export writes glTF with the WebXR hand's skin when the model is the rig's\n"
+    "(--from-rig data/generic-hand/right.glb), else with the model's own joints.\n"
+    "import reads a glTF .glb/.gltf rig with WebXR hand joint names, or a joint list as\n"
+    "'show --json' writes it.";
 
-/* ---- arguments ---------------------------------------------------------------------------- */
-
-static int take_value(int argc, char **argv, int *i, const char **out)
-{
-    const char *o = argv[*i];
-    if (!(*out = cli_take_string(argc, argv, i)))
-        return cli_usage_text(USAGE, "%s needs a value", o);
-    return 0;
-}
-
-static int parse_option(int argc, char **argv, int *i, posture_args *a)
-{
-    const char *o = argv[*i];
-    if (!strcmp(o, "--library"))
-        return take_value(argc, argv, i, &a->library);
-    if (!strcmp(o, "--from"))
-        return take_value(argc, argv, i, &a->from);
-    if (!strcmp(o, "--save"))
-        return take_value(argc, argv, i, &a->save);
-    if (!strcmp(o, "--description"))
-        return take_value(argc, argv, i, &a->description);
-    if (!strcmp(o, "--group"))
-        return take_value(argc, argv, i, &a->group);
-    if (!strcmp(o, "--name"))
-        return take_value(argc, argv, i, &a->name);
-    if (!strcmp(o, "--from-rig"))
-        return take_value(argc, argv, i, &a->rig);
-    int x = posture_export_option(argc, argv, i, a, USAGE);
-    if (x)
-        return x == 1 ? 0 : x;
-    if (!strcmp(o, "--fit-size")) {
-        a->fit_size = 1;
-        return 0;
-    }
-    if (!strcmp(o, "--overwrite")) {
-        a->overwrite = 1;
-        return 0;
-    }
-    if (!strcmp(o, "--amount")) {
-        if (cli_take_doubles(argc, argv, i, 1, &a->amount) != 0)
-            return cli_usage_text(USAGE, "--amount needs a number");
-        a->has_amount = 1;
-        return 0;
-    }
-    if (!strcmp(o, "--angles")) {
-        double v[HANDS_HAND_DOF + 1];
-        int n = cli_take_some_doubles(argc, argv, i, HANDS_HAND_DOF + 1, v);
-        if (n != HANDS_HAND_DOF)
-            return cli_usage_text(USAGE, "--angles takes %d angles (thumb q1..q5, then index .. little q1..q4), got %d%s",
-                             HANDS_HAND_DOF, n, n > HANDS_HAND_DOF ? " or more" : "");
-        memcpy(a->angles, v, sizeof a->angles);
-        a->has_angles = 1;
-        return 0;
-    }
-    return cli_usage_text(USAGE, "unknown option '%s'", o);
-}
-
-/* 0 to go on, -1 after --help, else an exit code. Options may come before or after the words. */
-static int parse(int argc, char **argv, posture_args *a)
-{
-    memset(a, 0, sizeof *a);
-    hand_cli_init(&a->hand);
-    for (int i = 1; i < argc; i++) {
-        int r = hand_cli_option(&a->hand, argc, argv, &i, USAGE);
-        if (r < 0)
-            return CLI_EXIT_USAGE;
-        if (r > 0)
-            continue;
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: %s\n", USAGE);
-            return -1;
-        }
-        if (!strncmp(argv[i], "--", 2) || !strcmp(argv[i], "-o")) {
-            int rc = parse_option(argc, argv, &i, a);
-            if (rc)
-                return rc;
-            continue;
-        }
-        if (a->nwords == POSTURE_MAX_WORDS)
-            return cli_usage_text(USAGE, "unexpected argument '%s'", argv[i]);
-        a->words[a->nwords++] = argv[i];
-    }
-    if (a->nwords == 0)
-        return cli_usage_text(USAGE, "a command is required (list, show, save, delete, rename, close, open, spread,"
-                                " paste, pinch, spreads, import, export)");
-    if (a->rig && (a->hand.model_path || a->hand.size_given))
-        return cli_usage_text(USAGE, "--from-rig takes its sizes from the rig: no --model, --hand-length or --hand-breadth");
-    return 0;
-}
-
-/* The number of words (command included) a command takes, or -1 for an unknown command. */
-static int words_of(const char *cmd)
-{
-    static const struct { const char *name; int words; } table[] = {
-        {"list", 1}, {"spreads", 1}, {"show", 2}, {"pinch", 2}, {"save", 2}, {"delete", 2},
-        {"rename", 3}, {"close", 1}, {"open", 1}, {"spread", 1}, {"paste", 2},
-        {"import", 2}, {"export", 2}};
-    for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
-        if (!strcmp(cmd, table[i].name))
-            return table[i].words;
-    return -1;
-}
+/* The table's order is the enum's, which run() dispatches on. */
+enum { LIST, SHOW, SAVE, DELETE, RENAME, CLOSE, OPEN, SPREAD, PASTE, PINCH, SPREADS, IMPORT, EXPORT };
+#define OPTIONS(...) ((const char *const[]){__VA_ARGS__, NULL})
+static const cli_subcommand subcommands[] = {
+    {"list", NULL, 0, NULL, "the system postures and the library's"},
+    {"show", "NAME", 1, NULL, "a posture's angles and tips (--json: the 26 WebXR / OpenXR joint poses too)"},
+    {"save", "NAME", 1, OPTIONS("--from", "--angles", "--overwrite", "--description"),
+     "store a posture (exactly one of --from and --angles) in the library"},
+    {"delete", "NAME", 1, NULL, "remove a posture from the library"},
+    {"rename", "OLD NEW", 2, OPTIONS("--overwrite"), "rename a posture of the library"},
+    {"close", NULL, 0, OPTIONS("--group", "--amount", "--from", "--save"), "close the group's fingers"},
+    {"open", NULL, 0, OPTIONS("--group", "--amount", "--from", "--save"), "open the group's fingers"},
+    {"spread", NULL, 0, OPTIONS("--group", "--amount", "--from", "--save"), "fan the group's fingers out"},
+    {"paste", "POSTURE", 1, OPTIONS("--group", "--from", "--save"), "the group's angles from POSTURE"},
+    {"pinch", "TI|TM|TR|TL", 1, NULL, "a relaxed pinch, with its tip gap"},
+    {"spreads", NULL, 0, NULL, "the maximum spread of each thumb-finger pair"},
+    {"import", "FILE", 1, OPTIONS("--name", "--fit-size"),
+     "a hand pose from a rig, fitted: the angles and the residual of every joint (m)"},
+    {"export", "NAME", 1, OPTIONS("--output", "--from", "--duration", "--fps"),
+     "an animation from --from (rest) to NAME, the arm at rest, as .glb or .bvh"},
+    {NULL}};
 
 /* ---- library helpers ---------------------------------------------------------------------- */
 
@@ -179,13 +90,13 @@ int posture_resolve(const posture_ctx *c, const char *name, posture_view *v, cha
     return resolve(c, name, v, desc, desc_cap);
 }
 
-int posture_check_new_name(const char *name)
+int posture_check_new_name(const posture_ctx *c, const char *name)
 {
     hands_error err;
     if (hands_posture_name_check(name, &err) != HANDS_OK)
-        return cli_usage_text(USAGE, "'%s': %s", name, err.message);
+        return cli_usage(c->a->cmd, "'%s': %s", name, err.message);
     if (hands_posture_name_reserved(name))
-        return cli_usage_text(USAGE, "'%s' is reserved for the system postures (rest, fist, flat, pinch-*)", name);
+        return cli_usage(c->a->cmd, "'%s' is reserved for the system postures (rest, fist, flat, pinch-*)", name);
     return 0;
 }
 
@@ -226,7 +137,7 @@ static int cmd_pinch(const posture_ctx *c, const char *pair)
     unsigned g, fingers;
     if (hands_group_parse(pair, &g, NULL) != HANDS_OK || !(g & HANDS_FINGER_BIT_THUMB) ||
         (fingers = g & ~HANDS_FINGER_BIT_THUMB) == 0 || (fingers & (fingers - 1)) != 0)
-        return cli_usage_text(USAGE, "pinch takes TI, TM, TR or TL, not '%s'", pair);
+        return cli_usage(c->a->cmd, "pinch takes TI, TM, TR or TL, not '%s'", pair);
     char letters[8];
     snprintf(name, sizeof name, "pinch-%s", hands_group_format(g, letters));
     return cmd_show(c, name);
@@ -296,8 +207,8 @@ static int cmd_save(const posture_ctx *c, const char *name)
 {
     const posture_args *a = c->a;
     if (!!a->from == !!a->has_angles)
-        return cli_usage_text(USAGE, "save needs exactly one of --from POSTURE and --angles q1 .. q21");
-    int rc = posture_check_new_name(name);
+        return cli_usage(c->a->cmd, "save needs exactly one of --from POSTURE and --angles q1 .. q21");
+    int rc = posture_check_new_name(c, name);
     if (rc)
         return rc;
     posture_view v;
@@ -351,15 +262,15 @@ static int edit_library(const posture_ctx *c, const char *name, const char *new_
 static int cmd_delete(const posture_ctx *c, const char *name)
 {
     if (hands_system_posture_from_name(name, NULL))
-        return cli_usage_text(USAGE, "'%s' is a system posture; it cannot be deleted", name);
+        return cli_usage(c->a->cmd, "'%s' is a system posture; it cannot be deleted", name);
     return edit_library(c, name, NULL);
 }
 
 static int cmd_rename(const posture_ctx *c, const char *old_name, const char *new_name)
 {
     if (hands_system_posture_from_name(old_name, NULL))
-        return cli_usage_text(USAGE, "'%s' is a system posture; it cannot be renamed", old_name);
-    int rc = posture_check_new_name(new_name);
+        return cli_usage(c->a->cmd, "'%s' is a system posture; it cannot be renamed", old_name);
+    int rc = posture_check_new_name(c, new_name);
     return rc ? rc : edit_library(c, old_name, new_name);
 }
 
@@ -370,16 +281,14 @@ static int cmd_control(const posture_ctx *c, const char *cmd, const char *source
     unsigned group;
     hands_error err;
     if (!a->group)
-        return cli_usage_text(USAGE, "%s needs --group LETTERS (from TIMRL)", cmd);
+        return cli_usage(c->a->cmd, "%s needs --group LETTERS (from TIMRL)", cmd);
     if (hands_group_parse(a->group, &group, &err) != HANDS_OK)
-        return cli_usage_text(USAGE, "--group: %s", err.message);
+        return cli_usage(c->a->cmd, "--group: %s", err.message);
     int paste = !strcmp(cmd, "paste"), spread = !strcmp(cmd, "spread");
     if (!paste && !a->has_amount)
-        return cli_usage_text(USAGE, "%s needs --amount A", cmd);
-    if (!paste && !(a->amount >= -1 && a->amount <= 1))
-        return cli_usage_text(USAGE, "--amount %g is outside [-1, 1]", a->amount);
+        return cli_usage(c->a->cmd, "%s needs --amount A", cmd);
     if (a->save) {
-        int rc = posture_check_new_name(a->save);
+        int rc = posture_check_new_name(c, a->save);
         if (rc)
             return rc;
     }
@@ -424,42 +333,54 @@ static int cmd_control(const posture_ctx *c, const char *cmd, const char *source
 
 static int run(posture_ctx *c)
 {
-    const posture_args *a = c->a;
-    const char *cmd = a->words[0];
-    int want = words_of(cmd);
-    if (want < 0)
-        return cli_usage_text(USAGE, "unknown command '%s'", cmd);
-    if (a->nwords != want)
-        return cli_usage_text(USAGE, "%s takes %d argument%s, got %d", cmd, want - 1, want == 2 ? "" : "s", a->nwords - 1);
-    if (!strcmp(cmd, "list"))
-        return cmd_list(c);
-    if (!strcmp(cmd, "spreads"))
-        return cmd_spreads(c);
-    if (!strcmp(cmd, "show"))
-        return cmd_show(c, a->words[1]);
-    if (!strcmp(cmd, "pinch"))
-        return cmd_pinch(c, a->words[1]);
-    if (!strcmp(cmd, "save"))
-        return cmd_save(c, a->words[1]);
-    if (!strcmp(cmd, "delete"))
-        return cmd_delete(c, a->words[1]);
-    if (!strcmp(cmd, "rename"))
-        return cmd_rename(c, a->words[1], a->words[2]);
-    if (!strcmp(cmd, "import"))
-        return posture_cmd_import(c, a->words[1]);
-    if (!strcmp(cmd, "export"))
-        return posture_cmd_export(c, a->words[1]);
-    return cmd_control(c, cmd, a->words[1]);
+    const char *const *w = c->a->words;
+    switch (c->a->command) {
+    case LIST: return cmd_list(c);
+    case SPREADS: return cmd_spreads(c);
+    case SHOW: return cmd_show(c, w[1]);
+    case PINCH: return cmd_pinch(c, w[1]);
+    case SAVE: return cmd_save(c, w[1]);
+    case DELETE: return cmd_delete(c, w[1]);
+    case RENAME: return cmd_rename(c, w[1], w[2]);
+    case IMPORT: return posture_cmd_import(c, w[1]);
+    case EXPORT: return posture_cmd_export(c, w[1]);
+    default: return cmd_control(c, w[0], w[1]);
+    }
 }
 
 int cli_cmd_posture(int argc, char **argv)
 {
     posture_args a;
-    int rc = parse(argc, argv, &a);
-    if (rc != 0)
-        return rc < 0 ? CLI_EXIT_OK : rc;
-    if (words_of(a.words[0]) < 0)
-        return cli_usage_text(USAGE, "unknown command '%s'", a.words[0]);
+    memset(&a, 0, sizeof a);
+    hand_cli_init(&a.hand);
+    cli_group hand = hand_cli_options(&a.hand);
+    const cli_option options[] = {
+        {"--library FILE", CLI_STRING, CLI_DEST(a.library), "the library (default $XDG_DATA_HOME/hands/postures.json)"},
+        {.kind = CLI_GROUP, .group = hand.options},
+        {"--from-rig RIG", CLI_STRING, CLI_DEST(a.rig), "the hand model built from a rig"},
+        CLI_JSON_OPTION(a.hand.json),
+        {"--from POSTURE", CLI_STRING, CLI_DEST(a.from), "the posture to start from (default rest)"},
+        {"--angles Q1 .. Q21", CLI_DOUBLES, CLI_DEST(a.angles), "a posture's 21 angles (rad)", .seen = &a.has_angles},
+        {"--overwrite", CLI_FLAG, CLI_DEST(a.overwrite), "replace a posture of the same name"},
+        {"--description TEXT", CLI_STRING, CLI_DEST(a.description), "stored with the posture"},
+        {"--group LETTERS", CLI_STRING, CLI_DEST(a.group), "the fingers, from TIMRL"},
+        {"--amount A", CLI_DOUBLE, CLI_DEST(a.amount), "how far", .min = -1, .max = 1, .seen = &a.has_amount},
+        {"--save NAME", CLI_STRING, CLI_DEST(a.save), "store the result under NAME"},
+        {"--name NAME", CLI_STRING, CLI_DEST(a.name), "store the imported posture under NAME"},
+        {"--fit-size", CLI_FLAG, CLI_DEST(a.fit_size), "fit the default hand's length and breadth too"},
+        {"--output FILE.glb|FILE.bvh", CLI_STRING, CLI_DEST(a.output), "the animation's file", .alias = "-o"},
+        {"--duration S", CLI_DOUBLE, CLI_DEST(a.duration), "the animation's length (s; default 1)", CLI_POSITIVE},
+        {"--fps N", CLI_DOUBLE, CLI_DEST(a.fps), "its frames per second (default 30)", CLI_POSITIVE},
+        {NULL}};
+    const cli_command cmd = {"posture", "COMMAND", cli_about("posture"), NOTES, options, .words = a.words,
+                             .max_words = POSTURE_MAX_WORDS, .word_count = &a.nwords, .subcommands = subcommands,
+                             .subcommand = &a.command};
+    a.cmd = &cmd;
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc >= 0)
+        return rc;
+    if (a.rig && (a.hand.model_path || a.hand.size_given))
+        return cli_usage(&cmd, "--from-rig takes its sizes from the rig: no --model, --hand-length or --hand-breadth");
     posture_ctx c;
     memset(&c, 0, sizeof c);
     c.a = &a;
@@ -469,7 +390,7 @@ int cli_cmd_posture(int argc, char **argv)
     } else if (hands_posture_library_default_path(c.library, sizeof c.library, &err) != HANDS_OK) {
         return cli_fail(&err);
     }
-    c.model = a.rig ? rig_cli_model(a.rig, &a.hand, &rc) : hand_cli_model(&a.hand, USAGE, &rc);
+    c.model = a.rig ? rig_cli_model(a.rig, &a.hand, &rc) : hand_cli_model(&a.hand, &cmd, &rc);
     if (!c.model)
         return rc;
     posture_system sys = {0};

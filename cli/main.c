@@ -26,6 +26,14 @@ static const command commands[] = {
     {"render", cli_cmd_render, "pictures of a .glb or a scene: views side by side, PNG frames, video"},
 };
 
+const char *cli_about(const char *name)
+{
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (!strcmp(name, commands[i].name))
+            return commands[i].summary;
+    return NULL;
+}
+
 static void usage(FILE *f)
 {
     fprintf(f, "usage: hands COMMAND [options] [--json]\n\ncommands:\n");

@@ -13,14 +13,16 @@ typedef struct posture_args {
     const char *library;        /* --library FILE (NULL: the default path) */
     const char *words[POSTURE_MAX_WORDS]; /* subcommand and its positional arguments */
     int nwords;
+    int command;                /* the subcommand: its index in cmd_posture.c's table */
     const char *from, *save, *description, *group;
     const char *name;           /* import --name NAME */
     double amount, angles[HANDS_HAND_DOF];
-    int has_amount, has_angles, overwrite;
-    int fit_size;               /* import --fit-size */
+    bool has_amount, has_angles, overwrite;
+    bool fit_size;              /* import --fit-size */
     const char *output;         /* export -o FILE */
     const char *rig;            /* --from-rig RIG: the hand model built from a rig */
     double duration, fps;       /* export --duration S, --fps N (0: not given) */
+    const cli_command *cmd;     /* the command's table, for usage errors after parsing */
 } posture_args;
 
 /* The system postures, computed on first use (list, delete, rename and save --angles need none). */
@@ -49,7 +51,7 @@ typedef struct posture_view {
 
 /* A name the library may take, checked before any file is touched: prints the usage error and
  * returns CLI_EXIT_USAGE if not, else 0. */
-int posture_check_new_name(const char *name);
+int posture_check_new_name(const posture_ctx *c, const char *name);
 
 /* Stores angles[21] under name in c's library as `posture save` does (lock, put, commit; with
  * --description and --overwrite); 0, or the exit code after printing the error. */
@@ -61,10 +63,6 @@ int posture_resolve(const posture_ctx *c, const char *name, posture_view *v, cha
 
 /* `hands posture export NAME -o FILE` (posture_export.c). */
 int posture_cmd_export(const posture_ctx *c, const char *name);
-
-/* Parses the options only export takes (-o, --duration, --fps): 1 when argv[*i] was one (and
- * consumed), 0 when not, CLI_EXIT_USAGE after a usage error. */
-int posture_export_option(int argc, char **argv, int *i, posture_args *a, const char *usage);
 
 /* `hands posture import FILE` (posture_import.c). */
 int posture_cmd_import(const posture_ctx *c, const char *file);

@@ -10,28 +10,6 @@
 #define DEFAULT_DURATION 1.0 /* s */
 #define DEFAULT_FPS 30.0
 
-int posture_export_option(int argc, char **argv, int *i, posture_args *a, const char *usage)
-{
-    const char *o = argv[*i];
-    if (!strcmp(o, "-o") || !strcmp(o, "--output")) {
-        if (!(a->output = cli_take_string(argc, argv, i)))
-            return cli_usage_text(usage, "%s needs a file (.glb or .bvh)", o);
-        return 1;
-    }
-    double *v = !strcmp(o, "--duration") ? &a->duration : !strcmp(o, "--fps") ? &a->fps : NULL;
-    if (!v)
-        return 0;
-    if (cli_take_doubles(argc, argv, i, 1, v) != 0 || !(*v > 0))
-        return cli_usage_text(usage, "%s needs a positive number", o);
-    return 1;
-}
-
-static int ends_with(const char *s, const char *tail)
-{
-    size_t n = strlen(s), m = strlen(tail);
-    return n >= m && !strcmp(s + n - m, tail);
-}
-
 /* Minimum-jerk easing (Flash & Hogan 1985): 0 -> 1 with zero speed and acceleration at both ends. */
 static double ease(double t) { return t * t * t * (10 + t * (-15 + 6 * t)); }
 
@@ -59,8 +37,7 @@ static int make_timeline(const posture_ctx *c, const hands_arm_model *arm, const
     double duration = a->duration > 0 ? a->duration : DEFAULT_DURATION, fps = a->fps > 0 ? a->fps : DEFAULT_FPS;
     double frames = floor(duration * fps + 0.5) + 1;
     if (frames > HANDS_TIMELINE_MAX_FRAMES)
-        return cli_usage_text("hands posture export NAME -o FILE [--duration S] [--fps N]",
-                         "--duration x --fps gives %.0f frames, over %d", frames, HANDS_TIMELINE_MAX_FRAMES);
+        return cli_usage(a->cmd, "--duration x --fps gives %.0f frames, over %d", frames, HANDS_TIMELINE_MAX_FRAMES);
     hands_error err;
     hands_arm_state rest = hands_arm_state_rest(arm);
     hands_arm_pose pose;
@@ -153,13 +130,11 @@ static int resolve(const posture_ctx *c, const char *name, posture_view *v)
 int posture_cmd_export(const posture_ctx *c, const char *name)
 {
     const posture_args *a = c->a;
-    const char *usage = "hands posture export NAME -o FILE.glb|FILE.bvh [--from POSTURE] [--duration S] [--fps N]"
-                        " [--model FILE | --from-rig RIG]";
     if (!a->output)
-        return cli_usage_text(usage, "export needs -o FILE (.glb or .bvh)");
-    int glb = ends_with(a->output, ".glb"), bvh = ends_with(a->output, ".bvh");
+        return cli_usage(a->cmd, "export needs -o FILE (.glb or .bvh)");
+    int glb = cli_ends_with(a->output, ".glb"), bvh = cli_ends_with(a->output, ".bvh");
     if (!glb && !bvh)
-        return cli_usage_text(usage, "-o %s: the file name must end in .glb or .bvh", a->output);
+        return cli_usage(a->cmd, "-o %s: the file name must end in .glb or .bvh", a->output);
     const char *from = a->from ? a->from : "rest";
     posture_view to_v, from_v;
     int rc = resolve(c, name, &to_v);

@@ -59,13 +59,11 @@ static void print_text(const posture_ctx *c, const char *file, hands_side side, 
 int posture_cmd_import(const posture_ctx *c, const char *file)
 {
     const posture_args *a = c->a;
-    static const char *const USAGE = "hands posture [--library FILE] [--side left|right] [--model FILE] import FILE"
-                                     " [--name NAME] [--fit-size] [--json]";
     if (a->fit_size && (a->hand.model_path || a->hand.size_given))
-        return cli_usage_text(USAGE, "--fit-size fits the default model's length and breadth; it takes no --model,"
+        return cli_usage(a->cmd, "--fit-size fits the default model's length and breadth; it takes no --model,"
                                 " --hand-length or --hand-breadth");
     int rc;
-    if (a->name && (rc = posture_check_new_name(a->name)) != 0)
+    if (a->name && (rc = posture_check_new_name(c, a->name)) != 0)
         return rc;
     hands_side side;
     hands_rig_joints palm;
