@@ -1,5 +1,6 @@
 #include "arm_args.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -9,34 +10,20 @@ void cli_arm_args_init(cli_arm_args *a)
     a->side = -1;
 }
 
-int cli_arm_args_take(cli_arm_args *a, int argc, char **argv, int *i, const char *usage)
+cli_group cli_arm_options(cli_arm_args *a)
 {
-    const char *opt = argv[*i];
-    if (!strcmp(opt, "--model")) {
-        if (!(a->model_file = cli_take_string(argc, argv, i)))
-            return cli_usage_text(usage, "--model needs a file"), -1;
-    } else if (!strcmp(opt, "--stature")) {
-        if (cli_take_doubles(argc, argv, i, 1, &a->stature) != 0 || a->stature <= 0)
-            return cli_usage_text(usage, "--stature needs a positive height in metres"), -1;
-    } else if (!strcmp(opt, "--shoulder")) {
-        if (cli_take_doubles(argc, argv, i, 3, a->shoulder) != 0)
-            return cli_usage_text(usage, "--shoulder needs three numbers X Y Z (m)"), -1;
-        a->has_shoulder = 1;
-    } else if (!strcmp(opt, "--side")) {
-        const char *s = cli_take_string(argc, argv, i);
-        if (s && !strcmp(s, "right"))
-            a->side = HANDS_ARM_RIGHT;
-        else if (s && !strcmp(s, "left"))
-            a->side = HANDS_ARM_LEFT;
-        else
-            return cli_usage_text(usage, "--side needs left or right"), -1;
-    } else {
-        return 0;
-    }
-    return 1;
+    const cli_option t[] = {
+        {"--model FILE", CLI_STRING, CLI_DEST(a->model_file), "an arm model file (hands.arm-model)"},
+        {"--stature H", CLI_DOUBLE, CLI_DEST(a->stature),
+         "the body's height (m; default 1.75): the arm's lengths follow it", CLI_POSITIVE},
+        {"--shoulder X Y Z", CLI_DOUBLES, CLI_DEST(a->shoulder), "the shoulder (m, world)", .seen = &a->has_shoulder},
+        {"--side", CLI_ENUM, CLI_DEST(a->side), "which arm (default right; a left one gets the mirrored shoulder)",
+         .names = cli_side_names, .values = cli_side_values},
+    };
+    return cli_group_of(t, sizeof t / sizeof t[0]);
 }
 
-int cli_arm_model(const cli_arm_args *a, const char *usage, hands_arm_model **m)
+int cli_arm_model(const cli_arm_args *a, const cli_command *cmd, hands_arm_model **m)
 {
     hands_arm_params p = hands_arm_params_defaults();
     hands_error err;
@@ -51,6 +38,6 @@ int cli_arm_model(const cli_arm_args *a, const char *usage, hands_arm_model **m)
     if (a->has_shoulder)
         p.shoulder.pos = (hands_vec3){a->shoulder[0], a->shoulder[1], a->shoulder[2]};
     if (hands_arm_model_create(&p, m, &err) != HANDS_OK)
-        return a->model_file ? cli_fail(&err) : cli_usage_text(usage, "%s", err.message);
+        return a->model_file ? cli_fail(&err) : cli_usage(cmd, "%s", err.message);
     return CLI_EXIT_OK;
 }

@@ -4,18 +4,12 @@
 
 #include "arm_args.h"
 
-#define USAGE "hands arm-fk --angles Q1 Q2 Q3 Q4 Q5 Q6 Q7 " CLI_ARM_MODEL_USAGE " [--json]"
-
-static void help(void)
-{
-    printf("usage: %s\n\n"
-           "Forward kinematics of the arm: angles in radians, in the order shoulder-flexion,\n"
-           "shoulder-abduction, shoulder-rotation, elbow-flexion, forearm-pronation, wrist-flexion,\n"
-           "wrist-deviation (all 0: the arm hangs down, palm to the thigh, thumb forward).\n"
-           "Prints the palm frame (position = wrist centre, m; orientation w x y z), the elbow and\n"
-           "wrist centres in the world, and whether the angles are within the joint limits.\n",
-           USAGE);
-}
+static const char *const NOTES =
+    "Angles in radians, in the order shoulder-flexion, shoulder-abduction, shoulder-rotation,\n"
+    "elbow-flexion, forearm-pronation, wrist-flexion, wrist-deviation (all 0: the arm hangs down,\n"
+    "palm to the thigh, thumb forward). Prints the palm frame (position = wrist centre, m;\n"
+    "orientation w x y z), the elbow and wrist centres in the world, and whether the angles are\n"
+    "within the joint limits.";
 
 static cJSON *quat_json(hands_quat q)
 {
@@ -28,31 +22,19 @@ int cli_cmd_arm_fk(int argc, char **argv)
     cli_arm_args a;
     cli_arm_args_init(&a);
     double q[HANDS_ARM_JOINTS];
-    int has_q = 0, json = 0;
-    for (int i = 1; i < argc; i++) {
-        int t = cli_arm_args_take(&a, argc, argv, &i, USAGE);
-        if (t < 0)
-            return CLI_EXIT_USAGE;
-        if (t > 0)
-            continue;
-        if (!strcmp(argv[i], "--angles")) {
-            if (cli_take_doubles(argc, argv, &i, HANDS_ARM_JOINTS, q) != 0)
-                return cli_usage_text(USAGE, "--angles needs seven numbers (rad)");
-            has_q = 1;
-        } else if (!strcmp(argv[i], "--json")) {
-            json = 1;
-        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            help();
-            return CLI_EXIT_OK;
-        } else {
-            return cli_usage_text(USAGE, "unknown option '%s'", argv[i]);
-        }
-    }
-    if (!has_q)
-        return cli_usage_text(USAGE, "--angles is required");
+    bool json = false;
+    cli_group arm = cli_arm_options(&a);
+    const cli_option options[] = {
+        {"--angles Q1 .. Q7", CLI_DOUBLES, CLI_DEST(q), "the arm's joint angles (rad)", .required = true},
+        {.kind = CLI_GROUP, .group = arm.options},
+        CLI_JSON_OPTION(json),
+        {NULL}};
+    const cli_command cmd = {"arm-fk", .about = cli_about("arm-fk"), .notes = NOTES, .options = options};
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc >= 0)
+        return rc;
     hands_arm_model *m;
-    int rc = cli_arm_model(&a, USAGE, &m);
-    if (rc != CLI_EXIT_OK)
+    if ((rc = cli_arm_model(&a, &cmd, &m)) != CLI_EXIT_OK)
         return rc;
     hands_arm_pose ps;
     hands_error err;

@@ -4,18 +4,12 @@
 
 #include "arm_args.h"
 
-#define USAGE "hands arm-ik --position X Y Z --orientation QW QX QY QZ " CLI_ARM_MODEL_USAGE " [--json]"
-
-static void help(void)
-{
-    printf("usage: %s\n\n"
-           "Solves the arm (shoulder 3, elbow, forearm, wrist 2 joints) for a palm pose: the palm\n"
-           "frame's origin (the wrist centre, m) and orientation (unit quaternion w x y z) in the\n"
-           "world (Z up, table top z = 0). Status \"reached\" (within 1e-5 m and 1e-4 rad) or\n"
-           "\"clamped\" (out of reach or beyond the joint limits: the nearest pose found); both\n"
-           "exit 0. The default arm: right, stature 1.75 m, shoulder at (-0.30, -0.15, 0.30).\n",
-           USAGE);
-}
+static const char *const NOTES =
+    "Solves the arm (shoulder 3, elbow, forearm, wrist 2 joints) for a palm pose: the palm\n"
+    "frame's origin (the wrist centre, m) and orientation (unit quaternion w x y z) in the\n"
+    "world (Z up, table top z = 0). Status \"reached\" (within 1e-5 m and 1e-4 rad) or\n"
+    "\"clamped\" (out of reach or beyond the joint limits: the nearest pose found); both\n"
+    "exit 0. The default arm: right, stature 1.75 m, shoulder at (-0.30, -0.15, 0.30).";
 
 static void print_text(const hands_arm_model *m, const hands_arm_ik_result *r)
 {
@@ -56,35 +50,21 @@ int cli_cmd_arm_ik(int argc, char **argv)
     cli_arm_args a;
     cli_arm_args_init(&a);
     double pos[3], rot[4];
-    int has_pos = 0, has_rot = 0, json = 0;
-    for (int i = 1; i < argc; i++) {
-        int t = cli_arm_args_take(&a, argc, argv, &i, USAGE);
-        if (t < 0)
-            return CLI_EXIT_USAGE;
-        if (t > 0)
-            continue;
-        if (!strcmp(argv[i], "--position")) {
-            if (cli_take_doubles(argc, argv, &i, 3, pos) != 0)
-                return cli_usage_text(USAGE, "--position needs three numbers X Y Z (m)");
-            has_pos = 1;
-        } else if (!strcmp(argv[i], "--orientation")) {
-            if (cli_take_doubles(argc, argv, &i, 4, rot) != 0)
-                return cli_usage_text(USAGE, "--orientation needs four numbers QW QX QY QZ");
-            has_rot = 1;
-        } else if (!strcmp(argv[i], "--json")) {
-            json = 1;
-        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            help();
-            return CLI_EXIT_OK;
-        } else {
-            return cli_usage_text(USAGE, "unknown option '%s'", argv[i]);
-        }
-    }
-    if (!has_pos || !has_rot)
-        return cli_usage_text(USAGE, "--position and --orientation are required");
+    bool json = false;
+    cli_group arm = cli_arm_options(&a);
+    const cli_option options[] = {
+        {"--position X Y Z", CLI_DOUBLES, CLI_DEST(pos), "the palm frame's origin (m, world)", .required = true},
+        {"--orientation QW QX QY QZ", CLI_DOUBLES, CLI_DEST(rot), "its orientation (unit quaternion)",
+         .required = true},
+        {.kind = CLI_GROUP, .group = arm.options},
+        CLI_JSON_OPTION(json),
+        {NULL}};
+    const cli_command cmd = {"arm-ik", .about = cli_about("arm-ik"), .notes = NOTES, .options = options};
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc >= 0)
+        return rc;
     hands_arm_model *m;
-    int rc = cli_arm_model(&a, USAGE, &m);
-    if (rc != CLI_EXIT_OK)
+    if ((rc = cli_arm_model(&a, &cmd, &m)) != CLI_EXIT_OK)
         return rc;
     hands_arm_ik_workspace *ws;
     hands_error err;
@@ -102,6 +82,6 @@ int cli_cmd_arm_ik(int argc, char **argv)
     }
     hands_arm_model_destroy(m);
     if (st == HANDS_ERR_INVALID_ARGUMENT) /* a target the library refuses (a non-unit quaternion) */
-        return cli_usage_text(USAGE, "%s", err.message);
+        return cli_usage(&cmd, "%s", err.message);
     return st == HANDS_OK ? CLI_EXIT_OK : cli_fail(&err);
 }
