@@ -31,6 +31,40 @@ _Static_assert((int)HANDS_LEFT == (int)HANDS_ARM_LEFT && (int)HANDS_RIGHT == (in
 
 const char *const cli_finger_names[] = {"thumb", "index", "middle", "ring", "little", NULL};
 
+int cli_object_option(int argc, char **argv, int *i, hands_scene_object *obj, const char *usage)
+{
+    const char *o = argv[*i], *v;
+    if (!strcmp(o, "--units")) {
+        if (hands_length_unit_parse(v = cli_take_string(argc, argv, i), &obj->units, NULL) != HANDS_OK)
+            return cli_usage_text(usage, "--units takes m, cm, mm or in, not '%s'", v ? v : "");
+    } else if (!strcmp(o, "--up")) {
+        v = cli_take_string(argc, argv, i);
+        if (!v || (strcmp(v, "y") && strcmp(v, "z")))
+            return cli_usage_text(usage, "--up takes y or z, not '%s'", v ? v : "");
+        obj->y_up = !strcmp(v, "y");
+    } else if (!strcmp(o, "--scale")) {
+        if (cli_parse_double(v = cli_take_string(argc, argv, i), &obj->scale) || obj->scale <= 0)
+            return cli_usage_text(usage, "--scale takes a positive number, not '%s'", v ? v : "");
+    } else {
+        return 0;
+    }
+    return 1;
+}
+
+static const char *const unit_names[] = {"m", "cm", "mm", "in", NULL}; /* hands_length_unit's order */
+static const char *const up_names[] = {"y", "z", NULL};
+static const int up_values[] = {1, 0}; /* y_up */
+
+cli_group cli_object_options(hands_scene_object *obj)
+{
+    const cli_option t[] = {
+        {"--units", CLI_ENUM, CLI_DEST(obj->units), "the length unit of the mesh file", .names = unit_names},
+        {"--up", CLI_ENUM, CLI_DEST(obj->y_up), "the file's up axis", .names = up_names, .values = up_values},
+        {"--scale S", CLI_DOUBLE, CLI_DEST(obj->scale), "a scale factor after the unit", CLI_POSITIVE},
+    };
+    return cli_group_of(t, sizeof t / sizeof t[0]);
+}
+
 bool cli_ends_with(const char *s, const char *tail)
 {
     size_t n = strlen(s), m = strlen(tail);
@@ -65,24 +99,13 @@ const char *cli_take_string(int argc, char **argv, int *i)
     return argv[*i];
 }
 
-int cli_object_option(int argc, char **argv, int *i, hands_scene_object *obj, const char *usage)
+int cli_file_or_scene(const char **file, const char **scene, const cli_command *cmd)
 {
-    const char *o = argv[*i], *v;
-    if (!strcmp(o, "--units")) {
-        if (hands_length_unit_parse(v = cli_take_string(argc, argv, i), &obj->units, NULL) != HANDS_OK)
-            return cli_usage_text(usage, "--units takes m, cm, mm or in, not '%s'", v ? v : "");
-    } else if (!strcmp(o, "--up")) {
-        v = cli_take_string(argc, argv, i);
-        if (!v || (strcmp(v, "y") && strcmp(v, "z")))
-            return cli_usage_text(usage, "--up takes y or z, not '%s'", v ? v : "");
-        obj->y_up = !strcmp(v, "y");
-    } else if (!strcmp(o, "--scale")) {
-        if (cli_parse_double(v = cli_take_string(argc, argv, i), &obj->scale) || obj->scale <= 0)
-            return cli_usage_text(usage, "--scale takes a positive number, not '%s'", v ? v : "");
-    } else {
-        return 0;
-    }
-    return 1;
+    if (*file && !*scene && cli_ends_with(*file, ".json")) /* a scene given as FILE */
+        *scene = *file, *file = NULL;
+    if (!*file == !*scene)
+        return cli_usage(cmd, *file ? "give FILE or --scene, not both" : "no FILE given");
+    return -1;
 }
 
 cJSON *cli_json_doubles(const double *v, int n)

@@ -36,7 +36,7 @@ const char *cli_take_string(int argc, char **argv, int *i);
 
 /* If argv[*i] is one of the options of a mesh object, --units m|cm|mm|in, --up y|z or
  * --scale S, consumes it and its value into obj and returns 1; returns CLI_EXIT_USAGE after
- * printing a usage error; 0 if argv[*i] is none of them. */
+ * printing a usage error; 0 if argv[*i] is none of them. (hands eval's, until it reads a table.) */
 int cli_object_option(int argc, char **argv, int *i, hands_scene_object *obj, const char *usage);
 
 /* --json, as every command but grasp (whose --json names a file) takes it. */
@@ -50,8 +50,16 @@ extern const int cli_side_values[];
 /* "thumb", "index", "middle", "ring", "little": hands_finger's order. */
 extern const char *const cli_finger_names[];
 
+/* The options of a mesh file: --units m|cm|mm|in, --up y|z, --scale S into obj. */
+cli_group cli_object_options(hands_scene_object *obj);
+
 /* Whether s ends with tail. */
 bool cli_ends_with(const char *s, const char *tail);
+
+/* After the options of a command that takes FILE or --scene SCENE: a FILE ending in .json is the
+ * scene; then exactly one of the two. -1 when fine, else the exit status (the usage error
+ * printed). */
+int cli_file_or_scene(const char **file, const char **scene, const cli_command *cmd);
 
 /* JSON helpers: arrays of doubles and vec3. */
 cJSON *cli_json_doubles(const double *v, int n);

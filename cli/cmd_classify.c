@@ -11,11 +11,9 @@
 #include "hands/classify.h"
 #include "hands/environment.h"
 
-static const char *const USAGE =
-    "hands classify FILE|--scene SCENE [--units m|cm|mm|in] [--scale S] [--up y|z] [--primitive TYPE]\n"
-    "                [--attributes A [B [C]]] [--position X Y Z] [--orientation W X Y Z] [--grid N]\n"
-    "                [--shoulder X Y Z] [--no-parts] [--json]\n"
-    "  --position / --orientation alone force that half of the pose; the other half is fitted";
+static const char *const NOTES = "--position or --orientation alone forces that half of the pose; the other half is fitted.";
+
+static const char *const primitive_names[] = {"block", "sphere", "cylinder", "cone", "torus", NULL}; /* the enum's order */
 
 typedef struct args {
     const char *file, *scene;
@@ -26,12 +24,6 @@ typedef struct args {
     hands_classify_options opts;
 } args;
 
-static bool ends_with(const char *s, const char *suffix)
-{
-    size_t n = strlen(s), k = strlen(suffix);
-    return n >= k && !strcmp(s + n - k, suffix);
-}
-
 /* Returns -1 to go on, otherwise the exit code. */
 static int parse_args(int argc, char **argv, args *a)
 {
@@ -40,74 +32,47 @@ static int parse_args(int argc, char **argv, args *a)
     a->opts = hands_classify_options_defaults();
     a->force.pose = hands_transform_identity();
     int nattr = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = NULL;
-        int k;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: %s\n", USAGE);
-            return CLI_EXIT_OK;
-        } else if (!strcmp(o, "--json")) {
-            a->json = true;
-        } else if (!strcmp(o, "--no-parts")) {
-            a->opts.segment = false;
-        } else if (!strcmp(o, "--scene")) {
-            if (!(a->scene = cli_take_string(argc, argv, &i)))
-                return cli_usage_text(USAGE, "--scene needs a file");
-        } else if ((k = cli_object_option(argc, argv, &i, &a->object, USAGE)) != 0) {
-            if (k != 1)
-                return k;
-        } else if (!strcmp(o, "--grid")) {
-            double g;
-            if (cli_parse_double(v = cli_take_string(argc, argv, &i), &g) || g != (int)g || g < 8 || g > 512)
-                return cli_usage_text(USAGE, "--grid takes a whole number of cells in [8, 512], not '%s'", v ? v : "");
-            a->opts.grid_cells = (int)g;
-        } else if (!strcmp(o, "--primitive")) {
-            if (!hands_primitive_type_parse(v = cli_take_string(argc, argv, &i), &a->force.type))
-                return cli_usage_text(USAGE, "--primitive takes block, sphere, cylinder, cone or torus, not '%s'", v ? v : "");
-            a->force.force_type = true;
-        } else if (!strcmp(o, "--attributes")) {
-            if ((nattr = cli_take_some_doubles(argc, argv, &i, 3, a->force.dims)) == 0)
-                return cli_usage_text(USAGE, "--attributes takes 1 to 3 lengths in metres");
-            a->force.force_dims = true;
-        } else if (!strcmp(o, "--position")) {
-            if (cli_take_doubles(argc, argv, &i, 3, a->position))
-                return cli_usage_text(USAGE, "--position takes three numbers (metres)");
-            a->have_position = true;
-        } else if (!strcmp(o, "--orientation")) {
-            if (cli_take_doubles(argc, argv, &i, 4, a->orientation))
-                return cli_usage_text(USAGE, "--orientation takes four numbers (quaternion w x y z)");
-            a->have_orientation = true;
-        } else if (!strcmp(o, "--shoulder")) {
-            if (cli_take_doubles(argc, argv, &i, 3, a->shoulder))
-                return cli_usage_text(USAGE, "--shoulder takes three numbers (metres)");
-            a->have_shoulder = true;
-        } else if (o[0] == '-' && o[1]) {
-            return cli_usage_text(USAGE, "unknown option '%s'", o);
-        } else if (a->file) {
-            return cli_usage_text(USAGE, "one FILE only ('%s' and '%s')", a->file, o);
-        } else {
-            a->file = o;
-        }
-    }
-    if (a->file && !a->scene && ends_with(a->file, ".json"))
-        a->scene = a->file, a->file = NULL;
-    if (!a->file == !a->scene)
-        return cli_usage_text(USAGE, a->file ? "give FILE or --scene, not both" : "no FILE given");
+    bool no_parts = false;
+    cli_group object = cli_object_options(&a->object);
+    const cli_option options[] = {
+        {"--scene SCENE", CLI_STRING, CLI_DEST(a->scene), "a scene file: its target, and its surfaces"},
+        {.kind = CLI_GROUP, .group = object.options},
+        {"--primitive", CLI_ENUM, CLI_DEST(a->force.type), "force the primitive's type", .names = primitive_names,
+         .seen = &a->force.force_type},
+        {"--attributes A [B [C]]", CLI_SOME_DOUBLES, CLI_DEST(a->force.dims),
+         "force its attributes (m; with --primitive)", .counter = &nattr, .seen = &a->force.force_dims},
+        {"--position X Y Z", CLI_DOUBLES, CLI_DEST(a->position), "force its position (m)", .seen = &a->have_position},
+        {"--orientation W X Y Z", CLI_DOUBLES, CLI_DEST(a->orientation), "force its orientation (quaternion)",
+         .seen = &a->have_orientation},
+        {"--grid N", CLI_INT, CLI_DEST(a->opts.grid_cells), "voxel cells along the longest side", .min = 8, .max = 512},
+        {"--shoulder X Y Z", CLI_DOUBLES, CLI_DEST(a->shoulder), "with --scene: move the scene's shoulder (m)",
+         .seen = &a->have_shoulder},
+        {"--no-parts", CLI_FLAG, CLI_DEST(no_parts), "one primitive for the whole object, no parts"},
+        CLI_JSON_OPTION(a->json),
+        {NULL}};
+    const cli_command cmd = {"classify", "FILE|--scene SCENE", cli_about("classify"), NOTES, options,
+                             .words = &a->file, .max_words = 1};
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc >= 0)
+        return rc;
+    a->opts.segment = !no_parts;
+    if ((rc = cli_file_or_scene(&a->file, &a->scene, &cmd)) >= 0)
+        return rc;
     if (a->force.force_dims && !a->force.force_type)
-        return cli_usage_text(USAGE, "--attributes needs --primitive");
+        return cli_usage(&cmd, "--attributes needs --primitive");
     if (a->force.force_dims && nattr != hands_primitive_attribute_count(a->force.type))
-        return cli_usage_text(USAGE, "a %s takes %d attributes, got %d", hands_primitive_type_name(a->force.type),
+        return cli_usage(&cmd, "a %s takes %d attributes, got %d", hands_primitive_type_name(a->force.type),
                          hands_primitive_attribute_count(a->force.type), nattr);
     if (a->force.force_dims) {
         hands_primitive p = {a->force.type, {a->force.dims[0], a->force.dims[1], a->force.dims[2]}, hands_transform_identity()};
         hands_error err;
         if (hands_primitive_validate(&p, &err) != HANDS_OK)
-            return cli_usage_text(USAGE, "--attributes: %s", err.message);
+            return cli_usage(&cmd, "--attributes: %s", err.message);
     }
     if (a->have_orientation) {
         double *q = a->orientation, n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
         if (n < 1e-9)
-            return cli_usage_text(USAGE, "--orientation: a zero quaternion is no rotation");
+            return cli_usage(&cmd, "--orientation: a zero quaternion is no rotation");
         for (int k = 0; k < 4; k++)
             q[k] /= n;
     }

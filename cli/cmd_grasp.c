@@ -14,22 +14,14 @@
 #include "hands/simulate.h"
 #include "grasp_run.h"
 
-static const char *const USAGE =
-    "hands grasp FILE|--scene SCENE [-o out.glb] [--bvh out.bvh] [--json report.json]\n"
-    "            [--units m|cm|mm|in] [--scale S] [--up y|z] [--goal G] [--mode lateral|palmar|power]\n"
-    "            [--structure NAME] [--pick N] [--fps N] [--duration S] [--lift H] [--place X Y Z]\n"
-    "            [--side left|right] [--hand webxr|default] [--png out.png] [--video out.mp4]\n"
-    "            [--frames DIR] [--validate] [--quiet]\n"
-    "  plans the grasp (hands plan), then approaches, preshapes, closes on the real mesh and holds;\n"
-    "  --lift H raises the object H metres, --place X Y Z then carries its centre there (world, m);\n"
-    "  --duration S sets the transport time (default from the distance); --png: the final grasp\n"
-    "  from three views; --video: an MP4 through ffmpeg; --frames: a PNG per frame; --validate: the\n"
-    "  MuJoCo six-direction hold test and the Ferrari-Canny Q1 into the report; --hand: the WebXR generic hand (default: its skin is drawn in the glTF) or\n"
-    "  the scene's sized model; progress goes to stderr, --quiet silences it";
+static const char *const NOTES =
+    "Plans the grasp (hands plan), then approaches, preshapes, closes on the real mesh and holds.\n"
+    "Progress goes to stderr; --quiet silences it.";
 
 typedef struct args {
     cli_task task;
     const char *glb, *bvh, *json, *png, *video, *frames;
+    double place[3];
     hands_motion_options motion;
     bool quiet, validate;
 } args;
@@ -40,44 +32,32 @@ static int parse_args(int argc, char **argv, args *a)
     cli_task_defaults(&a->task);
     a->task.webxr = 1; /* the hand the glTF's skin is: the contacts it shows are the closing's */
     a->motion = hands_motion_options_defaults();
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = NULL;
-        double d;
-        int k;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: %s\n", USAGE);
-            return CLI_EXIT_OK;
-        } else if (!strcmp(o, "-o") || !strcmp(o, "--bvh") || !strcmp(o, "--json") || !strcmp(o, "--png") ||
-                   !strcmp(o, "--video") || !strcmp(o, "--frames")) {
-            if (!(v = cli_take_string(argc, argv, &i)))
-                return cli_usage_text(USAGE, "%s needs a file", o);
-            const char **to = !strcmp(o, "-o") ? &a->glb : !strcmp(o, "--bvh") ? &a->bvh : !strcmp(o, "--json") ? &a->json
-                              : !strcmp(o, "--png") ? &a->png : !strcmp(o, "--video") ? &a->video : &a->frames;
-            *to = v;
-        } else if (!strcmp(o, "--place")) {
-            double xyz[3];
-            if (cli_take_doubles(argc, argv, &i, 3, xyz) != 0)
-                return cli_usage_text(USAGE, "--place takes X Y Z (m, world)");
-            a->motion.place = true;
-            a->motion.place_at = (hands_vec3){xyz[0], xyz[1], xyz[2]};
-        } else if (!strcmp(o, "--quiet")) {
-            a->quiet = true;
-        } else if (!strcmp(o, "--validate")) {
-            a->validate = true;
-        } else if (!strcmp(o, "--fps") || !strcmp(o, "--duration") || !strcmp(o, "--lift")) {
-            if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || !(d >= 0))
-                return cli_usage_text(USAGE, "%s takes a number >= 0, not '%s'", o, v ? v : "");
-            if (!strcmp(o, "--fps") && !(d >= 1 && d <= 240))
-                return cli_usage_text(USAGE, "--fps takes 1 .. 240, not '%s'", v);
-            *(!strcmp(o, "--fps") ? &a->motion.fps : !strcmp(o, "--duration") ? &a->motion.duration : &a->motion.lift) = d;
-        } else if ((k = cli_task_option(argc, argv, &i, &a->task, USAGE)) != 0) {
-            if (k != 1)
-                return k;
-        } else {
-            return cli_usage_text(USAGE, "unknown option '%s'", o);
-        }
-    }
-    return cli_task_check(&a->task, USAGE);
+    cli_group task = cli_task_options(&a->task), object = cli_object_options(&a->task.object);
+    const cli_option options[] = {
+        {"--output OUT.glb", CLI_STRING, CLI_DEST(a->glb), "the motion as glTF 2.0", .alias = "-o"},
+        {"--bvh OUT.bvh", CLI_STRING, CLI_DEST(a->bvh), "the skeleton's motion as BVH"},
+        {"--json REPORT.json", CLI_STRING, CLI_DEST(a->json), "the report"},
+        {.kind = CLI_GROUP, .group = object.options},
+        {.kind = CLI_GROUP, .group = task.options},
+        {"--fps N", CLI_DOUBLE, CLI_DEST(a->motion.fps), "frames per second (default 30)", .min = 1, .max = 240},
+        {"--duration S", CLI_DOUBLE, CLI_DEST(a->motion.duration), "the transport time (default: from the distance)",
+         CLI_AT_LEAST(0)},
+        {"--lift H", CLI_DOUBLE, CLI_DEST(a->motion.lift), "raise the object H metres after the hold", CLI_AT_LEAST(0)},
+        {"--place X Y Z", CLI_DOUBLES, CLI_DEST(a->place), "then carry its centre there (m)", .seen = &a->motion.place},
+        {"--png OUT.png", CLI_STRING, CLI_DEST(a->png), "the final grasp from three views"},
+        {"--video OUT.mp4", CLI_STRING, CLI_DEST(a->video), "the motion as MP4 (ffmpeg)"},
+        {"--frames DIR", CLI_STRING, CLI_DEST(a->frames), "a PNG per frame"},
+        {"--validate", CLI_FLAG, CLI_DEST(a->validate),
+         "the MuJoCo hold test and the Ferrari-Canny Q1 into the report"},
+        {"--quiet", CLI_FLAG, CLI_DEST(a->quiet), "no progress on stderr"},
+        {NULL}};
+    const cli_command cmd = {"grasp", "FILE|--scene SCENE", cli_about("grasp"), NOTES, options,
+                             .words = &a->task.file, .max_words = 1};
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc >= 0)
+        return rc;
+    a->motion.place_at = (hands_vec3){a->place[0], a->place[1], a->place[2]};
+    return cli_file_or_scene(&a->task.file, &a->task.scene, &cmd);
 }
 
 static double now_ms(void)

@@ -1,26 +1,20 @@
 /* hands mesh-info: import a mesh file and report its geometry, topology and mass properties,
  * and with --index the spatial index the queries use. */
 #define _POSIX_C_SOURCE 200809L
-#include <errno.h>
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "cli.h"
 
-static const char *const USAGE =
-    "hands mesh-info FILE [--units m|cm|mm|in] [--scale S] [--up y|z] [--density D | --mass M]\n"
-    "                [--max-triangles N] [--index] [--json]\n"
-    "  --index also builds the BVH the distance queries use and reports its size and build time";
-
 typedef struct args {
     const char *file;
     hands_import_options import;
     hands_mass_options mass;
-    int json;
-    int index;
+    bool json;
+    bool index;
 } args;
 
 /* The BVH of the mesh and how long its build took. */
@@ -29,79 +23,37 @@ typedef struct index_report {
     double build_ms;
 } index_report;
 
-static int parse_positive(const char *s, double *out)
-{
-    return cli_parse_double(s, out) == 0 && *out > 0 ? 0 : -1;
-}
-
-static int parse_count(const char *s, int *out)
-{
-    if (!s || !*s)
-        return -1;
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (*end || errno || v <= 0 || v > INT_MAX)
-        return -1;
-    *out = (int)v;
-    return 0;
-}
-
 /* Returns -1 to go on, otherwise the exit code. */
 static int parse_args(int argc, char **argv, args *a)
 {
-    a->file = NULL;
+    memset(a, 0, sizeof *a);
     a->import = hands_import_options_defaults();
     a->mass = hands_mass_options_defaults();
-    a->json = 0;
-    a->index = 0;
-    int have_density = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i];
-        const char *v = NULL;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: %s\n", USAGE);
-            return CLI_EXIT_OK;
-        } else if (!strcmp(o, "--json")) {
-            a->json = 1;
-        } else if (!strcmp(o, "--index")) {
-            a->index = 1;
-        } else if (!strcmp(o, "--units")) {
-            if (hands_length_unit_parse(v = cli_take_string(argc, argv, &i), &a->import.units, NULL) != HANDS_OK)
-                return cli_usage_text(USAGE, "--units takes m, cm, mm or in, not '%s'", v ? v : "");
-        } else if (!strcmp(o, "--up")) {
-            v = cli_take_string(argc, argv, &i);
-            if (v && !strcmp(v, "y"))
-                a->import.up = HANDS_UP_Y;
-            else if (v && !strcmp(v, "z"))
-                a->import.up = HANDS_UP_Z;
-            else
-                return cli_usage_text(USAGE, "--up takes y or z, not '%s'", v ? v : "");
-        } else if (!strcmp(o, "--scale")) {
-            if (parse_positive(v = cli_take_string(argc, argv, &i), &a->import.scale))
-                return cli_usage_text(USAGE, "--scale takes a positive number, not '%s'", v ? v : "");
-        } else if (!strcmp(o, "--density")) {
-            if (parse_positive(v = cli_take_string(argc, argv, &i), &a->mass.density))
-                return cli_usage_text(USAGE, "--density takes a positive number (kg/m^3), not '%s'", v ? v : "");
-            have_density = 1;
-        } else if (!strcmp(o, "--mass")) {
-            if (parse_positive(v = cli_take_string(argc, argv, &i), &a->mass.mass))
-                return cli_usage_text(USAGE, "--mass takes a positive number (kg), not '%s'", v ? v : "");
-        } else if (!strcmp(o, "--max-triangles")) {
-            if (parse_count(v = cli_take_string(argc, argv, &i), &a->import.max_triangles))
-                return cli_usage_text(USAGE, "--max-triangles takes a positive whole number, not '%s'", v ? v : "");
-        } else if (o[0] == '-' && o[1]) {
-            return cli_usage_text(USAGE, "unknown option '%s'", o);
-        } else if (a->file) {
-            return cli_usage_text(USAGE, "one FILE only ('%s' and '%s')", a->file, o);
-        } else {
-            a->file = o;
-        }
-    }
+    hands_scene_object obj;
+    hands_scene_object_defaults(&obj);
+    bool have_density = false;
+    cli_group object = cli_object_options(&obj);
+    const cli_option options[] = {
+        {.kind = CLI_GROUP, .group = object.options},
+        {"--density D", CLI_DOUBLE, CLI_DEST(a->mass.density), "the material's density (kg/m^3; default 1000)",
+         CLI_POSITIVE, .seen = &have_density},
+        {"--mass M", CLI_DOUBLE, CLI_DEST(a->mass.mass), "the object's mass (kg), instead of a density", CLI_POSITIVE},
+        {"--max-triangles N", CLI_INT, CLI_DEST(a->import.max_triangles), "refuse more triangles", CLI_AT_LEAST(1)},
+        {"--index", CLI_FLAG, CLI_DEST(a->index), "also build the query BVH: its size and build time"},
+        CLI_JSON_OPTION(a->json),
+        {NULL}};
+    const cli_command cmd = {"mesh-info", "FILE", cli_about("mesh-info"), .options = options, .words = &a->file,
+                             .max_words = 1};
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc >= 0)
+        return rc;
     if (!a->file)
-        return cli_usage_text(USAGE, "no FILE given");
+        return cli_usage(&cmd, "no FILE given");
     if (have_density && a->mass.mass > 0)
-        return cli_usage_text(USAGE, "give --density or --mass, not both");
+        return cli_usage(&cmd, "give --density or --mass, not both");
+    a->import.units = obj.units;
+    a->import.up = obj.y_up ? HANDS_UP_Y : HANDS_UP_Z;
+    a->import.scale = obj.scale;
     return -1;
 }
 

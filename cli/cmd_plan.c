@@ -8,42 +8,9 @@
 #include "plan_cli.h"
 #include "render_cli.h"
 
-static const char *const USAGE =
-    "hands plan FILE|--scene SCENE [--units m|cm|mm|in] [--scale S] [--up y|z] [--goal G]\n"
-    "           [--mode lateral|palmar|power] [--structure NAME] [--pick N]\n"
-    "           [--weight-translation W] [--weight-rotation W] [--first] [--side left|right]\n"
-    "           [--hand webxr|default] [--json] [--sheet OUT.png]\n"
-    "  FILE: a mesh placed on the default scene's table (the default right arm and shoulder);\n"
-    "  --pick N chooses candidate N (it must be feasible) instead of the cheapest;\n"
-    "  cost = W_t x wrist travel (m) + W_r x wrist rotation (rad), defaults 1 and 0.1;\n"
-    "  --first stops testing at the first candidate that passes (the others: untested);\n"
-    "  --sheet writes a contact sheet: a picture of every candidate (hands render)";
-
-static int parse_args(int argc, char **argv, cli_task *t, bool *json, const char **sheet)
-{
-    cli_task_defaults(t);
-    *json = false;
-    *sheet = NULL;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i];
-        int k;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: %s\n", USAGE);
-            return CLI_EXIT_OK;
-        } else if (!strcmp(o, "--json")) {
-            *json = true;
-        } else if (!strcmp(o, "--sheet")) {
-            if (!(*sheet = cli_take_string(argc, argv, &i)))
-                return cli_usage_text(USAGE, "--sheet needs a file (.png)");
-        } else if ((k = cli_task_option(argc, argv, &i, t, USAGE)) != 0) {
-            if (k != 1)
-                return k;
-        } else {
-            return cli_usage_text(USAGE, "unknown option '%s'", o);
-        }
-    }
-    return cli_task_check(t, USAGE);
-}
+static const char *const NOTES =
+    "FILE: a mesh placed on the default scene's table (the default right arm and shoulder).\n"
+    "cost = W_t x wrist travel (m) + W_r x wrist rotation (rad).";
 
 static void print_text(const char *name, const hands_classification *cls, const hands_plan_part *parts,
                        const hands_plan *p)
@@ -71,9 +38,21 @@ static void print_text(const char *name, const hands_classification *cls, const 
 int cli_cmd_plan(int argc, char **argv)
 {
     cli_task t;
-    bool json;
-    const char *sheet;
-    int rc = parse_args(argc, argv, &t, &json, &sheet);
+    cli_task_defaults(&t);
+    bool json = false;
+    const char *sheet = NULL;
+    cli_group task = cli_task_options(&t), object = cli_object_options(&t.object);
+    const cli_option options[] = {
+        {.kind = CLI_GROUP, .group = object.options},
+        {.kind = CLI_GROUP, .group = task.options},
+        CLI_JSON_OPTION(json),
+        {"--sheet OUT.png", CLI_STRING, CLI_DEST(sheet), "a contact sheet: every candidate drawn"},
+        {NULL}};
+    const cli_command cmd = {"plan", "FILE|--scene SCENE", cli_about("plan"), NOTES, options, .words = &t.file,
+                             .max_words = 1};
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc < 0)
+        rc = cli_file_or_scene(&t.file, &t.scene, &cmd);
     if (rc >= 0)
         return rc;
     hands_error err;

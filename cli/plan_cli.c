@@ -1,4 +1,5 @@
 /* The task options, the scene and the plan shared by `hands plan` and `hands grasp`. */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -15,6 +16,40 @@ void cli_task_defaults(cli_task *t)
     t->weight_translation = t->weight_rotation = NAN;
     t->side = -1;
     t->webxr = -1;
+}
+
+static int parse_structure(const char *value, void *dest, char *why, size_t cap)
+{
+    (void)why, (void)cap;
+    return hands_structure_parse(value, dest) ? 0 : -1;
+}
+
+static const char *const mode_names[] = {"lateral", "palmar", "power", NULL};
+static const int mode_values[] = {HANDS_GRASP_MODE_LATERAL, HANDS_GRASP_MODE_PALMAR, HANDS_GRASP_MODE_POWER};
+static const char *const hand_names[] = {"webxr", "default", NULL};
+static const int hand_values[] = {1, 0};
+
+cli_group cli_task_options(cli_task *t)
+{
+    const cli_option o[] = {
+        {"--scene SCENE", CLI_STRING, CLI_DEST(t->scene), "a scene file (docs/scene.md) instead of FILE"},
+        {"--goal G", CLI_STRING, CLI_DEST(t->goal), "what the grasp is for (data/goals.json)"},
+        {"--mode", CLI_ENUM, CLI_DEST(t->mode), "the grasp mode (default: the goal's)", .names = mode_names,
+         .values = mode_values},
+        {"--structure NAME", CLI_CALL, CLI_DEST(t->structure), "the hand structure, pinch-TI .. five-TIMRL or auto",
+         .parse = parse_structure, .takes = "pinch-TI .. five-TIMRL or auto"},
+        {"--pick N", CLI_INT, CLI_DEST(t->pick), "the feasible candidate N instead of the cheapest", CLI_AT_LEAST(0)},
+        {"--weight-translation W", CLI_DOUBLE, CLI_DEST(t->weight_translation),
+         "cost per metre of wrist travel (default 1)", CLI_AT_LEAST(0)},
+        {"--weight-rotation W", CLI_DOUBLE, CLI_DEST(t->weight_rotation),
+         "cost per radian of wrist rotation (default 0.1)", CLI_AT_LEAST(0)},
+        {"--first", CLI_FLAG, CLI_DEST(t->first), "stop testing at the first candidate that passes"},
+        {"--side", CLI_ENUM, CLI_DEST(t->side), "the hand and arm (default: the scene's)", .names = cli_side_names,
+         .values = cli_side_values},
+        {"--hand", CLI_ENUM, CLI_DEST(t->webxr), "the WebXR generic hand, or the scene's sized model",
+         .names = hand_names, .values = hand_values},
+    };
+    return cli_group_of(o, sizeof o / sizeof o[0]);
 }
 
 int cli_task_option(int argc, char **argv, int *i, cli_task *t, const char *usage)
