@@ -29,27 +29,10 @@ const int cli_side_values[] = {HANDS_LEFT, HANDS_RIGHT};
 _Static_assert((int)HANDS_LEFT == (int)HANDS_ARM_LEFT && (int)HANDS_RIGHT == (int)HANDS_ARM_RIGHT,
                "one --side table serves the hand and the arm");
 
-const char *const cli_finger_names[] = {"thumb", "index", "middle", "ring", "little", NULL};
+const char *const cli_hand_names[] = {"webxr", "default", NULL};
+const int cli_hand_values[] = {1, 0};
 
-int cli_object_option(int argc, char **argv, int *i, hands_scene_object *obj, const char *usage)
-{
-    const char *o = argv[*i], *v;
-    if (!strcmp(o, "--units")) {
-        if (hands_length_unit_parse(v = cli_take_string(argc, argv, i), &obj->units, NULL) != HANDS_OK)
-            return cli_usage_text(usage, "--units takes m, cm, mm or in, not '%s'", v ? v : "");
-    } else if (!strcmp(o, "--up")) {
-        v = cli_take_string(argc, argv, i);
-        if (!v || (strcmp(v, "y") && strcmp(v, "z")))
-            return cli_usage_text(usage, "--up takes y or z, not '%s'", v ? v : "");
-        obj->y_up = !strcmp(v, "y");
-    } else if (!strcmp(o, "--scale")) {
-        if (cli_parse_double(v = cli_take_string(argc, argv, i), &obj->scale) || obj->scale <= 0)
-            return cli_usage_text(usage, "--scale takes a positive number, not '%s'", v ? v : "");
-    } else {
-        return 0;
-    }
-    return 1;
-}
+const char *const cli_finger_names[] = {"thumb", "index", "middle", "ring", "little", NULL};
 
 static const char *const unit_names[] = {"m", "cm", "mm", "in", NULL}; /* hands_length_unit's order */
 static const char *const up_names[] = {"y", "z", NULL};

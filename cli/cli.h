@@ -34,11 +34,6 @@ int cli_take_some_doubles(int argc, char **argv, int *i, int max, double *out);
 /* Takes the value after argv[*i] as a string; NULL if missing. */
 const char *cli_take_string(int argc, char **argv, int *i);
 
-/* If argv[*i] is one of the options of a mesh object, --units m|cm|mm|in, --up y|z or
- * --scale S, consumes it and its value into obj and returns 1; returns CLI_EXIT_USAGE after
- * printing a usage error; 0 if argv[*i] is none of them. (hands eval's, until it reads a table.) */
-int cli_object_option(int argc, char **argv, int *i, hands_scene_object *obj, const char *usage);
-
 /* --json, as every command but grasp (whose --json names a file) takes it. */
 #define CLI_JSON_OPTION(flag) {"--json", CLI_FLAG, CLI_DEST(flag), "print one JSON object on stdout"}
 
@@ -46,6 +41,10 @@ int cli_object_option(int argc, char **argv, int *i, hands_scene_object *obj, co
  * both 1, the rights 0). */
 extern const char *const cli_side_names[];
 extern const int cli_side_values[];
+
+/* --hand webxr|default: 1 the WebXR generic hand, 0 the sized default model. */
+extern const char *const cli_hand_names[];
+extern const int cli_hand_values[];
 
 /* "thumb", "index", "middle", "ring", "little": hands_finger's order. */
 extern const char *const cli_finger_names[];

@@ -20,18 +20,14 @@
 
 #include "grasp_run.h"
 
-static const char *const USAGE =
-    "hands eval DIR [--units m|cm|mm|in] [--up y|z] [--scale S | --fit-size L] [--goal G]\n"
-    "               [--side left|right] [--hand webxr|default] [--json out.json|-] [-j N] [--timeout S]\n"
-    "               [--quiet]\n"
-    "  plans, grasps (as hands grasp) and validates (as hands validate) every mesh file in DIR, in\n"
-    "  name order (the extensions the importer reads; other files and folders are skipped), each in\n"
-    "  a child process: -j N at once (default 1), --timeout S seconds each (default 120); --fit-size\n"
-    "  scales each object so that its largest extent is L metres. A progress bar on stderr, then the\n"
-    "  stable and force-closure rates, the mean and worst Q1, the worst penetration, the time per\n"
-    "  object and the failures with their reasons; --json: every object's row and the totals\n"
-    "  (written atomically; '-' prints them instead of the summary). Exit 0 when the run completed,\n"
-    "  failures or not; 1 when DIR cannot be read or holds no mesh";
+static const char *const NOTES =
+    "Plans, grasps (as hands grasp) and validates (as hands validate) every mesh file in DIR, in\n"
+    "name order (the extensions the importer reads; other files and folders are skipped), each in\n"
+    "a child process. A progress bar on stderr, then the stable and force-closure rates, the mean\n"
+    "and worst Q1, the worst penetration, the time per object and the failures with their reasons;\n"
+    "--json: every object's row and the totals (written atomically; '-' prints them instead of the\n"
+    "summary). Exit 0 when the run completed, failures or not; 1 when DIR cannot be read or holds\n"
+    "no mesh.";
 
 #define MAX_JOBS 64
 #define PENETRATION_LIMIT 0.0005 /* m: issue 13's target, the closing's contact tolerance */
@@ -50,59 +46,32 @@ static int parse_args(int argc, char **argv, args *a)
     memset(a, 0, sizeof *a);
     hands_scene_object_defaults(&a->object);
     a->side = -1, a->webxr = 1, a->jobs = 1, a->timeout = 120;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = NULL;
-        double d;
-        int k;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: %s\n", USAGE);
-            return CLI_EXIT_OK;
-        } else if (!strcmp(o, "--json")) {
-            if (!(a->json = cli_take_string(argc, argv, &i)))
-                return cli_usage_text(USAGE, "--json needs a file (or -)");
-        } else if (!strcmp(o, "--goal")) {
-            if (!(a->goal = cli_take_string(argc, argv, &i)))
-                return cli_usage_text(USAGE, "--goal needs a goal's name");
-        } else if (!strcmp(o, "--fit-size")) {
-            if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || !(d > 0 && d <= 10))
-                return cli_usage_text(USAGE, "--fit-size takes a length in (0, 10] m, not '%s'", v ? v : "");
-            a->fit_size = d;
-        } else if (!strcmp(o, "-j") || !strcmp(o, "--jobs")) {
-            if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || d != (int)d || d < 1 || d > MAX_JOBS)
-                return cli_usage_text(USAGE, "%s takes 1 .. %d, not '%s'", o, MAX_JOBS, v ? v : "");
-            a->jobs = (int)d;
-        } else if (!strcmp(o, "--timeout")) {
-            if (cli_parse_double(v = cli_take_string(argc, argv, &i), &d) || !(d > 0 && d <= 86400))
-                return cli_usage_text(USAGE, "--timeout takes seconds in (0, 86400], not '%s'", v ? v : "");
-            a->timeout = d;
-        } else if (!strcmp(o, "--side")) {
-            v = cli_take_string(argc, argv, &i);
-            if (!v || (strcmp(v, "left") && strcmp(v, "right")))
-                return cli_usage_text(USAGE, "--side takes left or right, not '%s'", v ? v : "");
-            a->side = !strcmp(v, "left") ? HANDS_LEFT : HANDS_RIGHT;
-        } else if (!strcmp(o, "--hand")) {
-            v = cli_take_string(argc, argv, &i);
-            if (!v || (strcmp(v, "webxr") && strcmp(v, "default")))
-                return cli_usage_text(USAGE, "--hand takes webxr or default, not '%s'", v ? v : "");
-            a->webxr = !strcmp(v, "webxr");
-        } else if (!strcmp(o, "--quiet")) {
-            a->quiet = true;
-        } else if ((k = cli_object_option(argc, argv, &i, &a->object, USAGE)) != 0) {
-            if (k != 1)
-                return k;
-            a->scale_given |= !strcmp(o, "--scale");
-        } else if (o[0] == '-' && o[1]) {
-            return cli_usage_text(USAGE, "unknown option '%s'", o);
-        } else if (a->dir) {
-            return cli_usage_text(USAGE, "one DIR only ('%s' and '%s')", a->dir, o);
-        } else {
-            a->dir = o;
-        }
-    }
+    cli_group object = cli_object_options(&a->object);
+    cli_group_seen(&object, "--scale", &a->scale_given);
+    const cli_option options[] = {
+        {.kind = CLI_GROUP, .group = object.options},
+        {"--fit-size L", CLI_DOUBLE, CLI_DEST(a->fit_size), "scale each object to a largest extent of L m",
+         .min = 0, .max = 10, .exclusive = true},
+        {"--goal G", CLI_STRING, CLI_DEST(a->goal), "what the grasps are for (data/goals.json)"},
+        {"--side", CLI_ENUM, CLI_DEST(a->side), "the hand and arm (default right)", .names = cli_side_names,
+         .values = cli_side_values},
+        {"--hand", CLI_ENUM, CLI_DEST(a->webxr), "the WebXR generic hand, or the sized model",
+         .names = cli_hand_names, .values = cli_hand_values},
+        {"--json OUT.json|-", CLI_STRING, CLI_DEST(a->json), "every object's row and the totals"},
+        {"--jobs N", CLI_INT, CLI_DEST(a->jobs), "children at once (default 1)", .alias = "-j", .min = 1,
+         .max = MAX_JOBS},
+        {"--timeout S", CLI_DOUBLE, CLI_DEST(a->timeout), "seconds for each object (default 120)", .min = 0,
+         .max = 86400, .exclusive = true},
+        {"--quiet", CLI_FLAG, CLI_DEST(a->quiet), "no progress bar"},
+        {NULL}};
+    const cli_command cmd = {"eval", "DIR", cli_about("eval"), NOTES, options, .words = &a->dir, .max_words = 1};
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc >= 0)
+        return rc;
     if (!a->dir)
-        return cli_usage_text(USAGE, "no DIR given");
+        return cli_usage(&cmd, "no DIR given");
     if (a->fit_size > 0 && a->scale_given)
-        return cli_usage_text(USAGE, "give --scale or --fit-size, not both");
+        return cli_usage(&cmd, "give --scale or --fit-size, not both");
     return -1;
 }
 

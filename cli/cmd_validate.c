@@ -10,14 +10,11 @@
 
 #include "grasp_run.h"
 
-static const char *const USAGE =
-    "hands validate REPORT.json|FILE|--scene SCENE [--json] [--units m|cm|mm|in] [--scale S] [--up y|z]\n"
-    "               [--goal G] [--mode lateral|palmar|power] [--structure NAME] [--pick N]\n"
-    "               [--side left|right] [--hand webxr|default]\n"
-    "  REPORT.json (hands grasp --json): its grasp rebuilt from the scene or mesh file it names and\n"
-    "  validated; FILE or --scene: planned and grasped first (as hands grasp), then validated. The\n"
-    "  MuJoCo six-direction hold test, force closure, Q1, the grasp wrench space's volume, the max\n"
-    "  penetration and the contacts; --json: them as one JSON object (the report's 'validation')";
+static const char *const NOTES =
+    "REPORT.json (hands grasp --json): its grasp rebuilt from the scene or mesh file it names and\n"
+    "validated; FILE or --scene: planned and grasped first (as hands grasp), then validated. The\n"
+    "MuJoCo six-direction hold test, force closure, Q1, the grasp wrench space's volume, the max\n"
+    "penetration and the contacts; --json: them as one JSON object (the report's 'validation').";
 
 typedef struct args {
     cli_task task;
@@ -30,24 +27,19 @@ static int parse_args(int argc, char **argv, args *a)
     memset(a, 0, sizeof *a);
     cli_task_defaults(&a->task);
     a->task.webxr = 1; /* as hands grasp */
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i];
-        int k;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: %s\n", USAGE);
-            return CLI_EXIT_OK;
-        } else if (!strcmp(o, "--json")) {
-            a->json = true;
-        } else if ((k = cli_task_option(argc, argv, &i, &a->task, USAGE)) != 0) {
-            if (k != 1)
-                return k;
-        } else {
-            return cli_usage_text(USAGE, "unknown option '%s'", o);
-        }
-    }
+    cli_group task = cli_task_options(&a->task), object = cli_object_options(&a->task.object);
+    const cli_option options[] = {
+        CLI_JSON_OPTION(a->json),
+        {.kind = CLI_GROUP, .group = object.options},
+        {.kind = CLI_GROUP, .group = task.options},
+        {NULL}};
+    const cli_command cmd = {"validate", "REPORT.json|FILE|--scene SCENE", cli_about("validate"), NOTES, options,
+                             .words = &a->task.file, .max_words = 1};
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc >= 0)
+        return rc;
     cli_task *t = &a->task;
-    size_t n = t->file ? strlen(t->file) : 0;
-    if (t->file && !t->scene && n > 5 && !strcmp(t->file + n - 5, ".json")) {
+    if (t->file && !t->scene && cli_ends_with(t->file, ".json")) {
         /* a report, unless the file is a scene */
         char *text = NULL;
         size_t size = 0;
@@ -66,13 +58,13 @@ static int parse_args(int argc, char **argv, args *a)
                 t->side >= 0 || t->webxr != 1 || t->first || t->object.units != d.units ||
                 t->object.scale != d.scale || t->object.y_up != d.y_up || isfinite(t->weight_translation) ||
                 isfinite(t->weight_rotation))
-                return cli_usage_text(USAGE, "a report (%s) is validated as it was grasped: the task options are for "
+                return cli_usage(&cmd, "a report (%s) is validated as it was grasped: the task options are for "
                                         "FILE or --scene", t->file);
             a->report = t->file;
             return -1;
         }
     }
-    return cli_task_check(t, USAGE);
+    return cli_file_or_scene(&t->file, &t->scene, &cmd);
 }
 
 static double now_ms(void)

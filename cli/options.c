@@ -91,6 +91,13 @@ static bool same(const char *a, const char *b)
     return name_len(a) == name_len(b) && !strncmp(a, b, (size_t)name_len(a));
 }
 
+void cli_group_seen(cli_group *g, const char *name, bool *seen)
+{
+    for (cli_option *o = g->options; o->name; o++)
+        if (same(o->name, name))
+            o->seen = seen;
+}
+
 static int find(const parser *p, const char *word)
 {
     for (int k = 0; k < p->n; k++)

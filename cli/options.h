@@ -73,6 +73,10 @@ typedef struct cli_group {
 /* The n (< CLI_GROUP_SIZE) options of table, and the end. */
 cli_group cli_group_of(const cli_option *table, size_t n);
 
+/* Makes g's option name ("--scale") set *seen when given: for the one command of several that
+ * needs to know. */
+void cli_group_seen(cli_group *g, const char *name, bool *seen);
+
 /* A subcommand (hands posture list, show NAME ...): the first positional word names it. */
 typedef struct cli_subcommand {
     const char *name;

@@ -26,8 +26,6 @@ static int parse_structure(const char *value, void *dest, char *why, size_t cap)
 
 static const char *const mode_names[] = {"lateral", "palmar", "power", NULL};
 static const int mode_values[] = {HANDS_GRASP_MODE_LATERAL, HANDS_GRASP_MODE_PALMAR, HANDS_GRASP_MODE_POWER};
-static const char *const hand_names[] = {"webxr", "default", NULL};
-static const int hand_values[] = {1, 0};
 
 cli_group cli_task_options(cli_task *t)
 {
@@ -47,68 +45,9 @@ cli_group cli_task_options(cli_task *t)
         {"--side", CLI_ENUM, CLI_DEST(t->side), "the hand and arm (default: the scene's)", .names = cli_side_names,
          .values = cli_side_values},
         {"--hand", CLI_ENUM, CLI_DEST(t->webxr), "the WebXR generic hand, or the scene's sized model",
-         .names = hand_names, .values = hand_values},
+         .names = cli_hand_names, .values = cli_hand_values},
     };
     return cli_group_of(o, sizeof o / sizeof o[0]);
-}
-
-int cli_task_option(int argc, char **argv, int *i, cli_task *t, const char *usage)
-{
-    const char *o = argv[*i], *v = NULL;
-    double d;
-    int k;
-    if (!strcmp(o, "--scene")) {
-        if (!(t->scene = cli_take_string(argc, argv, i)))
-            return cli_usage_text(usage, "--scene needs a file");
-    } else if (!strcmp(o, "--goal")) {
-        if (!(t->goal = cli_take_string(argc, argv, i)))
-            return cli_usage_text(usage, "--goal needs a goal's name");
-    } else if ((k = cli_object_option(argc, argv, i, &t->object, usage)) != 0) {
-        return k;
-    } else if (!strcmp(o, "--mode")) {
-        if (!hands_grasp_mode_parse(v = cli_take_string(argc, argv, i), &t->mode) || t->mode == HANDS_GRASP_MODE_AUTO)
-            return cli_usage_text(usage, "--mode takes lateral, palmar or power, not '%s'", v ? v : "");
-    } else if (!strcmp(o, "--structure")) {
-        if (!hands_structure_parse(v = cli_take_string(argc, argv, i), &t->structure))
-            return cli_usage_text(usage, "--structure takes pinch-TI .. five-TIMRL or auto, not '%s'", v ? v : "");
-    } else if (!strcmp(o, "--first")) {
-        t->first = true;
-    } else if (!strcmp(o, "--side")) {
-        v = cli_take_string(argc, argv, i);
-        if (!v || (strcmp(v, "left") && strcmp(v, "right")))
-            return cli_usage_text(usage, "--side takes left or right, not '%s'", v ? v : "");
-        t->side = !strcmp(v, "left") ? HANDS_LEFT : HANDS_RIGHT;
-    } else if (!strcmp(o, "--hand")) {
-        v = cli_take_string(argc, argv, i);
-        if (!v || (strcmp(v, "webxr") && strcmp(v, "default")))
-            return cli_usage_text(usage, "--hand takes webxr or default, not '%s'", v ? v : "");
-        t->webxr = !strcmp(v, "webxr");
-    } else if (!strcmp(o, "--weight-translation") || !strcmp(o, "--weight-rotation")) {
-        if (cli_parse_double(v = cli_take_string(argc, argv, i), &d) || !(d >= 0))
-            return cli_usage_text(usage, "%s takes a weight >= 0, not '%s'", o, v ? v : "");
-        *(!strcmp(o, "--weight-translation") ? &t->weight_translation : &t->weight_rotation) = d;
-    } else if (!strcmp(o, "--pick")) {
-        if (cli_parse_double(v = cli_take_string(argc, argv, i), &d) || d != (int)d || d < 0)
-            return cli_usage_text(usage, "--pick takes a candidate's index, not '%s'", v ? v : "");
-        t->pick = (int)d;
-    } else if (o[0] == '-' && o[1]) {
-        return 0;
-    } else if (t->file) {
-        return cli_usage_text(usage, "one FILE only ('%s' and '%s')", t->file, o);
-    } else {
-        t->file = o;
-    }
-    return 1;
-}
-
-int cli_task_check(cli_task *t, const char *usage)
-{
-    size_t n = t->file ? strlen(t->file) : 0;
-    if (t->file && !t->scene && n > 5 && !strcmp(t->file + n - 5, ".json"))
-        t->scene = t->file, t->file = NULL;
-    if (!t->file == !t->scene)
-        return cli_usage_text(usage, t->file ? "give FILE or --scene, not both" : "no FILE given");
-    return -1;
 }
 
 int cli_task_scene(const cli_task *a, hands_scene *s, hands_error *err)

@@ -31,15 +31,6 @@ void cli_task_defaults(cli_task *t);
  * options (cli_object_options(&t->object)) besides, and checks them with cli_file_or_scene. */
 cli_group cli_task_options(cli_task *t);
 
-/* Takes argv[*i] when it is a task option (FILE, --scene, --goal, --mode, --structure, --pick,
- * --weight-translation, --weight-rotation, --first, --side, --hand, --units, --up, --scale): 1 taken,
- * 0 not a task option, else an exit status (bad usage, already reported). (hands validate's, until
- * it reads a table.) */
-int cli_task_option(int argc, char **argv, int *i, cli_task *t, const char *usage);
-
-/* After the options: FILE or --scene, not both; -1 when fine, else an exit status. */
-int cli_task_check(cli_task *t, const char *usage);
-
 /* The task's scene: the scene file's, or the default one with FILE as its target; the options
  * override its task, hand side and hand. -1 when loaded, else an exit status (reported). */
 int cli_task_scene(const cli_task *t, hands_scene *s, hands_error *err);

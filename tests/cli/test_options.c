@@ -395,6 +395,14 @@ static void test_group_of(void **state)
     assert_string_equal(g.options[0].name, "--x");
     assert_null(g.options[1].name);
     assert_ptr_equal(g.options[0].dest, &x);
+    /* a command that must know whether one option of a shared group was given */
+    bool seen = false;
+    cli_group_seen(&g, "--x", &seen);
+    const cli_option table[] = {{.kind = CLI_GROUP, .group = g.options}, {NULL}};
+    cli_command cmd = {"test", .options = table};
+    assert_int_equal(parse_line(&cmd, "--x 2").rc, -1);
+    assert_true(seen);
+    assert_near(x, 2, 0);
 }
 
 int main(void)
