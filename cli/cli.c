@@ -1,22 +1,9 @@
 #include "cli.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-int cli_usage_text(const char *usage, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    fputs("hands: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
-    va_end(ap);
-    fprintf(stderr, "usage: %s\n", usage);
-    return CLI_EXIT_USAGE;
-}
 
 int cli_fail(const hands_error *err)
 {
@@ -52,34 +39,6 @@ bool cli_ends_with(const char *s, const char *tail)
 {
     size_t n = strlen(s), m = strlen(tail);
     return n >= m && !strcmp(s + n - m, tail);
-}
-
-int cli_take_doubles(int argc, char **argv, int *i, int n, double *out)
-{
-    for (int k = 0; k < n; k++) {
-        if (*i + 1 >= argc || cli_parse_double(argv[*i + 1], &out[k]) != 0)
-            return -1;
-        (*i)++;
-    }
-    return 0;
-}
-
-int cli_take_some_doubles(int argc, char **argv, int *i, int max, double *out)
-{
-    int n = 0;
-    while (n < max && *i + 1 < argc && cli_parse_double(argv[*i + 1], &out[n]) == 0) {
-        (*i)++;
-        n++;
-    }
-    return n;
-}
-
-const char *cli_take_string(int argc, char **argv, int *i)
-{
-    if (*i + 1 >= argc)
-        return NULL;
-    (*i)++;
-    return argv[*i];
 }
 
 int cli_file_or_scene(const char **file, const char **scene, const cli_command *cmd)

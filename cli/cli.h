@@ -1,4 +1,4 @@
-/* Shared helpers of the hands subcommands: argument parsing, errors, JSON output.
+/* Shared helpers of the hands subcommands: option groups, errors, JSON output.
  * Exit codes: 0 success, 1 the work failed (bad file, unreachable, ...), 2 bad usage. */
 #ifndef HANDS_CLI_H
 #define HANDS_CLI_H
@@ -14,25 +14,8 @@ typedef int (*cli_command_fn)(int argc, char **argv);
 /* The one-line description of a command, as `hands --help` lists it (main.c). */
 const char *cli_about(const char *name);
 
-/* Prints "hands: message" and the usage text to stderr; returns CLI_EXIT_USAGE. (The usage of the
- * commands not yet read by an option table, cli_usage's for those that are.) */
-int cli_usage_text(const char *usage, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 2, 3)))
-#endif
-    ;
-
 /* Prints "hands: <message>" from a library error to stderr; returns CLI_EXIT_FAIL. */
 int cli_fail(const hands_error *err);
-
-/* Parses n doubles from argv[*i + 1 ...]; advances *i past them. 0 on success. */
-int cli_take_doubles(int argc, char **argv, int *i, int n, double *out);
-
-/* Parses as many doubles as follow argv[*i] (up to max); returns how many, advancing *i. */
-int cli_take_some_doubles(int argc, char **argv, int *i, int max, double *out);
-
-/* Takes the value after argv[*i] as a string; NULL if missing. */
-const char *cli_take_string(int argc, char **argv, int *i);
 
 /* --json, as every command but grasp (whose --json names a file) takes it. */
 #define CLI_JSON_OPTION(flag) {"--json", CLI_FLAG, CLI_DEST(flag), "print one JSON object on stdout"}

@@ -2,6 +2,7 @@
  * scene, with the requested views side by side. Each output is tried even when another one
  * fails (no ffmpeg still leaves the PNG), and the exit code reports any failure. */
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,115 +10,60 @@
 #include "plan_cli.h"
 #include "render_cli.h"
 
-static const char *const USAGE =
-    "hands render FILE.glb|--scene SCENE [-o OUT.png] [--time T | --frame N|last] [--views LIST]\n"
-    "             [--size WxH] [--contacts] [--at start|preshape] [--frames DIR] [--video OUT.mp4]\n"
-    "             [--samples N] [--no-shadows] [--json]\n"
-    "  LIST: front, side, top, persp, comma-separated (default front,side,persp), side by side;\n"
-    "  --scene: the scene's hand and arm at their start (--at start, the default) or at the\n"
-    "  planner's chosen preshape (--at preshape; --contacts marks the chosen contacts);\n"
-    "  --frames DIR: every keyframe as DIR/frame-00000.png ...; --video: an MP4 through ffmpeg";
+static const char *const NOTES =
+    "--scene draws the scene's hand and arm at their start (--at start, the default) or at the\n"
+    "planner's chosen preshape (--at preshape; --contacts marks the chosen contacts).";
 
 typedef struct args {
-    const char *file, *scene, *output, *frames, *video, *at;
+    const char *file, *scene, *output, *frames, *video;
+    int at;          /* 0 start, 1 preshape */
     double time;
     int frame;
     hands_render_options o;
-    bool json, views_given;
+    bool json, at_given, no_shadows;
 } args;
 
-static int parse_size(const char *v, hands_render_options *o)
+static int parse_size(const char *v, void *dest, char *why, size_t cap)
 {
+    hands_render_options *o = dest;
     int w = 0, h = 0;
     char tail = 0;
-    if (!v || sscanf(v, "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > HANDS_RENDER_MAX_SIZE ||
+    (void)why, (void)cap;
+    if (sscanf(v, "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > HANDS_RENDER_MAX_SIZE ||
         h > HANDS_RENDER_MAX_SIZE)
         return -1;
     o->width = w, o->height = h;
     return 0;
 }
 
-/* One option; 1 taken, 0 not an option of ours, else an exit code. */
-static int parse_option(int argc, char **argv, int *i, args *a)
+static int parse_views(const char *v, void *dest, char *why, size_t cap)
 {
-    const char *o = argv[*i], *v = NULL;
+    hands_render_options *o = dest;
     hands_error err;
-    double d;
-    const char **str = !strcmp(o, "-o") || !strcmp(o, "--output") ? &a->output
-                       : !strcmp(o, "--scene")                    ? &a->scene
-                       : !strcmp(o, "--frames")                   ? &a->frames
-                       : !strcmp(o, "--video")                    ? &a->video
-                       : !strcmp(o, "--at")                       ? &a->at
-                                                                  : NULL;
-    if (str) {
-        if (!(*str = cli_take_string(argc, argv, i)))
-            return cli_usage_text(USAGE, "%s needs a value", o);
-    } else if (!strcmp(o, "--contacts")) {
-        a->o.contacts = true;
-    } else if (!strcmp(o, "--no-shadows")) {
-        a->o.shadows = false;
-    } else if (!strcmp(o, "--json")) {
-        a->json = true;
-    } else if (!strcmp(o, "--views")) {
-        if (hands_render_views_parse(v = cli_take_string(argc, argv, i), a->o.views, &a->o.view_count, &err) != HANDS_OK)
-            return cli_usage_text(USAGE, "--views %s: %s", v ? v : "", v ? err.message : "needs a list");
-        a->views_given = true;
-    } else if (!strcmp(o, "--size")) {
-        if (parse_size(v = cli_take_string(argc, argv, i), &a->o) != 0)
-            return cli_usage_text(USAGE, "--size takes WxH (1 .. %d each), not '%s'", HANDS_RENDER_MAX_SIZE, v ? v : "");
-    } else if (!strcmp(o, "--time")) {
-        if (cli_parse_double(v = cli_take_string(argc, argv, i), &a->time) || !(a->time >= 0))
-            return cli_usage_text(USAGE, "--time takes seconds >= 0, not '%s'", v ? v : "");
-    } else if (!strcmp(o, "--frame") && i[0] + 1 < argc && !strcmp(argv[i[0] + 1], "last")) {
-        a->frame = INT_MAX; /* the clip's last keyframe, once the file is read */
-        ++*i;
-    } else if (!strcmp(o, "--frame") || !strcmp(o, "--samples")) { /* --samples 0: no anti-aliasing */
-        if (cli_parse_double(v = cli_take_string(argc, argv, i), &d) || d != (int)d || d < 0)
-            return cli_usage_text(USAGE, "%s takes a whole number >= 0, not '%s'", o, v ? v : "");
-        *(!strcmp(o, "--frame") ? &a->frame : &a->o.samples) = (int)d;
-    } else {
+    if (hands_render_views_parse(v, o->views, &o->view_count, &err) == HANDS_OK)
         return 0;
-    }
-    return 1;
-}
-
-static int parse_args(int argc, char **argv, args *a)
-{
-    memset(a, 0, sizeof *a);
-    a->o = hands_render_options_defaults();
-    a->o.view_count = 3;
-    a->o.views[0] = HANDS_VIEW_FRONT, a->o.views[1] = HANDS_VIEW_SIDE, a->o.views[2] = HANDS_VIEW_PERSP;
-    a->o.width = 1536, a->o.height = 640;
-    a->frame = -1;
-    a->time = -1;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            printf("usage: %s\n", USAGE);
-            return CLI_EXIT_OK;
-        }
-        int k = parse_option(argc, argv, &i, a);
-        if (k == 1)
-            continue;
-        if (k != 0)
-            return k;
-        if (argv[i][0] == '-' && argv[i][1])
-            return cli_usage_text(USAGE, "unknown option '%s'", argv[i]);
-        if (a->file)
-            return cli_usage_text(USAGE, "one FILE only ('%s' and '%s')", a->file, argv[i]);
-        a->file = argv[i];
-    }
-    if (!a->file == !a->scene)
-        return cli_usage_text(USAGE, a->file ? "give FILE.glb or --scene, not both" : "no FILE.glb or --scene given");
-    if (!a->output && !a->frames && !a->video)
-        return cli_usage_text(USAGE, "nothing to write: give -o OUT.png, --frames DIR or --video OUT.mp4");
-    if (a->frame >= 0 && a->time >= 0)
-        return cli_usage_text(USAGE, "give --time or --frame, not both");
-    if (a->at && strcmp(a->at, "start") && strcmp(a->at, "preshape"))
-        return cli_usage_text(USAGE, "--at takes start or preshape, not '%s'", a->at);
-    if (a->at && !a->scene)
-        return cli_usage_text(USAGE, "--at needs --scene");
+    snprintf(why, cap, "%s", err.message);
     return -1;
 }
+
+/* --frame N or last: the clip's last keyframe, once the file is read */
+static int parse_frame(const char *v, void *dest, char *why, size_t cap)
+{
+    double d;
+    (void)why, (void)cap;
+    if (!strcmp(v, "last"))
+        *(int *)dest = INT_MAX;
+    else if (cli_parse_double(v, &d) == 0 && d == (int)d && d >= 0)
+        *(int *)dest = (int)d;
+    else
+        return -1;
+    return 0;
+}
+
+static const char *const at_names[] = {"start", "preshape", NULL};
+
+#define STR(x) #x
+#define XSTR(x) STR(x)
 
 /* ---- the scene of a scene file ---- */
 
@@ -179,7 +125,7 @@ static int preshape_scene(const args *a, hands_render_scene **out)
 
 static int scene_render_scene(const args *a, hands_render_scene **out)
 {
-    if (a->at && !strcmp(a->at, "preshape"))
+    if (a->at == 1)
         return preshape_scene(a, out);
     hands_scene_world *w = NULL;
     int rc = render_world_load(a->scene, &w);
@@ -250,7 +196,7 @@ static void report(const args *a, const hands_renderer *r, const hands_render_sc
         printf("wrote %s: %d frames\n", a->video, videos);
 }
 
-static int run(const args *a)
+static int run(const args *a, const cli_command *cmd)
 {
     hands_render_scene *s = NULL;
     hands_error err;
@@ -260,7 +206,7 @@ static int run(const args *a)
         return rc;
     int last = hands_render_scene_frame_count(s) - 1, frame = a->frame == INT_MAX ? last : a->frame;
     if (frame > last) {
-        rc = cli_usage_text(USAGE, "--frame %d: the file has %d keyframes", a->frame, hands_render_scene_frame_count(s));
+        rc = cli_usage(cmd, "--frame %d: the file has %d keyframes", a->frame, hands_render_scene_frame_count(s));
         hands_render_scene_destroy(s);
         return rc;
     }
@@ -283,9 +229,50 @@ static int run(const args *a)
     return png ? png : fr ? fr : vi;
 }
 
+/* Parses, checks, and runs with the table still there for run's usage errors. */
 int cli_cmd_render(int argc, char **argv)
 {
     args a;
-    int rc = parse_args(argc, argv, &a);
-    return rc >= 0 ? rc : run(&a);
+    memset(&a, 0, sizeof a);
+    a.o = hands_render_options_defaults();
+    a.o.view_count = 3;
+    a.o.views[0] = HANDS_VIEW_FRONT, a.o.views[1] = HANDS_VIEW_SIDE, a.o.views[2] = HANDS_VIEW_PERSP;
+    a.o.width = 1536, a.o.height = 640;
+    a.frame = -1;
+    a.time = -1;
+    bool frame_given = false, time_given = false;
+    const cli_option options[] = {
+        {"--output OUT.png", CLI_STRING, CLI_DEST(a.output), "the picture", .alias = "-o"},
+        {"--scene SCENE", CLI_STRING, CLI_DEST(a.scene), "a scene file instead of FILE.glb"},
+        {"--time T", CLI_DOUBLE, CLI_DEST(a.time), "the time (s; default 0)", CLI_AT_LEAST(0), .seen = &time_given},
+        {"--frame N|last", CLI_CALL, CLI_DEST(a.frame), "a keyframe of the clip instead of --time",
+         .parse = parse_frame, .seen = &frame_given, .takes = "a whole number >= 0 or last"},
+        {"--views LIST", CLI_CALL, CLI_DEST(a.o),
+         "front, side, top, persp, comma-separated, side by side (default front,side,persp)", .parse = parse_views},
+        {"--size WxH", CLI_CALL, CLI_DEST(a.o), "the whole picture (px; default 1536x640)", .parse = parse_size,
+         .takes = "WxH (1 .. " XSTR(HANDS_RENDER_MAX_SIZE) " each)"},
+        {"--contacts", CLI_FLAG, CLI_DEST(a.o.contacts), "mark the contact points"},
+        {"--at", CLI_ENUM, CLI_DEST(a.at), "with --scene: the hand at its start or at the planned preshape",
+         .names = at_names, .seen = &a.at_given},
+        {"--frames DIR", CLI_STRING, CLI_DEST(a.frames), "every keyframe as DIR/frame-00000.png ..."},
+        {"--video OUT.mp4", CLI_STRING, CLI_DEST(a.video), "the clip as MP4, through ffmpeg"},
+        {"--samples N", CLI_INT, CLI_DEST(a.o.samples), "anti-aliasing samples (0: none)", CLI_AT_LEAST(0)},
+        {"--no-shadows", CLI_FLAG, CLI_DEST(a.no_shadows), "no soft shadow"},
+        CLI_JSON_OPTION(a.json),
+        {NULL}};
+    const cli_command cmd = {"render", "FILE.glb|--scene SCENE", cli_about("render"), NOTES, options,
+                             .words = &a.file, .max_words = 1};
+    int rc = cli_parse(&cmd, argc, argv);
+    if (rc >= 0)
+        return rc;
+    a.o.shadows = a.o.shadows && !a.no_shadows;
+    if (!a.file == !a.scene)
+        return cli_usage(&cmd, a.file ? "give FILE.glb or --scene, not both" : "no FILE.glb or --scene given");
+    if (!a.output && !a.frames && !a.video)
+        return cli_usage(&cmd, "nothing to write: give -o OUT.png, --frames DIR or --video OUT.mp4");
+    if (frame_given && time_given)
+        return cli_usage(&cmd, "give --time or --frame, not both");
+    if (a.at_given && !a.scene)
+        return cli_usage(&cmd, "--at needs --scene");
+    return run(&a, &cmd);
 }
