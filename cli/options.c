@@ -277,17 +277,14 @@ static void option_lines(const parser *p, FILE *out)
     fprintf(out, "\noptions:\n");
     for (int k = 0; k < p->n; k++) {
         const cli_option *o = p->opt[k];
-        text t = {.n = 0}, names = {.n = 0};
+        text t = {.n = 0};
         put(&t, "  %s%s", o->alias ? o->alias : "", o->alias ? ", " : "");
         option_text(&t, o, false);
-        if (o->kind == CLI_ENUM && strchr(o->name, ' ')) /* the names the value's name hides */
-            names_text(&names, o, true);
         if (t.n + 2 > HELP_COLUMN) /* the help on a line of its own */
             fprintf(out, "%s\n%*s", t.s, HELP_COLUMN, "");
         else
             fprintf(out, "%-*s", HELP_COLUMN, t.s);
-        fprintf(out, "%s%s%s%s%s\n", o->help ? o->help : "", o->required ? " (required)" : "", names.n ? " (" : "",
-                names.s, names.n ? ")" : "");
+        fprintf(out, "%s%s\n", o->help ? o->help : "", o->required ? " (required)" : "");
     }
     fprintf(out, "  %-*s%s\n", HELP_COLUMN - 2, "-h, --help", "print this help");
 }

@@ -38,7 +38,7 @@ typedef int (*cli_parse_fn)(const char *value, void *dest, char *why, size_t cap
  *     {"--target X Y Z", CLI_DOUBLES, CLI_DEST(a.target), "where the tip goes (m)", .required = true} */
 typedef struct cli_option {
     const char *name;          /* "--target X Y Z": the option, then what the help calls its value
-                                  (an enum without: its names); NULL ends the table */
+                                  (an enum: its names, unless it gives one); NULL ends the table */
     cli_kind kind;
     void *dest;                /* where the value goes, and its size: CLI_DEST(variable) */
     size_t size;
