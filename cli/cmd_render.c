@@ -28,12 +28,11 @@ static int parse_size(const char *v, void *dest, char *why, size_t cap)
     hands_render_options *o = dest;
     int w = 0, h = 0;
     char tail = 0;
-    (void)why, (void)cap;
-    if (sscanf(v, "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > HANDS_RENDER_MAX_SIZE ||
-        h > HANDS_RENDER_MAX_SIZE)
-        return -1;
-    o->width = w, o->height = h;
-    return 0;
+    if (sscanf(v, "%dx%d%c", &w, &h, &tail) == 2 && w >= 1 && h >= 1 && w <= HANDS_RENDER_MAX_SIZE &&
+        h <= HANDS_RENDER_MAX_SIZE)
+        return o->width = w, o->height = h, 0;
+    snprintf(why, cap, "not WxH with W and H in 1 .. %d", HANDS_RENDER_MAX_SIZE);
+    return -1;
 }
 
 static int parse_views(const char *v, void *dest, char *why, size_t cap)
@@ -46,24 +45,9 @@ static int parse_views(const char *v, void *dest, char *why, size_t cap)
     return -1;
 }
 
-/* --frame N or last: the clip's last keyframe, once the file is read */
-static int parse_frame(const char *v, void *dest, char *why, size_t cap)
-{
-    double d;
-    (void)why, (void)cap;
-    if (!strcmp(v, "last"))
-        *(int *)dest = INT_MAX;
-    else if (cli_parse_double(v, &d) == 0 && d == (int)d && d >= 0)
-        *(int *)dest = (int)d;
-    else
-        return -1;
-    return 0;
-}
-
 static const char *const at_names[] = {"start", "preshape", NULL};
-
-#define STR(x) #x
-#define XSTR(x) STR(x)
+static const char *const last_names[] = {"last", NULL};
+static const int last_values[] = {INT_MAX}; /* --frame last: the clip's last keyframe, once the file is read */
 
 /* ---- the scene of a scene file ---- */
 
@@ -245,12 +229,11 @@ int cli_cmd_render(int argc, char **argv)
         {"--output OUT.png", CLI_STRING, CLI_DEST(a.output), "the picture", .alias = "-o"},
         {"--scene SCENE", CLI_STRING, CLI_DEST(a.scene), "a scene file instead of FILE.glb"},
         {"--time T", CLI_DOUBLE, CLI_DEST(a.time), "the time (s; default 0)", CLI_AT_LEAST(0), .seen = &time_given},
-        {"--frame N|last", CLI_CALL, CLI_DEST(a.frame), "a keyframe of the clip instead of --time",
-         .parse = parse_frame, .seen = &frame_given, .takes = "a whole number >= 0 or last"},
+        {"--frame N|last", CLI_INT, CLI_DEST(a.frame), "a keyframe of the clip instead of --time", CLI_AT_LEAST(0),
+         .names = last_names, .values = last_values, .seen = &frame_given},
         {"--views LIST", CLI_CALL, CLI_DEST(a.o),
          "front, side, top, persp, comma-separated, side by side (default front,side,persp)", .parse = parse_views},
-        {"--size WxH", CLI_CALL, CLI_DEST(a.o), "the whole picture (px; default 1536x640)", .parse = parse_size,
-         .takes = "WxH (1 .. " XSTR(HANDS_RENDER_MAX_SIZE) " each)"},
+        {"--size WxH", CLI_CALL, CLI_DEST(a.o), "the whole picture (px; default 1536x640)", .parse = parse_size},
         {"--contacts", CLI_FLAG, CLI_DEST(a.o.contacts), "mark the contact points"},
         {"--at", CLI_ENUM, CLI_DEST(a.at), "with --scene: the hand at its start or at the planned preshape",
          .names = at_names, .seen = &a.at_given},

@@ -71,7 +71,7 @@ static bool size_fits(const cli_option *o)
 {
     switch (o->kind) {
     case CLI_FLAG: return o->size == sizeof(bool);
-    case CLI_INT: return o->size == sizeof(int);
+    case CLI_INT: return o->size == sizeof(int) && (!o->names || o->values);
     case CLI_DOUBLE: return o->size == sizeof(double);
     case CLI_STRING: return o->size == sizeof(const char *);
     case CLI_ENUM: return o->names && (o->size == sizeof(int) || o->size == sizeof(bool)); /* enums are int-sized */
@@ -381,12 +381,17 @@ static int take(const parser *p, const cli_option *o, int argc, char **argv, int
         return *(bool *)o->dest = true, -1;
     if (o->kind == CLI_DOUBLES || o->kind == CLI_SOME_DOUBLES)
         return take_numbers(p, o, as, argc, argv, i);
-    if (o->kind == CLI_INT || o->kind == CLI_DOUBLE)
+    if (o->kind == CLI_INT || o->kind == CLI_DOUBLE) {
         range_text(&t, o);
-    else if (o->kind == CLI_ENUM)
+        if (o->names) {
+            put(&t, " or ");
+            names_text(&t, o, true);
+        }
+    } else if (o->kind == CLI_ENUM) {
         names_text(&t, o, true);
-    else
+    } else {
         meta_text(&t, o);
+    }
     if (!v)
         return fail(p, "%s needs %s", as, t.s);
     ++*i;
@@ -398,6 +403,9 @@ static int take(const parser *p, const cli_option *o, int argc, char **argv, int
             return fail(p, "%s: at most %d, not '%s' too", as, count(o), v);
         return ((const char **)o->dest)[(*o->counter)++] = v, -1;
     case CLI_INT:
+        for (int k = 0; o->names && o->names[k]; k++) /* a word that stands for a number ("last") */
+            if (!strcmp(v, o->names[k]))
+                return *(int *)o->dest = o->values[k], -1;
         if (cli_parse_double(v, &d) == 0 && d == floor(d) && d >= INT_MIN && d <= INT_MAX && in_range(o, d))
             return *(int *)o->dest = (int)d, -1;
         break;

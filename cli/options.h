@@ -20,7 +20,7 @@ typedef enum cli_kind {
     CLI_END = 0,      /* ends a table: {NULL} */
     CLI_GROUP,        /* .group: another table, included here */
     CLI_FLAG,         /* bool, set to true */
-    CLI_INT,          /* int, a whole number in [min, max] */
+    CLI_INT,          /* int, a whole number in [min, max], or one of .names for its .values */
     CLI_DOUBLE,       /* double, a finite number in [min, max] (.exclusive: min is out) */
     CLI_STRING,       /* const char *: the next word, whatever it is (a path may start with '-') */
     CLI_ENUM,         /* one of .names: .values[i] (or i) into an int, an enum or a bool */
@@ -48,8 +48,8 @@ typedef struct cli_option {
     bool *seen;                /* set when given (may be NULL) */
     double min, max;           /* CLI_INT, CLI_DOUBLE: the range; min == max: any number */
     bool exclusive;            /* min is out of the range: "a positive number" */
-    const char *const *names;  /* CLI_ENUM: the words, NULL-terminated */
-    const int *values;         /* CLI_ENUM: each word's value (NULL: its index) */
+    const char *const *names;  /* CLI_ENUM, CLI_INT: the words, NULL-terminated */
+    const int *values;         /* each word's value (CLI_ENUM without: its index) */
     int *counter;              /* CLI_SOME_DOUBLES, CLI_STRINGS: how many were given */
     cli_parse_fn parse;        /* CLI_CALL, with */
     const char *takes;         /* what it takes, for the error ("WxH") */

@@ -55,7 +55,7 @@ static result parse_line(cli_command *cmd, const char *line)
 typedef struct values {
     bool json, json_seen, target_seen;
     double scale, amount, target[3], angles[5];
-    int grid, side, nangles, ntags, half;
+    int grid, side, nangles, ntags, half, frame;
     bool y_up;
     const char *model, *tags[2];
     const char *words[2];
@@ -65,6 +65,8 @@ typedef struct values {
 static const char *const side_names[] = {"left", "right", NULL};
 static const int side_values[] = {7, 9};
 static const char *const up_names[] = {"y", "z", NULL};
+static const char *const last_names[] = {"last", NULL};
+static const int last_values[] = {1000};
 static const int up_values[] = {1, 0};
 
 /* "half" takes an even number and stores half of it; says why it refuses an odd one. */
@@ -101,6 +103,8 @@ static fixture *make(void)
         {"--json", CLI_FLAG, CLI_DEST(v->json), "print JSON", .seen = &v->json_seen},
         {"--amount A", CLI_DOUBLE, CLI_DEST(v->amount), "how far", .min = -1, .max = 1},
         {"--grid N", CLI_INT, CLI_DEST(v->grid), "cells", .min = 8, .max = 512},
+        {"--frame N|last", CLI_INT, CLI_DEST(v->frame), "a frame", CLI_AT_LEAST(0), .names = last_names,
+         .values = last_values},
         {"--model FILE", CLI_STRING, CLI_DEST(v->model), "a model file", .alias = "-m"},
         {"--side", CLI_ENUM, CLI_DEST(v->side), "which hand", .names = side_names, .values = side_values},
         {"--target X Y Z", CLI_DOUBLES, CLI_DEST(v->target), "where to", .required = true, .seen = &v->target_seen},
@@ -179,9 +183,16 @@ static void test_ranges(void **state)
         assert_string_equal(r.out, "");
     }
     fixture *f = make();
-    assert_int_equal(parse_line(&f->cmd, "--target 0 0 0 --amount 1 --grid 512").rc, -1);
+    assert_int_equal(parse_line(&f->cmd, "--target 0 0 0 --amount 1 --grid 512 --frame 3").rc, -1);
     assert_near(f->v.amount, 1, 0);
     assert_int_equal(f->v.grid, 512);
+    assert_int_equal(f->v.frame, 3);
+    /* a whole number or a word that stands for one */
+    assert_int_equal(parse_line(&f->cmd, "--target 0 0 0 --frame last").rc, -1);
+    assert_int_equal(f->v.frame, 1000);
+    result r = parse_line(&f->cmd, "--target 0 0 0 --frame -2");
+    assert_int_equal(r.rc, CLI_EXIT_USAGE);
+    assert_contains(r.err, "--frame takes a whole number >= 0 or last, not '-2'");
 }
 
 static void test_enums(void **state)
