@@ -445,9 +445,11 @@ static int positional(parser *p, const cli_option *after, const char *w)
         return cli_parse_double(w, &d) == 0 ? fail(p, "%.*s takes at most %d numbers, not '%s' too",
                                                    name_len(after->name), after->name, count(after), w)
                                             : fail(p, "%.*s: '%s' is not a number", name_len(after->name), after->name, w);
-    if (cmd->words && cmd->max_words == 1) /* "one FILE only": FILE of "FILE.glb|--scene SCENE" */
-        return fail(p, "one %.*s only ('%s' and '%s')", cmd->args ? (int)strcspn(cmd->args, "|. [") : 4,
-                    cmd->args ? cmd->args : "WORD", cmd->words[0], w);
+    if (cmd->words && cmd->max_words == 1) { /* "one FILE only": FILE of "FILE|--scene SCENE" */
+        const char *a = cmd->args ? cmd->args : "WORD", *dash = strstr(a, "|-");
+        int n = dash && dash - a < (int)strcspn(a, " [") ? (int)(dash - a) : (int)strcspn(a, " [");
+        return fail(p, "one %.*s only ('%s' and '%s')", n, a, cmd->words[0], w);
+    }
     return fail(p, "unexpected argument '%s'", w);
 }
 
