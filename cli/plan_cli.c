@@ -25,6 +25,7 @@ static int parse_structure(const char *value, void *dest, char *why, size_t cap)
 }
 
 static const char *const mode_names[] = {"lateral", "palmar", "power", NULL};
+static const char *const oppose_names[] = {"fingers", "pinch-finger", NULL};
 static const int mode_values[] = {HANDS_GRASP_MODE_LATERAL, HANDS_GRASP_MODE_PALMAR, HANDS_GRASP_MODE_POWER};
 
 cli_group cli_task_options(cli_task *t)
@@ -42,6 +43,9 @@ cli_group cli_task_options(cli_task *t)
         {"--weight-rotation W", CLI_DOUBLE, CLI_DEST(t->weight_rotation),
          "cost per radian of wrist rotation (default 0.1)", CLI_AT_LEAST(0)},
         {"--first", CLI_FLAG, CLI_DEST(t->first), "stop testing at the first candidate that passes"},
+        {"--oppose", CLI_ENUM, CLI_DEST(t->oppose_pinch_finger),
+         "what the thumb opposes: the grasp fingers' middle (default) or the pinch finger (the paper's)",
+         .names = oppose_names},
         {"--side", CLI_ENUM, CLI_DEST(t->side), "the hand and arm (default: the scene's)", .names = cli_side_names,
          .values = cli_side_values},
         {"--hand", CLI_ENUM, CLI_DEST(t->webxr), "the WebXR generic hand, or the scene's sized model",
@@ -97,6 +101,7 @@ static hands_plan_options plan_options(const cli_task *a, const cli_planned *p, 
     po.pick = s->task.candidate;
     po.friction = s->target.friction;
     po.evaluate_all = evaluate_all;
+    po.oppose_pinch_finger = a->oppose_pinch_finger;
     if (isfinite(a->weight_translation))
         po.weight_translation = a->weight_translation;
     if (isfinite(a->weight_rotation))

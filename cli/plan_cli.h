@@ -19,6 +19,7 @@ typedef struct cli_task {
     int pick;
     double weight_translation, weight_rotation; /* NAN: the defaults */
     bool first;                                 /* stop testing at the first that passes */
+    bool oppose_pinch_finger;                   /* --oppose pinch-finger: the paper's placement */
     int side;                                   /* -1: the scene's; else hands_side */
     int webxr;                                  /* -1: the scene's hand; 0 the sized default
                                                    model; 1 the WebXR generic hand (--hand) */

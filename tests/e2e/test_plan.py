@@ -88,6 +88,19 @@ for c in m['candidates']:
 top = [c for c in m['candidates'] if c['part'] == 'body' and c['family'] == 'top' and c['surfaces']['palm_side'][2] > 0.7]
 check(top and all(c['rejected_by'] == 'goal' for c in top), 'the palm over the opening: rejected by the goal')
 
+# --oppose: the default puts the thumb opposite the grasp fingers' middle, the paper's placement
+# opposite the pinch finger; with more than one finger the two wrists lie apart, across the
+# fingers by less than a hand's breadth
+paper = js('plan', block, '--oppose', 'pinch-finger')
+check(p['structure'] != 'pinch-TI' and paper['chosen'] == p['chosen'],
+      f'the block is held by more than one finger ({p["structure"]}), the same candidate either way')
+if p['structure'] != 'pinch-TI' and paper['chosen'] == p['chosen']:
+    a, b = p['candidates'][p['chosen']]['wrist']['position'], paper['candidates'][paper['chosen']]['wrist']['position']
+    apart = sum((x - y) ** 2 for x, y in zip(a, b)) ** 0.5
+    check(0.002 < apart < 0.05, f'--oppose pinch-finger moves the wrist {1e3 * apart:.1f} mm')
+rc, _, err = run('plan', block, '--oppose', 'thumb')
+check(rc == 2 and '--oppose' in err, 'a bad --oppose is bad usage')
+
 rc, out, err = run('plan', os.path.join(tmp, 'missing.obj'))
 check(rc == 1 and 'missing.obj' in err, 'a missing file is named')
 finish()
