@@ -342,33 +342,37 @@ static hands_status lift_off_support(const context *x, double clearance, hands_t
     return st;
 }
 
-/* A pinch with more fingers than one (unless oppose_pinch_finger): the hand moved across the
+/* A pinch with more fingers than one (unless oppose_pinch_finger) moves the hand across the
  * fingers (along pinch x palm side) by the offset of the grasp fingers' tips' middle from the
  * pinch finger's tip in the preshape (`pre`, before the other fingers settle), so that the
  * thumb opposes their middle, not the pinch finger alone. Their forces then balance about the
  * opposition line, and the outer ones stay on a face the pinch finger's place at its centre
  * would leave them half off (a block's three-TIM grasp held in 5 of the six directions, not
- * force closure, the middle finger on the side face; centred, in all six, Q1 0.032). */
-static void center_fingers(const context *x, const hands_candidate *c, const hands_preshape *pre, v3 side,
-                           hands_transform *palm)
+ * force closure, the middle finger on the side face; centred, in all six, Q1 0.032). The
+ * offset in the palm frame, once per preshape (0: no move). */
+static v3 finger_middle(const context *x, const hands_candidate *c, const hands_preshape *pre)
 {
     unsigned bits = hands_structure_fingers(c->structure) & ~HANDS_FINGER_BIT_THUMB;
-    if (x->mode == HANDS_GRASP_MODE_POWER || x->o->oppose_pinch_finger)
-        return;
     v3 sum = v3_make(0, 0, 0), pinch = sum;
+    if (x->mode == HANDS_GRASP_MODE_POWER || x->o->oppose_pinch_finger)
+        return sum;
     int n = 0;
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
         hands_digit_pose dp;
         if (!(bits & (1u << f)) || hands_digit_fk(x->in->hand, (hands_finger)f, pre->state.q + hands_finger_offset((hands_finger)f),
-                                                  palm, &dp, NULL) != HANDS_OK)
+                                                  NULL, &dp, NULL) != HANDS_OK)
             continue;
         sum = v3_add(sum, dp.tip), n++;
         if (f == (int)pre->pinch_finger)
             pinch = dp.tip;
     }
+    return n >= 2 ? v3_sub(v3_scale(sum, 1.0 / n), pinch) : v3_make(0, 0, 0);
+}
+
+static void center_fingers(const hands_candidate *c, v3 middle, v3 side, hands_transform *palm)
+{
     v3 row = v3_normalize_or(v3_cross(c->pinch, side), v3_make(0, 0, 0));
-    if (n >= 2)
-        palm->pos = v3_madd(palm->pos, row, -v3_dot(v3_sub(v3_scale(sum, 1.0 / n), pinch), row));
+    palm->pos = v3_madd(palm->pos, row, -v3_dot(quat_rotate(palm->rot, middle), row));
 }
 
 /* One pose of a candidate, placed: the hand's posture for it (a power wrap closes onto the
@@ -418,6 +422,7 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
     for (int k = 1; k <= widths; k++) {
         if (preshape(&x->cache, in, x->sys, c->structure, c->gap + k * x->o->clearance, pre) != HANDS_OK)
             break;
+        v3 middle = finger_middle(x, c, pre);
         double ex[ROLLS]; /* the limit excess of each roll's unshifted pose the arm missed, else NAN */
         for (int r = 0; r < ROLLS; r++) {
             ex[r] = NAN;
@@ -434,7 +439,7 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                 v3 at = v3_madd(c->center, c->palm, shifts[h] * fmax(room, 0));
                 if ((st = hands_plan_place(in->hand, pre, at, c->pinch, side, x->mode, &palm, err)) != HANDS_OK)
                     return st;
-                center_fingers(x, c, pre, side, &palm);
+                center_fingers(c, middle, side, &palm);
                 reach = v3_dist(palm.pos, in->parts[c->part].env.shoulder);
                 if (reach > limit)
                     continue;

@@ -200,8 +200,10 @@ static int place_thumb(const hands_hand_model *model, const hands_primitive *tar
     double q[HANDS_THUMB_DOF];
     hands_ik_result res;
     v3 local = xform_apply(xform_inv(*palm_pose), at);
-    /* within 6 mm: the closing brings it the rest of the way */
-    if (hands_thumb_ik(model, local, state->q, NULL, q, &res, NULL) != HANDS_OK || !(res.error <= 0.006))
+    /* within 6 mm: the closing brings it the rest of the way (so a coarse solve will do) */
+    hands_thumb_ik_options o = hands_thumb_ik_options_defaults();
+    o.tolerance = 5e-4, o.max_iterations = 12;
+    if (hands_thumb_ik(model, local, state->q, &o, q, &res, NULL) != HANDS_OK || !(res.error <= 0.006))
         return 0;
     memcpy(state->q, q, sizeof q);
     return 1;
