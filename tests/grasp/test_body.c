@@ -23,6 +23,16 @@ static hands_transform random_pose(test_rng *r)
     return t;
 }
 
+/* Angles uniform within every joint's limits. */
+static hands_hand_state random_state(test_rng *r, const hands_hand_spec *spec)
+{
+    hands_hand_state st;
+    for (int f = 0; f < HANDS_FINGER_COUNT; f++)
+        for (int j = 0; j < spec->digit[f].dof; j++)
+            st.q[hands_finger_offset((hands_finger)f) + j] = test_rng_uniform(r, spec->digit[f].lower[j], spec->digit[f].upper[j]);
+    return st;
+}
+
 static hands_vec3 apply(const hands_transform *t, hands_vec3 p)
 {
     /* v' = v + 2w (u x v) + 2 u x (u x v), u the quaternion's vector part */
@@ -330,11 +340,7 @@ static void test_bounds_prune_nothing(void **state)
     for (int k = 0; k < 400; k++) {
         hands_primitive p = prims[k % 5];
         p.pose = random_pose(&rng);
-        hands_hand_state st;
-        for (int f = 0; f < HANDS_FINGER_COUNT; f++)
-            for (int j = 0; j < spec->digit[f].dof; j++)
-                st.q[hands_finger_offset((hands_finger)f) + j] =
-                    test_rng_uniform(&rng, spec->digit[f].lower[j], spec->digit[f].upper[j]);
+        hands_hand_state st = random_state(&rng, spec);
         hands_transform palm = random_pose(&rng);
         palm.pos = test_rng_point(&rng, (hands_vec3){-0.12, -0.12, -0.12}, (hands_vec3){0.12, 0.12, 0.12}, 0);
         hands_body b;
@@ -369,11 +375,7 @@ static void test_body_of_digit(void **state)
         hands_hand_model *m = test_hand_model(side ? HANDS_LEFT : HANDS_RIGHT);
         const hands_hand_spec *spec = hands_hand_model_spec(m);
         for (int k = 0; k < 20; k++) {
-            hands_hand_state st;
-            for (int f = 0; f < HANDS_FINGER_COUNT; f++)
-                for (int j = 0; j < spec->digit[f].dof; j++)
-                    st.q[hands_finger_offset((hands_finger)f) + j] =
-                        test_rng_uniform(&rng, spec->digit[f].lower[j], spec->digit[f].upper[j]);
+            hands_hand_state st = random_state(&rng, spec);
             hands_transform palm = random_pose(&rng);
             hands_body all, one;
             assert_int_equal(hands_body_of_hand(m, &st, &palm, &all, NULL), HANDS_OK);

@@ -67,15 +67,25 @@ static hands_vec3 across(hands_vec3 v, hands_vec3 d)
 /* How far (m) the pinch line of the chosen preshape (thumb tip - pinch finger tip), moved by
  * `shift`, passes from the block's centre, leaving out any offset along the palm side (the
  * shift toward the palm); 0 < along (m) the offset along it, which must lie on the palm's side. */
-static double line_miss(const world *w, const hands_plan *p, hands_vec3 shift, double *along)
+/* The chosen preshape's thumb tip, and the unit pinch line from it to the pinch finger's tip. */
+static hands_vec3 pinch_line(const world *w, const hands_plan *p, hands_vec3 *d)
 {
     const hands_candidate *c = &p->candidates[p->chosen];
     hands_digit_pose tp, fp;
     hands_digit_fk(w->hand, HANDS_THUMB, p->preshape.q, &c->wrist, &tp, NULL);
     hands_digit_fk(w->hand, p->pinch_finger, p->preshape.q + hands_finger_offset(p->pinch_finger), &c->wrist, &fp, NULL);
-    hands_vec3 d = {fp.tip.x - tp.tip.x, fp.tip.y - tp.tip.y, fp.tip.z - tp.tip.z};
-    double n = sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-    d.x /= n, d.y /= n, d.z /= n;
+    *d = (hands_vec3){fp.tip.x - tp.tip.x, fp.tip.y - tp.tip.y, fp.tip.z - tp.tip.z};
+    double n = sqrt(d->x * d->x + d->y * d->y + d->z * d->z);
+    d->x /= n, d->y /= n, d->z /= n;
+    return tp.tip;
+}
+
+static double line_miss(const world *w, const hands_plan *p, hands_vec3 shift, double *along)
+{
+    const hands_candidate *c = &p->candidates[p->chosen];
+    hands_digit_pose tp;
+    hands_vec3 d;
+    tp.tip = pinch_line(w, p, &d);
     hands_vec3 off = across((hands_vec3){0.1 - tp.tip.x - shift.x, -0.2 - tp.tip.y - shift.y, 0.03 - tp.tip.z - shift.z}, d);
     hands_vec3 side = c->palm;
     *along = off.x * side.x + off.y * side.y + off.z * side.z;
@@ -92,12 +102,8 @@ static double line_miss(const world *w, const hands_plan *p, hands_vec3 shift, d
 static void check_opposition(const world *w, const hands_plan *p, int pinch)
 {
     const hands_candidate *c = &p->candidates[p->chosen];
-    hands_digit_pose tp, fp;
-    hands_digit_fk(w->hand, HANDS_THUMB, p->preshape.q, &c->wrist, &tp, NULL);
-    hands_digit_fk(w->hand, p->pinch_finger, p->preshape.q + hands_finger_offset(p->pinch_finger), &c->wrist, &fp, NULL);
-    hands_vec3 d = {fp.tip.x - tp.tip.x, fp.tip.y - tp.tip.y, fp.tip.z - tp.tip.z};
-    double n = sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-    d.x /= n, d.y /= n, d.z /= n;
+    hands_vec3 d;
+    pinch_line(w, p, &d);
     hands_vec3 normal = w->part.env.surfaces[c->thumb_surface].normal;
     assert_true(acos(fmin(1, -(d.x * normal.x + d.y * normal.y + d.z * normal.z))) < 2 * 3.14159265358979 / 180);
     double best = INFINITY, best_along = 0;
