@@ -187,9 +187,9 @@ int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive
     return 1;
 }
 
-/* A wrapping thumb on a cylinder or cone: its tip `keep` beyond its pad from the side facing
- * the wrist (hands__wrap_thumb_point), where it reaches; 0 when it does not (or another
- * primitive), the state untouched. */
+/* A wrapping thumb opposite the fingers (hands__wrap_thumb_point: a cylinder's, cone's or
+ * sphere's side facing the wrist), its tip `keep` beyond its pad, where it reaches; 0 when it
+ * does not (or another primitive), the state untouched. */
 static int place_thumb(const hands_hand_model *model, const hands_primitive *target, const hands_transform *palm_pose,
                        double keep, hands_hand_state *state)
 {
@@ -215,7 +215,7 @@ void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_po
 {
     for (int f = HANDS_FINGER_COUNT - 1; f > 0; f--)
         close_digit(model, sys, target, support, palm_pose, f, 0.2 * clearance, state);
-    /* the thumb opposite the fingers on a cylinder's or cone's side, else over them */
+    /* the thumb opposite the fingers on a cylinder's, cone's or sphere's side, else over them */
     if (!place_thumb(model, target, palm_pose, clearance, state))
         close_digit(model, sys, target, support, palm_pose, HANDS_THUMB, 0.2 * clearance, state);
 }

@@ -211,10 +211,6 @@ typedef struct sample {
     int ok;
 } sample;
 
-/* Samples n swivel angles psi0, psi0 + step, ... (`circular`: the n samples close the circle)
- * and refines the best: by parabolic steps where it and its neighbours are within the limits,
- * else by golden section (a limit may bound the optimum). Returns the angle found and its cost
- * in *fbest. */
 /* What a screen keeps of a scan's samples: the least joint-limit violation and its angles; a
  * scan whose least exceeds `refuse` skips its refinement (refused set). */
 typedef struct screen_track {
@@ -223,6 +219,10 @@ typedef struct screen_track {
     int refused;
 } screen_track;
 
+/* Samples n swivel angles psi0, psi0 + step, ... (`circular`: the n samples close the circle)
+ * and refines the best: by parabolic steps where it and its neighbours are within the limits,
+ * else by golden section (a limit may bound the optimum). Returns the angle found and its cost
+ * in *fbest. track (NULL: none) keeps the least violation and refuses as above. */
 static double scan(const seed_ctx *s, double psi0, double step, int n, int circular, double *fbest,
                    screen_track *track)
 {
