@@ -28,6 +28,9 @@ static int parse_args(int argc, char **argv, args *a)
     cli_task_defaults(&a->task);
     a->task.webxr = 1; /* as hands grasp */
     cli_group task = cli_task_options(&a->task), object = cli_object_options(&a->task.object);
+    bool task_given = false; /* any option of the task's or the object's */
+    cli_group_seen(&task, NULL, &task_given);
+    cli_group_seen(&object, NULL, &task_given);
     const cli_option options[] = {
         CLI_JSON_OPTION(a->json),
         {.kind = CLI_GROUP, .group = object.options},
@@ -52,12 +55,7 @@ static int parse_args(int argc, char **argv, args *a)
         }
         free(text);
         if (!scene) {
-            hands_scene_object d;
-            hands_scene_object_defaults(&d);
-            if (t->goal || t->mode != HANDS_GRASP_MODE_AUTO || t->structure != HANDS_STRUCTURE_AUTO || t->pick >= 0 ||
-                t->side >= 0 || t->webxr != 1 || t->first || t->object.units != d.units ||
-                t->object.scale != d.scale || t->object.y_up != d.y_up || isfinite(t->weight_translation) ||
-                isfinite(t->weight_rotation))
+            if (task_given)
                 return cli_usage(&cmd, "a report (%s) is validated as it was grasped: the task options are for "
                                         "FILE or --scene", t->file);
             a->report = t->file;

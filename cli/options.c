@@ -94,7 +94,7 @@ static bool same(const char *a, const char *b)
 void cli_group_seen(cli_group *g, const char *name, bool *seen)
 {
     for (cli_option *o = g->options; o->name; o++)
-        if (same(o->name, name))
+        if (!name || same(o->name, name))
             o->seen = seen;
 }
 

@@ -74,7 +74,7 @@ typedef struct cli_group {
 cli_group cli_group_of(const cli_option *table, size_t n);
 
 /* Makes g's option name ("--scale") set *seen when given: for the one command of several that
- * needs to know. */
+ * needs to know; name NULL: any of g's options. */
 void cli_group_seen(cli_group *g, const char *name, bool *seen);
 
 /* A subcommand (hands posture list, show NAME ...): the first positional word names it. */

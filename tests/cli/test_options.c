@@ -414,6 +414,18 @@ static void test_group_of(void **state)
     assert_int_equal(parse_line(&cmd, "--x 2").rc, -1);
     assert_true(seen);
     assert_near(x, 2, 0);
+    /* whether any of a group's options was given */
+    double y = 0;
+    const cli_option u[] = {{"--x", CLI_DOUBLE, CLI_DEST(x)}, {"--y", CLI_DOUBLE, CLI_DEST(y)}};
+    cli_group h = cli_group_of(u, 2);
+    bool any = false;
+    cli_group_seen(&h, NULL, &any);
+    const cli_option both[] = {{.kind = CLI_GROUP, .group = h.options}, {NULL}};
+    cli_command two = {"test", .options = both};
+    assert_int_equal(parse_line(&two, "").rc, -1);
+    assert_false(any);
+    assert_int_equal(parse_line(&two, "--y 3").rc, -1);
+    assert_true(any);
 }
 
 int main(void)
