@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 int cli_fail(const hands_error *err)
 {
@@ -82,4 +83,17 @@ void cli_print_json(cJSON *obj)
         free(s);
     }
     cJSON_Delete(obj);
+}
+
+double cli_now_ms(void)
+{
+    struct timespec t;
+    timespec_get(&t, TIME_UTC);
+    return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
+}
+
+void cli_progress(const char *who, const char *what, double ms)
+{
+    if (who)
+        fprintf(stderr, "%s: %-34s %8.1f ms\n", who, what, ms);
 }

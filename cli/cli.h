@@ -49,6 +49,12 @@ cJSON *cli_json_vec3(hands_vec3 v);
 /* {"position": [x, y, z], "orientation": [w, x, y, z]} */
 cJSON *cli_json_pose(hands_transform t);
 
+/* Wall-clock time, ms (for the phases' timings). */
+double cli_now_ms(void);
+
+/* "who: what   ms" on stderr, one line of a command's progress; who NULL: quiet. */
+void cli_progress(const char *who, const char *what, double ms);
+
 /* Prints obj on one line to stdout (followed by a newline) and frees it. */
 void cli_print_json(cJSON *obj);
 

@@ -9,9 +9,7 @@
 
 #include "hands/export.h"
 #include "hands/motion.h"
-#include "hands/quality.h"
 #include "hands/render.h"
-#include "hands/simulate.h"
 #include "grasp_run.h"
 
 static const char *const NOTES =
@@ -60,17 +58,10 @@ static int parse_args(int argc, char **argv, args *a)
     return cli_file_or_scene(&a->task.file, &a->task.scene, &cmd);
 }
 
-static double now_ms(void)
+/* The command's progress line, unless --quiet. */
+static void progress(const args *a, const char *what, double ms)
 {
-    struct timespec t;
-    timespec_get(&t, TIME_UTC);
-    return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
-}
-
-static void progress(const args *a, const char *fmt, double ms)
-{
-    if (!a->quiet)
-        fprintf(stderr, "hands grasp: %-34s %8.1f ms\n", fmt, ms);
+    cli_progress(a->quiet ? NULL : "hands grasp", what, ms);
 }
 
 /* ---- the report ---- */
@@ -174,12 +165,12 @@ static int write_outputs(job *j, hands_error *err)
     const args *a = j->a;
     hands_scene_world *w = j->g.p.world;
     hands_export_input ex = {j->g.t, w->hand, w->arm, w->target, &w->support};
-    double t0 = now_ms();
+    double t0 = cli_now_ms();
     if (a->glb && hands_gltf_write(&ex, a->glb, NULL, err) != HANDS_OK)
         return fail(j, err);
     if (a->bvh && hands_bvh_write(&ex, a->bvh, err) != HANDS_OK)
         return fail(j, err);
-    j->g.ms[5] = now_ms() - t0;
+    j->g.ms[5] = cli_now_ms() - t0;
     if (a->json) {
         cJSON *o = json_report(&j->g.p, j->g.t, &j->g.rep, j->g.ms, 6);
         cJSON_AddItemToObject(o, "source", cli_grasp_source_json(&j->g));
@@ -276,12 +267,12 @@ static int run(job *j, hands_error *err)
     if (rc >= 0)
         return rc;
     if (a->validate) {
-        double tv = now_ms();
+        double tv = cli_now_ms();
         if (cli_grasp_validate(&j->g, err) != HANDS_OK) {
             fprintf(stderr, "hands: %s: --validate: %s\n", j->g.p.name, err->message);
             return CLI_EXIT_FAIL;
         }
-        progress(a, "validate", now_ms() - tv);
+        progress(a, "validate", cli_now_ms() - tv);
         if (!a->quiet)
             fprintf(stderr, "hands grasp: %s in all six directions (%d of 6), Q1 %.3f, %s\n",
                     j->g.v.sim.stable ? "stable" : "not stable", j->g.v.sim.directions_ok, j->g.v.quality.q1,

@@ -65,13 +65,6 @@ static int parse_args(int argc, char **argv, args *a)
     return cli_file_or_scene(&t->file, &t->scene, &cmd);
 }
 
-static double now_ms(void)
-{
-    struct timespec t;
-    timespec_get(&t, TIME_UTC);
-    return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
-}
-
 /* ---- reading the report ---- */
 
 typedef struct reader {
@@ -355,10 +348,10 @@ static int validate_report(const args *a)
         return CLI_EXIT_FAIL;
     }
     hands_validation v;
-    double t0 = now_ms();
+    double t0 = cli_now_ms();
     hands_status st = cli_validate_state(w, &scene.target, &rp.hand, rp.palm, rp.arm, rp.contact_count, rp.points,
                                          rp.normals, rp.max_penetration, &v, &err);
-    double ms = now_ms() - t0;
+    double ms = cli_now_ms() - t0;
     hands_scene_world_destroy(w);
     if (st != HANDS_OK) {
         fprintf(stderr, "hands: %s: %s\n", a->report, err.message);
@@ -376,12 +369,12 @@ static int validate_task(const args *a)
     hands_motion_options mo = hands_motion_options_defaults();
     int rc = cli_grasp_make(&a->task, &mo, NULL, &g, &err);
     if (rc < 0) {
-        double t0 = now_ms();
+        double t0 = cli_now_ms();
         if (cli_grasp_validate(&g, &err) != HANDS_OK) {
             fprintf(stderr, "hands: %s: %s\n", g.p.name, err.message);
             rc = CLI_EXIT_FAIL;
         } else {
-            rc = output(a, g.p.name, &g.v, now_ms() - t0);
+            rc = output(a, g.p.name, &g.v, cli_now_ms() - t0);
         }
     }
     cli_grasp_free(&g);

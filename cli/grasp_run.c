@@ -9,19 +9,6 @@
 
 #include "grasp_run.h"
 
-static double now_ms(void)
-{
-    struct timespec t;
-    timespec_get(&t, TIME_UTC);
-    return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
-}
-
-static void progress(const char *who, const char *what, double ms)
-{
-    if (who)
-        fprintf(stderr, "%s: %-34s %8.1f ms\n", who, what, ms);
-}
-
 static int fail(cli_grasp *g, const char *stage, const hands_error *err)
 {
     g->stage = stage;
@@ -34,14 +21,14 @@ int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const c
 {
     memset(g, 0, sizeof *g);
     g->task = task;
-    double t0 = now_ms();
+    double t0 = cli_now_ms();
     int rc = cli_plan_make(task, false, &g->p, err);
     if (rc >= 0) {
         g->stage = "plan";
         return rc;
     }
-    g->ms[0] = now_ms() - t0;
-    progress(who, "plan", g->ms[0]);
+    g->ms[0] = cli_now_ms() - t0;
+    cli_progress(who, "plan", g->ms[0]);
     cli_planned *p = &g->p;
     if (p->status != HANDS_OK)
         return fail(g, "plan", err);
@@ -79,7 +66,7 @@ int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const c
         return fail(g, "motion", err);
     for (int i = 0; i < 4; i++) {
         g->ms[1 + i] = g->rep.timings_ms[i];
-        progress(who, hands_motion_phase_name((hands_motion_phase)i), g->ms[1 + i]);
+        cli_progress(who, hands_motion_phase_name((hands_motion_phase)i), g->ms[1 + i]);
     }
     return -1;
 }
