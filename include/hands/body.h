@@ -70,6 +70,11 @@ hands_body_arm_options hands_body_arm_defaults(void);
 hands_status hands_body_add_arm(hands_body *body, const hands_arm_pose *arm, const hands_body_arm_options *opts,
                                 hands_error *err);
 
+/* The capsule that stands for a part in the mesh queries (hands_mesh_capsule_query): a link's,
+ * metacarpal's or arm's own; the palm box's core along its length (local x), as thick as the
+ * box (its half z), world frame, m. */
+hands_capsule hands_body_part_query_capsule(const hands_body_part *part);
+
 /* Index of the part of that kind, digit and link (as in hands_body_part), -1 if none. */
 int hands_body_find(const hands_body *body, hands_body_kind kind, int digit, int link);
 

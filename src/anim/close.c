@@ -204,12 +204,7 @@ static hands_status finish(closing *c, hands_close_result *out, hands_error *err
         if (p->kind != HANDS_BODY_LINK && !(palm && c->o.palm))
             continue;
         hands_capsule_result r;
-        hands_capsule cap = p->capsule;
-        if (palm) { /* the palm box's core along its length, as thick as the box */
-            v3 x = quat_rotate(p->shape.pose.rot, v3_make(p->shape.half_extents.x, 0, 0));
-            cap.p0 = v3_sub(p->shape.pose.pos, x), cap.p1 = v3_add(p->shape.pose.pos, x);
-            cap.radius = p->shape.half_extents.z;
-        }
+        hands_capsule cap = hands_body_part_query_capsule(p);
         hands_status st = hands_mesh_capsule_query(c->bvh, &cap, &r, err);
         if (st != HANDS_OK)
             return st;

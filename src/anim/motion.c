@@ -185,14 +185,9 @@ static hands_status mesh_clearance(const build *b, const hands_body *body, doubl
     *out = INFINITY;
     for (int k = 0; k < body->count; k++) {
         const hands_body_part *p = &body->part[k];
-        hands_capsule cap = p->capsule;
         if (p->kind == HANDS_BODY_ARM)
             continue;
-        if (p->kind == HANDS_BODY_PALM) { /* the box's core along its length, as thick as the box */
-            v3 x = quat_rotate(p->shape.pose.rot, v3_make(p->shape.half_extents.x, 0, 0));
-            cap.p0 = v3_sub(p->shape.pose.pos, x), cap.p1 = v3_add(p->shape.pose.pos, x);
-            cap.radius = p->shape.half_extents.z;
-        }
+        hands_capsule cap = hands_body_part_query_capsule(p);
         hands_capsule_result r;
         hands_status st = hands_mesh_capsule_query(b->in->object, &cap, &r, err);
         if (st != HANDS_OK)

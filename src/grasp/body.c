@@ -120,6 +120,18 @@ hands_status hands__body_of_digit(const hands_hand_model *model, hands_finger f,
     return HANDS_OK;
 }
 
+hands_capsule hands_body_part_query_capsule(const hands_body_part *part)
+{
+    hands_capsule cap = part->capsule;
+    if (part->kind == HANDS_BODY_PALM) {
+        const hands_shape *b = &part->shape;
+        v3 x = quat_rotate(b->pose.rot, v3_make(b->half_extents.x, 0, 0));
+        cap.p0 = v3_sub(b->pose.pos, x), cap.p1 = v3_add(b->pose.pos, x);
+        cap.radius = b->half_extents.z;
+    }
+    return cap;
+}
+
 hands_body_arm_options hands_body_arm_defaults(void)
 {
     hands_body_arm_options o = {0.045, 0.035};

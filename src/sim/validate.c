@@ -45,12 +45,7 @@ static hands_status measure(const hands_validate_input *in, const hands_validate
         int palm = p->kind == HANDS_BODY_PALM;
         if (p->kind != HANDS_BODY_LINK && !palm)
             continue;
-        hands_capsule cap = p->capsule;
-        if (palm) {
-            v3 x = quat_rotate(p->shape.pose.rot, v3_make(p->shape.half_extents.x, 0, 0));
-            cap.p0 = v3_sub(p->shape.pose.pos, x), cap.p1 = v3_add(p->shape.pose.pos, x);
-            cap.radius = p->shape.half_extents.z;
-        }
+        hands_capsule cap = hands_body_part_query_capsule(p);
         hands_capsule_result r;
         if ((st = hands_mesh_capsule_query(tree, &cap, &r, err)) != HANDS_OK)
             return st;

@@ -403,6 +403,29 @@ static void test_body_of_digit(void **state)
     }
 }
 
+/* The query capsule: a link's own; the palm's runs along its box's length (x) through its
+ * centre, as thick as the box, so it lies inside the box (by hand from the box's axes). */
+static void test_query_capsule(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    hands_hand_state st;
+    hands_hand_state_rest(m, &st);
+    hands_transform palm = {{cos(0.3), 0, sin(0.3), 0}, {0.1, -0.2, 0.3}};
+    hands_body b;
+    assert_int_equal(hands_body_of_hand(m, &st, &palm, &b, NULL), HANDS_OK);
+    const hands_body_part *link = &b.part[hands_body_find(&b, HANDS_BODY_LINK, HANDS_INDEX, 2)];
+    hands_capsule c = hands_body_part_query_capsule(link);
+    assert_true(test_dist(c.p0, link->capsule.p0) == 0 && test_dist(c.p1, link->capsule.p1) == 0);
+    const hands_body_part *p = &b.part[hands_body_find(&b, HANDS_BODY_PALM, -1, -1)];
+    c = hands_body_part_query_capsule(p);
+    hands_vec3 h = p->shape.half_extents, x = apply(&p->shape.pose, (hands_vec3){h.x, 0, 0});
+    assert_true(test_dist(c.p1, x) < 1e-12);
+    assert_near(test_dist(c.p0, c.p1), 2 * h.x, 1e-12);
+    assert_near(c.radius, h.z, 0);
+    hands_hand_model_destroy(m);
+}
+
 /* Building a body and the plane and torus queries allocate nothing. */
 static void test_no_allocation(void **state)
 {
@@ -427,7 +450,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hand_parts), cmocka_unit_test(test_palm),  cmocka_unit_test(test_world_pose),
         cmocka_unit_test(test_arm),        cmocka_unit_test(test_plane), cmocka_unit_test(test_body_plane),
-        cmocka_unit_test(test_torus),      cmocka_unit_test(test_primitive_distance), cmocka_unit_test(test_bounds_prune_nothing), cmocka_unit_test(test_body_of_digit),
+        cmocka_unit_test(test_torus),      cmocka_unit_test(test_primitive_distance), cmocka_unit_test(test_bounds_prune_nothing), cmocka_unit_test(test_body_of_digit), cmocka_unit_test(test_query_capsule),
         cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
