@@ -133,12 +133,8 @@ static int list_meshes(const char *dir, char ***names)
 
 /* ---- one object, in the child ---- */
 
-static void add_null(cJSON *o, const char *key)
-{
-    cJSON_AddNullToObject(o, key);
-}
-
-/* The row of a failure: the stage, its message; the validation keys null. */
+/* The row of a failure: the stage, its message (the keys it leaves out become null with every
+ * row's, in the parent). */
 static void failure_keys(cJSON *row, const char *stage, const char *message)
 {
     cJSON_AddFalseToObject(row, "ok");
@@ -153,27 +149,18 @@ static void failure_keys(cJSON *row, const char *stage, const char *message)
     cJSON_AddStringToObject(row, "reason", reason);
     cJSON_AddFalseToObject(row, "stable");
     cJSON_AddFalseToObject(row, "force_closure");
-    static const char *const nulls[] = {"q1", "gws_volume", "max_penetration", "contacts", "directions_ok",
-                                        "failed_directions"};
-    for (size_t i = 0; i < sizeof nulls / sizeof nulls[0]; i++)
-        if (!cJSON_GetObjectItemCaseSensitive(row, nulls[i]))
-            add_null(row, nulls[i]);
 }
 
 static void plan_keys(cJSON *row, const cli_planned *p)
 {
     if (p->world)
         cJSON_AddStringToObject(row, "primitive", hands_primitive_type_name(p->cls.primitive.type));
-    else
-        add_null(row, "primitive");
     if (p->world && p->status == HANDS_OK) {
         const hands_plan *pl = &p->plan;
         cJSON_AddStringToObject(row, "part", p->parts[pl->candidates[pl->chosen].part].name);
         cJSON_AddNumberToObject(row, "candidate", pl->chosen);
         cJSON_AddStringToObject(row, "structure", hands_structure_name(pl->structure));
         cJSON_AddStringToObject(row, "mode", hands_grasp_mode_name(pl->mode));
-    } else {
-        add_null(row, "part"), add_null(row, "candidate"), add_null(row, "structure"), add_null(row, "mode");
     }
 }
 
@@ -234,8 +221,6 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
         bool deep = v->max_penetration > PENETRATION_LIMIT;
         bool ok = v->sim.stable && v->quality.force_closure && !deep;
         cJSON_AddBoolToObject(row, "ok", ok);
-        add_null(row, "stage");
-        add_null(row, "error");
         char reason[256] = "", failed[64] = "";
         cJSON *fd = cJSON_CreateArray();
         for (int i = 0; i < HANDS_SIM_DIRECTIONS; i++)
@@ -252,9 +237,7 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
         if (deep)
             snprintf(reason + strlen(reason), sizeof reason - strlen(reason), "%spenetration %.2f mm > %.1f mm",
                      reason[0] ? "; " : "", 1e3 * v->max_penetration, 1e3 * PENETRATION_LIMIT);
-        if (ok)
-            add_null(row, "reason");
-        else
+        if (!ok)
             cJSON_AddStringToObject(row, "reason", reason);
         cJSON_AddBoolToObject(row, "stable", v->sim.stable);
         cJSON_AddNumberToObject(row, "directions_ok", v->sim.directions_ok);
@@ -444,8 +427,7 @@ static cJSON *finish(const args *a, char **names, slot *s, int status, bool time
                                        "scale", "size", "triangles"};
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) /* every row has every key */
         if (!cJSON_GetObjectItemCaseSensitive(row, keys[k]))
-            add_null(row, keys[k]);
-    cJSON_DeleteItemFromObjectCaseSensitive(row, "seconds");
+            cJSON_AddNullToObject(row, keys[k]);
     cJSON_AddNumberToObject(row, "seconds", now_s() - s->start);
     free(s->text);
     s->text = NULL;
@@ -629,12 +611,12 @@ static cJSON *totals_json(const totals *t, double wall, int jobs)
     if (t->worst_q1_file)
         cJSON_AddStringToObject(o, "worst_q1_file", t->worst_q1_file);
     else
-        add_null(o, "worst_q1_file");
+        cJSON_AddNullToObject(o, "worst_q1_file");
     cJSON_AddItemToObject(o, "worst_penetration", number_or_null(t->worst_penetration));
     if (t->worst_penetration_file)
         cJSON_AddStringToObject(o, "worst_penetration_file", t->worst_penetration_file);
     else
-        add_null(o, "worst_penetration_file");
+        cJSON_AddNullToObject(o, "worst_penetration_file");
     cJSON_AddNumberToObject(o, "seconds_per_object", t->seconds / t->objects);
     cJSON_AddNumberToObject(o, "wall_seconds", wall);
     cJSON_AddNumberToObject(o, "objects_per_s", wall > 0 ? t->objects / wall : 0);
