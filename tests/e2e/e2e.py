@@ -11,10 +11,11 @@ _passed = 0
 _failed = 0
 
 
-def run(*args, timeout=120, input=None):
-    """Runs hands with args; returns (exit code, stdout, stderr)."""
+def run(*args, timeout=120, input=None, cwd=None, env=None):
+    """Runs hands with args (in the folder cwd, with the variables env added to the environment,
+    when given); returns (exit code, stdout, stderr)."""
     p = subprocess.run([EXE, *map(str, args)], capture_output=True, text=True, timeout=timeout,
-                       input=input)
+                       input=input, cwd=cwd, env=dict(os.environ, **env) if env else None)
     return p.returncode, p.stdout, p.stderr
 
 

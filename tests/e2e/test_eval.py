@@ -14,10 +14,10 @@ Run: python3 tests/e2e/test_eval.py PATH/TO/hands"""
 import json
 import math
 import os
-import subprocess
+import re
 import tempfile
 
-from e2e import EXE, check, finish, run
+from e2e import check, finish, run
 
 tmp = tempfile.mkdtemp()
 VALIDATION_KEYS = {'stable', 'directions', 'q1', 'gws_volume', 'force_closure', 'max_penetration', 'contacts'}
@@ -68,9 +68,7 @@ def sphere(path, r, nu=24, nv=12):
 
 
 def hands(*args, cwd=None, env=None, timeout=300):
-    p = subprocess.run([EXE, *map(str, args)], capture_output=True, text=True, timeout=timeout, cwd=cwd,
-                       env=dict(os.environ, **(env or {})))
-    return p.returncode, p.stdout, p.stderr
+    return run(*args, timeout=timeout, cwd=cwd, env=env)
 
 
 # ---- validate ----
@@ -179,8 +177,16 @@ check(rc == 0, f'eval: exit 0 with broken files in the folder ({err.strip()[-300
 rows = e1.get('rows', [])
 check([x['file'] for x in rows] == MESHES, f'one row per mesh file, by name ({[x["file"] for x in rows]})')
 check('5/5' in err and '[' in err, 'a progress bar on stderr')
-for key in ('stable rate', 'force closure', 'Q1', 'penetration', 'per object', 'failures'):
-    check(key.split()[0] in out, f'the summary shows {key}')
+# the summary's lines (cli/cmd_eval.c, print_summary), each label with its figures; failures, as
+# the broken files are
+SUMMARY = {'stable rate': r'^  stable +\d+ of 5 \(\d+%\)$',
+           'force closure': r'^  force closure +\d+ of 5 \(\d+%\)$',
+           'Q1': r'^  Q1 +mean [\d.]+, worst [\d.]+ \(\S+\)$',
+           'penetration': r'^  penetration +worst [\d.]+ mm \(\S+\)$',
+           'per object': r'^  time +[\d.]+ s per object, [\d.]+ s in all \([\d.]+ objects/s\)$',
+           'failures': r'^failures \(\d+\):$'}
+for key, line in SUMMARY.items():
+    check(re.search(line, out, re.M), f'the summary shows {key} ({line})')
 by = {x['file']: x for x in rows}
 for name in ('empty.stl', 'garbage.obj'):
     x = by.get(name, {})
@@ -189,7 +195,8 @@ for name in ('empty.stl', 'garbage.obj'):
     check(name in out, f'{name} among the printed failures')
 # the primitives: planned, grasped and validated, or (the planner's business, not the harness's)
 # a failure of the plan or the motion with its reason; the 3 cm block is grasped (as above)
-check(by.get('block3.obj', {}).get('error') is None, f'block3.obj: validated ({by.get("block3.obj", {}).get("reason")})')
+check('block3.obj' in by and by['block3.obj'].get('error') is None,
+      f'block3.obj: validated ({by.get("block3.obj", {}).get("reason")})')
 for name in ('ball.obj', 'block3.obj', 'cyl.obj'):
     x = by.get(name, {})
     if x.get('error') is not None:
@@ -246,11 +253,23 @@ check(rc == 0 and len(by3) == 5, f'eval with a crashing child: exit 0, every row
 crash = by3.get('cyl.obj', {})
 check(crash.get('ok') is False and crash.get('stage') == 'crash' and 'SIGABRT' in (crash.get('reason') or ''),
       f'the aborted child: a failure row naming the signal ({crash.get("reason")})')
-for name in ('ball.obj', 'block3.obj'):
+# the largest extents the test wrote: the ball's diameter, the block's side
+WRITTEN = {'ball.obj': 2 * 0.03, 'block3.obj': 0.03}
+
+
+def close(a, b):  # the mesh's vertices are single precision
+    return a is not None and b is not None and abs(a - b) <= 1e-6 * max(1, abs(b))
+
+
+for name, extent in WRITTEN.items():
     x = by3.get(name, {})
-    check(x.get('stage') != 'import' and near(x.get('size'), 0.04), f'--fit-size 0.04: {name} is 4 cm ({x.get("size")})')
-check(near(by3.get('block3.obj', {}).get('scale', 0), 0.04 / by.get('block3.obj', {}).get('size', 1)),
-      '--fit-size: the scale that fits it')
+    # the object at the row's scale, measured by mesh-info
+    rc, out, err = hands('mesh-info', os.path.join(d, name), '--scale', repr(x.get('scale')), '--json')
+    m = json.loads(out) if rc == 0 and x.get('scale') else {}
+    size = max((b - a for a, b in zip(m['bounds_min'], m['bounds_max'])), default=None) if m else None
+    check(x.get('stage') != 'import' and close(size, 0.04) and close(x.get('size'), size),
+          f'--fit-size 0.04: {name} is 4 cm at the row\'s scale {x.get("scale")} ({size}; {err.strip()[:120]})')
+    check(close(x.get('scale'), 0.04 / extent), f'--fit-size: the scale that fits {name} ({x.get("scale")})')
 one = os.path.join(tmp, 'one')
 os.mkdir(one)
 box(os.path.join(one, 'block.obj'), 0.05, 0.05, 0.05)

@@ -3,9 +3,11 @@
  * With the contacts given, the result is exactly the hold test's and the quality's of the same
  * input; measured, the contacts are one per touching link and the penetration is the deepest
  * link's; the fingers alone are not force closure; the mass from the density; bad input. */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "testutil.h"
 
@@ -60,6 +62,13 @@ static void place_on_face(const hands_hand_model *h, hands_finger f, const hands
         t.x += n * (-1e-4 - gap);
     }
     assert_true(gap > -4e-4 && gap < 2e-4);
+}
+
+static double seconds_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 static int setup(void **state)
@@ -134,7 +143,9 @@ static void test_measured_block_grasp(void **state)
     hands_validate_input in = input(fx, &fx->grasp);
     hands_validation v;
     hands_error err;
+    double t0 = seconds_now();
     assert_int_equal(hands_grasp_validate(&in, NULL, &v, &err), HANDS_OK);
+    double wall = seconds_now() - t0; /* the call's wall time, measured here */
     int touching;
     double depth = links_depth(fx, &fx->grasp, &touching);
     print_message("contacts %d (links touching %d), penetration %.3f mm (%.3f), q1 %.4f, stable %d, %.0f ms\n",
@@ -153,7 +164,10 @@ static void test_measured_block_grasp(void **state)
     assert_near(v.mass, 0.1, 1e-12);
     hands_vec3 c = fx->box.pose.pos;
     assert_true(test_dist(v.centre_of_mass, c) < 1e-12);
-    assert_true(v.seconds > 0);
+    /* the call's wall time: the hold test's within it, and within the time measured around it */
+    assert_true(v.sim.seconds > 0);
+    assert_true(v.seconds >= v.sim.seconds);
+    assert_true(v.seconds <= wall);
     /* the caller's tree gives the same */
     hands_validate_options o = hands_validate_options_defaults();
     o.simulate = false;
@@ -211,7 +225,7 @@ static void test_given_equals_parts(void **state)
         verts[i] = (hands_vec3){fx->block->vertices[3 * i], fx->block->vertices[3 * i + 1],
                                 fx->block->vertices[3 * i + 2]};
     assert_int_equal(fx->block->vertex_count, 8);
-    hands_quality_input qi = {n, points, inward, v.centre_of_mass, verts, 8};
+    hands_quality_input qi = {n, points, inward, fx->box.pose.pos, verts, 8}; /* the block's centre */
     hands_quality q;
     assert_int_equal(hands_quality_evaluate(&qi, &qo, &q, NULL), HANDS_OK);
     assert_int_equal(v.quality.force_closure, q.force_closure);
