@@ -104,6 +104,11 @@ rc, out, err = hands('validate', report_path)
 check(rc == 0 and 'Q1' in out and ('stable' in out) and '+x' in out and '-z' in out,
       f'validate REPORT: a summary with Q1 and each direction ({out[:200]!r})')
 
+# a report is validated as it was grasped: any task option is bad usage, even one at its default
+for opt in (['--oppose', 'pinch-finger'], ['--hand', 'webxr'], ['--scale', '1']):
+    rc, _, err = hands('validate', report_path, *opt)
+    check(rc == 2 and 'task options' in err, f'validate REPORT {" ".join(opt)}: refused ({err.strip()[:120]})')
+
 scene = os.path.join(tmp, 'block-scene.json')
 with open(scene, 'w') as f:
     json.dump({'schema': 'hands.scene', 'version': 1,
