@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "block_grasp.h"
 
 #include "core/vecmath.h"
 
@@ -19,61 +20,9 @@
 #include "sim/decompose.h"
 #include "sim/mjcf.h"
 
-#define HALF 0.025 /* the block's half size, m */
+#define HALF TEST_BLOCK_HALF
 
-/* The block's centre in the palm frame and where each digit presses on it: the fingers on its
- * distal face (+x), spread across it, the short ring and little fingers higher up; the thumb on
- * its proximal face (-x). Found by a search over centres for which every digit's closest link
- * touches the middle of its face. */
-static const hands_vec3 centre = {0.085, -0.010, -0.060};
-static const double spread_y[HANDS_FINGER_COUNT] = {0, 0.018, 0.006, -0.006, -0.018};
-static const double raise_z[HANDS_FINGER_COUNT] = {0, 0, 0, 0.006, 0.014};
-
-typedef struct fixture {
-    hands_hand_model *hand;
-    hands_transform palm;      /* palm frame -> world */
-    hands_hand_state grasp;    /* five digits on the block */
-    hands_hand_state one_side; /* the fingers only, the thumb open */
-    hands_mesh *block;         /* world */
-    hands_shape box;           /* the same block as a shape, world */
-} fixture;
-
-/* The least distance from digit f's links (palm frame) to the box there, and its witness point
- * on the box. */
-static double digit_gap(const hands_body *b, hands_finger f, const hands_shape *box, hands_vec3 *on_box)
-{
-    double best = INFINITY;
-    for (int i = 0; i < b->count; i++) {
-        if (b->part[i].kind != HANDS_BODY_LINK || b->part[i].digit != (int)f)
-            continue;
-        hands_convex_result r;
-        assert_int_equal(hands_convex_query(&b->part[i].shape, box, NULL, &r, NULL), HANDS_OK);
-        if (r.distance < best)
-            best = r.distance, *on_box = r.point_b;
-    }
-    return best;
-}
-
-/* Puts digit f's pad on its face: IK toward the face point, then the target moved along the
- * face normal until the digit's nearest link is 0.1 mm into the block. */
-static void place_on_face(const hands_hand_model *h, hands_finger f, const hands_shape *box, hands_hand_state *st)
-{
-    const hands_hand_spec *sp = hands_hand_model_spec(h);
-    double n = f == HANDS_THUMB ? -1 : 1, r = sp->digit[f].radius[f == HANDS_THUMB ? 4 : 3];
-    hands_vec3 t = {centre.x + n * (HALF + r), centre.y + spread_y[f], centre.z + raise_z[f]}, at = {0, 0, 0};
-    double gap = INFINITY;
-    for (int it = 0; it < 30 && !(gap > -3e-4 && gap < 1e-4); it++) {
-        assert_int_equal(hands_pose_place_digit(h, f, t, st, NULL, NULL), HANDS_OK);
-        hands_body b;
-        assert_int_equal(hands_body_of_hand(h, st, NULL, &b, NULL), HANDS_OK);
-        gap = digit_gap(&b, f, box, &at);
-        t.x += n * (-1e-4 - gap);
-    }
-    /* touching the middle of the intended face, not an edge or another face */
-    assert_true(gap > -4e-4 && gap < 2e-4);
-    assert_near(at.x, centre.x + n * HALF, 2e-4);
-    assert_true(fabs(at.y - centre.y) < HALF - 0.002 && fabs(at.z - centre.z) < HALF - 0.002);
-}
+typedef test_block_grasp fixture;
 
 /* The deepest penetration of any part of the hand into the block (world), m. */
 static double max_penetration(const fixture *fx, const hands_hand_state *st)
@@ -89,45 +38,19 @@ static double max_penetration(const fixture *fx, const hands_hand_state *st)
     return depth;
 }
 
-/* The block whose centre is c in the palm frame `palm`, turned with it, as a mesh (world). */
-static hands_mesh *block_at(hands_transform palm, hands_vec3 c)
-{
-    hands_primitive p = {HANDS_PRIMITIVE_BLOCK, {2 * HALF, 2 * HALF, 2 * HALF},
-                         xform_mul(palm, (hands_transform){{1, 0, 0, 0}, c})};
-    hands_mesh *m = NULL;
-    assert_int_equal(hands_primitive_mesh(&p, 8, &m, NULL), HANDS_OK);
-    return m;
-}
-
 static int setup(void **state)
 {
     fixture *fx = calloc(1, sizeof *fx);
     assert_non_null(fx);
-    fx->hand = test_hand_model(HANDS_RIGHT);
-    /* a palm turned 30 degrees about the vertical, facing down, so world and palm axes differ */
-    double a = 30 * 3.14159265358979323846 / 180;
-    fx->palm = (hands_transform){{cos(a / 2), 0, 0, sin(a / 2)}, {0.1, 0.2, 0.3}};
-    hands_shape local = hands_shape_box((hands_vec3){HALF, HALF, HALF}, (hands_transform){{1, 0, 0, 0}, centre});
-    hands_hand_state_rest(fx->hand, &fx->grasp);
-    for (int f = 0; f < HANDS_FINGER_COUNT; f++)
-        place_on_face(fx->hand, (hands_finger)f, &local, &fx->grasp);
-    /* the fingers as in the grasp, the thumb back at rest, well clear of the block */
-    hands_hand_state_rest(fx->hand, &fx->one_side);
-    memcpy(&fx->one_side.q[HANDS_THUMB_DOF], &fx->grasp.q[HANDS_THUMB_DOF],
-           sizeof(double) * (HANDS_HAND_DOF - HANDS_THUMB_DOF));
-    hands_transform world = xform_mul(fx->palm, local.pose); /* the block turns with the palm */
-    fx->box = hands_shape_box((hands_vec3){HALF, HALF, HALF}, world);
-    fx->block = block_at(fx->palm, centre);
+    test_block_grasp_make(fx);
     *state = fx;
     return 0;
 }
 
 static int teardown(void **state)
 {
-    fixture *fx = *state;
-    hands_mesh_destroy(fx->block);
-    hands_hand_model_destroy(fx->hand);
-    free(fx);
+    test_block_grasp_free(*state);
+    free(*state);
     return 0;
 }
 
@@ -358,7 +281,7 @@ static void test_left_hand_holds(void **state)
     fixture *fx = *state;
     hands_hand_model *left = test_hand_model(HANDS_LEFT);
     hands_transform palm = {{1, 0, 0, 0}, {-0.2, 0.1, 0.4}};
-    hands_mesh *block = block_at(palm, (hands_vec3){centre.x, -centre.y, centre.z});
+    hands_mesh *block = test_block_at(palm, (hands_vec3){test_block_centre.x, -test_block_centre.y, test_block_centre.z});
     hands_sim_input in = {left, &fx->grasp, palm, NULL, block, 0.1, 0.5};
     hands_sim_result r;
     hands_error err;
@@ -379,7 +302,7 @@ static void test_with_forearm(void **state)
     hands_arm_default_rest(q);
     hands_arm_pose pose;
     assert_int_equal(hands_arm_fk(arm, q, &pose, NULL), HANDS_OK);
-    hands_mesh *block = block_at(pose.palm, centre);
+    hands_mesh *block = test_block_at(pose.palm, test_block_centre);
     hands_sim_input in = {fx->hand, &fx->grasp, pose.palm, &pose, block, 0.1, 0.5};
     char *xml = NULL;
     assert_int_equal(hands_sim_mjcf(&in, NULL, &xml, NULL), HANDS_OK);

@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "testutil.h"
+#include "block_grasp.h"
 
 #include "core/vecmath.h"
 
@@ -18,51 +19,9 @@
 #include "hands/primitive.h"
 #include "hands/validate.h"
 
-#define HALF 0.025 /* the block's half size, m */
+#define HALF TEST_BLOCK_HALF
 
-static const hands_vec3 centre = {0.085, -0.010, -0.060}; /* palm frame */
-static const double spread_y[HANDS_FINGER_COUNT] = {0, 0.018, 0.006, -0.006, -0.018};
-static const double raise_z[HANDS_FINGER_COUNT] = {0, 0, 0, 0.006, 0.014};
-
-typedef struct fixture {
-    hands_hand_model *hand;
-    hands_transform palm;      /* palm frame -> world */
-    hands_hand_state grasp;    /* five digits on the block */
-    hands_hand_state one_side; /* the fingers only, the thumb at rest */
-    hands_mesh *block;         /* world */
-    hands_bvh *tree;
-    hands_shape box;           /* the same block as a shape, world */
-} fixture;
-
-static double digit_gap(const hands_body *b, hands_finger f, const hands_shape *box)
-{
-    double best = INFINITY;
-    for (int i = 0; i < b->count; i++) {
-        if (b->part[i].kind != HANDS_BODY_LINK || b->part[i].digit != (int)f)
-            continue;
-        hands_convex_result r;
-        assert_int_equal(hands_convex_query(&b->part[i].shape, box, NULL, &r, NULL), HANDS_OK);
-        best = fmin(best, r.distance);
-    }
-    return best;
-}
-
-/* Digit f's pad onto its face, 0.1 mm into the block (palm frame). */
-static void place_on_face(const hands_hand_model *h, hands_finger f, const hands_shape *box, hands_hand_state *st)
-{
-    const hands_hand_spec *sp = hands_hand_model_spec(h);
-    double n = f == HANDS_THUMB ? -1 : 1, r = sp->digit[f].radius[f == HANDS_THUMB ? 4 : 3];
-    hands_vec3 t = {centre.x + n * (HALF + r), centre.y + spread_y[f], centre.z + raise_z[f]};
-    double gap = INFINITY;
-    for (int it = 0; it < 30 && !(gap > -3e-4 && gap < 1e-4); it++) {
-        assert_int_equal(hands_pose_place_digit(h, f, t, st, NULL, NULL), HANDS_OK);
-        hands_body b;
-        assert_int_equal(hands_body_of_hand(h, st, NULL, &b, NULL), HANDS_OK);
-        gap = digit_gap(&b, f, box);
-        t.x += n * (-1e-4 - gap);
-    }
-    assert_true(gap > -4e-4 && gap < 2e-4);
-}
+typedef test_block_grasp fixture;
 
 static double seconds_now(void)
 {
@@ -75,32 +34,15 @@ static int setup(void **state)
 {
     fixture *fx = calloc(1, sizeof *fx);
     assert_non_null(fx);
-    fx->hand = test_hand_model(HANDS_RIGHT);
-    double a = 30 * 3.14159265358979323846 / 180; /* palm turned about the vertical, facing down */
-    fx->palm = (hands_transform){{cos(a / 2), 0, 0, sin(a / 2)}, {0.1, 0.2, 0.3}};
-    hands_shape local = hands_shape_box((hands_vec3){HALF, HALF, HALF}, (hands_transform){{1, 0, 0, 0}, centre});
-    hands_hand_state_rest(fx->hand, &fx->grasp);
-    for (int f = 0; f < HANDS_FINGER_COUNT; f++)
-        place_on_face(fx->hand, (hands_finger)f, &local, &fx->grasp);
-    hands_hand_state_rest(fx->hand, &fx->one_side);
-    memcpy(&fx->one_side.q[HANDS_THUMB_DOF], &fx->grasp.q[HANDS_THUMB_DOF],
-           sizeof(double) * (HANDS_HAND_DOF - HANDS_THUMB_DOF));
-    hands_transform world = xform_mul(fx->palm, local.pose);
-    fx->box = hands_shape_box((hands_vec3){HALF, HALF, HALF}, world);
-    hands_primitive p = {HANDS_PRIMITIVE_BLOCK, {2 * HALF, 2 * HALF, 2 * HALF}, world};
-    assert_int_equal(hands_primitive_mesh(&p, 8, &fx->block, NULL), HANDS_OK);
-    assert_int_equal(hands_bvh_build(fx->block, NULL, &fx->tree, NULL), HANDS_OK);
+    test_block_grasp_make(fx);
     *state = fx;
     return 0;
 }
 
 static int teardown(void **state)
 {
-    fixture *fx = *state;
-    hands_bvh_destroy(fx->tree);
-    hands_mesh_destroy(fx->block);
-    hands_hand_model_destroy(fx->hand);
-    free(fx);
+    test_block_grasp_free(*state);
+    free(*state);
     return 0;
 }
 

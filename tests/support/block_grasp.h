@@ -1,0 +1,34 @@
+/* The simulation tests' shared scene: a 5 cm block held by a five-finger palmar grasp, built
+ * with the digit IK (four finger pads on its distal face, the thumb on its proximal one), the
+ * palm turned 30 degrees about the vertical and facing down so that world and palm axes differ. */
+#ifndef HANDS_TEST_BLOCK_GRASP_H
+#define HANDS_TEST_BLOCK_GRASP_H
+
+#include "hands/body.h"
+#include "hands/query.h"
+#include "hands/hand.h"
+#include "hands/mesh.h"
+
+#define TEST_BLOCK_HALF 0.025 /* the block's half size, m */
+
+/* The block's centre in the palm frame, m. */
+extern const hands_vec3 test_block_centre;
+
+typedef struct test_block_grasp {
+    hands_hand_model *hand;    /* the default right hand */
+    hands_transform palm;      /* palm frame -> world */
+    hands_hand_state grasp;    /* five digits on the block, each 0.1 mm into it */
+    hands_hand_state one_side; /* the fingers as in the grasp, the thumb at rest, clear of it */
+    hands_mesh *block;         /* world */
+    hands_bvh *tree;           /* its query index */
+    hands_shape box;           /* the same block as a shape, world */
+} test_block_grasp;
+
+/* Builds it (fails the test if anything does not); test_block_grasp_free releases it. */
+void test_block_grasp_make(test_block_grasp *g);
+void test_block_grasp_free(test_block_grasp *g);
+
+/* The block whose centre is c in the palm frame `palm`, turned with it, as a mesh (world). */
+hands_mesh *test_block_at(hands_transform palm, hands_vec3 c);
+
+#endif
