@@ -8,6 +8,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "core/json_read.h"
 #include "grasp_run.h"
 
 static const char *const NOTES =
@@ -67,95 +68,6 @@ static int parse_args(int argc, char **argv, args *a)
 
 /* ---- reading the report ---- */
 
-typedef struct reader {
-    const char *path;
-    char field[96]; /* the first field at fault */
-    char what[160];
-} reader;
-
-static const cJSON *need(reader *r, const cJSON *o, const char *parent, const char *key)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
-    if (!v && !r->field[0]) {
-        snprintf(r->field, sizeof r->field, "%s%s%s", parent, parent[0] ? "." : "", key);
-        snprintf(r->what, sizeof r->what, "missing");
-    }
-    return v;
-}
-
-static void wrong(reader *r, const char *parent, const char *key, const char *what)
-{
-    if (r->field[0])
-        return;
-    snprintf(r->field, sizeof r->field, "%s%s%s", parent, parent[0] ? "." : "", key);
-    snprintf(r->what, sizeof r->what, "%s", what);
-}
-
-static double number(reader *r, const cJSON *o, const char *parent, const char *key)
-{
-    const cJSON *v = need(r, o, parent, key);
-    if (v && !cJSON_IsNumber(v)) {
-        wrong(r, parent, key, "not a number");
-        return NAN;
-    }
-    return v ? v->valuedouble : NAN;
-}
-
-/* A string, or NULL for null (allowed when nullable). */
-static const char *string(reader *r, const cJSON *o, const char *parent, const char *key, bool nullable)
-{
-    const cJSON *v = need(r, o, parent, key);
-    if (!v)
-        return NULL;
-    if (cJSON_IsNull(v) && nullable)
-        return NULL;
-    if (!cJSON_IsString(v)) {
-        wrong(r, parent, key, nullable ? "not a string or null" : "not a string");
-        return NULL;
-    }
-    return v->valuestring;
-}
-
-static void numbers(reader *r, const cJSON *o, const char *parent, const char *key, int n, double *out)
-{
-    const cJSON *v = need(r, o, parent, key);
-    for (int i = 0; i < n; i++)
-        out[i] = NAN;
-    if (!v)
-        return;
-    char what[64];
-    snprintf(what, sizeof what, "not an array of %d numbers", n);
-    if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != n) {
-        wrong(r, parent, key, what);
-        return;
-    }
-    for (int i = 0; i < n; i++) {
-        const cJSON *x = cJSON_GetArrayItem(v, i);
-        if (!cJSON_IsNumber(x) || !isfinite(x->valuedouble)) {
-            wrong(r, parent, key, what);
-            return;
-        }
-        out[i] = x->valuedouble;
-    }
-}
-
-static hands_vec3 vec3(reader *r, const cJSON *o, const char *parent, const char *key)
-{
-    double a[3];
-    numbers(r, o, parent, key, 3, a);
-    return (hands_vec3){a[0], a[1], a[2]};
-}
-
-static const cJSON *object(reader *r, const cJSON *o, const char *parent, const char *key)
-{
-    const cJSON *v = need(r, o, parent, key);
-    if (v && !cJSON_IsObject(v)) {
-        wrong(r, parent, key, "not an object");
-        return NULL;
-    }
-    return v;
-}
-
 /* What the report says the grasp was. */
 typedef struct report {
     cli_task task;
@@ -168,12 +80,6 @@ typedef struct report {
     hands_vec3 points[HANDS_TIMELINE_MAX_CONTACTS], normals[HANDS_TIMELINE_MAX_CONTACTS];
     double max_penetration;
 } report;
-
-static int bad(const reader *r, const char *hint)
-{
-    fprintf(stderr, "hands: %s: %s: %s%s\n", r->path, r->field, r->what, hint ? hint : "");
-    return CLI_EXIT_FAIL;
-}
 
 static int read_report(const char *path, report *rp)
 {
@@ -199,92 +105,90 @@ static int read_report(const char *path, report *rp)
         return CLI_EXIT_FAIL;
     }
     free(text);
-    reader r = {path, "", ""};
+    jr_ctx c;
+    jr_init(&c, path, &err);
     int rc = -1;
     if (!cJSON_IsObject(root) || !cJSON_GetObjectItemCaseSensitive(root, "plan")) {
         fprintf(stderr, "hands: %s: not a hands grasp report (no 'plan')\n", path);
         rc = CLI_EXIT_FAIL;
         goto done;
     }
-    const cJSON *src = object(&r, root, "", "source"), *fin = object(&r, root, "", "final");
-    if (r.field[0]) {
-        rc = bad(&r, " (a report of an older hands grasp? grasp again with --json)");
+    const cJSON *src = NULL, *fin = NULL, *bounds = NULL, *palm = NULL, *cs = NULL;
+    jr_object(&c, root, "", "source", true, &src);
+    jr_object(&c, root, "", "final", true, &fin);
+    if (!jr_ok(&c)) {
+        fprintf(stderr, "hands: %s (a report of an older hands grasp? grasp again with --json)\n", err.message);
+        rc = CLI_EXIT_FAIL;
         goto done;
     }
     /* the source: what to rebuild the world from */
     cli_task *t = &rp->task;
     cli_task_defaults(t);
-    const char *scene = string(&r, src, "source", "scene", true), *file = string(&r, src, "source", "file", true);
-    const char *units = string(&r, src, "source", "units", false), *up = string(&r, src, "source", "up", false);
-    const char *side = string(&r, src, "source", "side", false), *hand = string(&r, src, "source", "hand", false);
-    const char *goal = string(&r, src, "source", "goal", false);
-    double scale = number(&r, src, "source", "scale");
-    const cJSON *bounds = object(&r, src, "source", "bounds");
-    if (bounds)
-        rp->lo = vec3(&r, bounds, "source.bounds", "min"), rp->hi = vec3(&r, bounds, "source.bounds", "max");
-    if (!r.field[0] && !scene == !file)
-        wrong(&r, "source", "scene", "give the scene or the file, one of them");
-    if (!r.field[0] && hands_length_unit_parse(units, &t->object.units, NULL) != HANDS_OK)
-        wrong(&r, "source", "units", "not m, cm, mm or in");
-    if (!r.field[0] && strcmp(up, "y") && strcmp(up, "z"))
-        wrong(&r, "source", "up", "not y or z");
-    if (!r.field[0] && !(scale > 0 && isfinite(scale)))
-        wrong(&r, "source", "scale", "not a positive number");
-    if (!r.field[0] && strcmp(side, "left") && strcmp(side, "right"))
-        wrong(&r, "source", "side", "not left or right");
-    if (!r.field[0] && strcmp(hand, "webxr") && strcmp(hand, "default") && strcmp(hand, "model"))
-        wrong(&r, "source", "hand", "not webxr, default or model");
-    if (!r.field[0] && (strlen(scene ? scene : file) >= sizeof rp->scene || strlen(goal) >= sizeof rp->goal))
-        wrong(&r, "source", scene ? "scene" : "file", "too long");
+    static const char *const ups[] = {"z", "y", NULL}, *const sides[] = {"right", "left", NULL},
+                             *const hands[] = {"webxr", "default", "model", NULL};
+    char units[8] = "";
+    int up = 0, side = 0, hand = 0;
+    double scale = 0;
+    int has_scene = jr_string(&c, src, "source", "scene", false, rp->scene, sizeof rp->scene);
+    int has_file = jr_string(&c, src, "source", "file", false, rp->file, sizeof rp->file);
+    jr_string(&c, src, "source", "units", true, units, sizeof units);
+    jr_enum(&c, src, "source", "up", true, ups, &up);
+    jr_enum(&c, src, "source", "side", true, sides, &side);
+    jr_enum(&c, src, "source", "hand", true, hands, &hand);
+    jr_string(&c, src, "source", "goal", true, rp->goal, sizeof rp->goal);
+    jr_number(&c, src, "source", "scale", true, &scale);
+    jr_object(&c, src, "source", "bounds", true, &bounds);
+    double lo[3], hi[3];
+    jr_numbers(&c, bounds, "source.bounds", "min", true, 3, lo);
+    jr_numbers(&c, bounds, "source.bounds", "max", true, 3, hi);
+    if (jr_ok(&c) && (has_scene > 0) == (has_file > 0))
+        jr_fail(&c, HANDS_ERR_SCHEMA, "source", "scene", "give the scene or the file, one of them");
+    if (jr_ok(&c) && hands_length_unit_parse(units, &t->object.units, NULL) != HANDS_OK)
+        jr_fail(&c, HANDS_ERR_SCHEMA, "source", "units", "not m, cm, mm or in");
+    if (jr_ok(&c) && !(scale > 0))
+        jr_fail(&c, HANDS_ERR_SCHEMA, "source", "scale", "not a positive number");
     /* the grasp frame */
-    numbers(&r, fin, "final", "hand", HANDS_HAND_DOF, rp->hand.q);
-    numbers(&r, fin, "final", "arm", HANDS_ARM_JOINTS, rp->arm);
-    const cJSON *palm = object(&r, fin, "final", "palm");
-    double q[4] = {NAN, NAN, NAN, NAN};
-    if (palm) {
-        rp->palm.pos = vec3(&r, palm, "final.palm", "position");
-        numbers(&r, palm, "final.palm", "orientation", 4, q);
-    }
-    rp->palm.rot = (hands_quat){q[0], q[1], q[2], q[3]};
-    rp->max_penetration = number(&r, fin, "final", "max_penetration");
-    if (!r.field[0] && !(rp->max_penetration >= 0))
-        wrong(&r, "final", "max_penetration", "not a number >= 0");
-    const cJSON *cs = need(&r, fin, "final", "contacts");
-    if (cs && (!cJSON_IsArray(cs) || cJSON_GetArraySize(cs) > HANDS_TIMELINE_MAX_CONTACTS))
-        wrong(&r, "final", "contacts", "not an array of contacts");
+    double q[4] = {NAN, NAN, NAN, NAN}, pos[3] = {NAN, NAN, NAN};
+    jr_numbers(&c, fin, "final", "hand", true, HANDS_HAND_DOF, rp->hand.q);
+    jr_numbers(&c, fin, "final", "arm", true, HANDS_ARM_JOINTS, rp->arm);
+    jr_object(&c, fin, "final", "palm", true, &palm);
+    jr_numbers(&c, palm, "final.palm", "position", true, 3, pos);
+    jr_numbers(&c, palm, "final.palm", "orientation", true, 4, q);
+    jr_number(&c, fin, "final", "max_penetration", true, &rp->max_penetration);
+    if (jr_ok(&c) && !(rp->max_penetration >= 0))
+        jr_fail(&c, HANDS_ERR_SCHEMA, "final", "max_penetration", "not a number >= 0");
+    jr_array(&c, fin, "final", "contacts", true, &cs);
+    if (jr_ok(&c) && cJSON_GetArraySize(cs) > HANDS_TIMELINE_MAX_CONTACTS)
+        jr_fail(&c, HANDS_ERR_SCHEMA, "final", "contacts", "more than %d contacts", HANDS_TIMELINE_MAX_CONTACTS);
     rp->contact_count = 0;
-    if (!r.field[0]) {
-        const cJSON *c;
-        cJSON_ArrayForEach(c, cs)
-        {
-            char where[48];
-            snprintf(where, sizeof where, "final.contacts[%d]", rp->contact_count);
-            if (!cJSON_IsObject(c)) {
-                wrong(&r, "final", "contacts", "not an array of contacts");
-                break;
-            }
-            rp->points[rp->contact_count] = vec3(&r, c, where, "point");
-            rp->normals[rp->contact_count] = vec3(&r, c, where, "normal");
-            rp->contact_count++;
-        }
+    for (const cJSON *e = jr_ok(&c) ? cs->child : NULL; e; e = e->next, rp->contact_count++) {
+        char where[48];
+        double pt[3], n[3];
+        jr_path_index(where, sizeof where, "final.contacts", rp->contact_count);
+        if (!cJSON_IsObject(e))
+            jr_fail(&c, HANDS_ERR_SCHEMA, where, NULL, "expected an object");
+        jr_numbers(&c, e, where, "point", true, 3, pt);
+        jr_numbers(&c, e, where, "normal", true, 3, n);
+        if (!jr_ok(&c))
+            break;
+        rp->points[rp->contact_count] = (hands_vec3){pt[0], pt[1], pt[2]};
+        rp->normals[rp->contact_count] = (hands_vec3){n[0], n[1], n[2]};
     }
-    if (r.field[0]) {
-        rc = bad(&r, NULL);
+    if (!jr_ok(&c)) {
+        rc = cli_fail(&err);
         goto done;
     }
-    if (scene) {
-        strcpy(rp->scene, scene);
+    rp->lo = (hands_vec3){lo[0], lo[1], lo[2]}, rp->hi = (hands_vec3){hi[0], hi[1], hi[2]};
+    rp->palm = (hands_transform){{q[0], q[1], q[2], q[3]}, {pos[0], pos[1], pos[2]}};
+    if (has_scene > 0)
         t->scene = rp->scene;
-    } else {
-        strcpy(rp->file, file);
+    else
         t->file = rp->file;
-    }
-    strcpy(rp->goal, goal);
     t->goal = rp->goal;
-    t->object.y_up = !strcmp(up, "y");
+    t->object.y_up = up == 1;
     t->object.scale = scale;
-    t->side = !strcmp(side, "left") ? HANDS_LEFT : HANDS_RIGHT;
-    t->webxr = !strcmp(hand, "webxr") ? 1 : !strcmp(hand, "default") ? 0 : -1;
+    t->side = side == 1 ? HANDS_LEFT : HANDS_RIGHT;
+    t->webxr = hand == 0 ? 1 : hand == 1 ? 0 : -1;
 done:
     cJSON_Delete(root);
     return rc;
