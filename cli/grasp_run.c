@@ -81,7 +81,8 @@ void cli_grasp_free(cli_grasp *g)
     g->t = NULL, g->bvh = NULL;
 }
 
-int cli_grasp_frame(const hands_timeline *t)
+/* The frame of the grasp: the end of the closing (the last frame without a close phase). */
+static int cli_grasp_frame(const hands_timeline *t)
 {
     const hands_timeline_phase *close = hands_timeline_find_phase(t, "close");
     int k = close ? (int)lround(close->end * t->fps) : t->frame_count - 1;
@@ -142,7 +143,8 @@ cJSON *cli_validation_json(const hands_validation *v)
 
 /* ---- the keys that let a report be rebuilt ---- */
 
-cJSON *cli_json_exact(double v)
+/* A number that reads back to the same double (17 significant digits); null when not finite. */
+static cJSON *cli_json_exact(double v)
 {
     if (!isfinite(v))
         return cJSON_CreateNull();
@@ -151,7 +153,7 @@ cJSON *cli_json_exact(double v)
     return cJSON_CreateRaw(s);
 }
 
-cJSON *cli_json_exact_doubles(const double *v, int n)
+static cJSON *cli_json_exact_doubles(const double *v, int n)
 {
     cJSON *a = cJSON_CreateArray();
     for (int i = 0; i < n; i++)

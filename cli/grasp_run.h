@@ -35,8 +35,6 @@ int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const c
 
 void cli_grasp_free(cli_grasp *g);
 
-/* The frame of the grasp: the end of the closing (the last frame without a close phase). */
-int cli_grasp_frame(const hands_timeline *t);
 
 /* Validates a grasp in world w (its hand, arm and target; the target's mass, density and
  * friction from the scene object): the hand at `hand` with the palm at `palm` (world), the arm
@@ -62,8 +60,5 @@ cJSON *cli_validation_json(const hands_validation *v);
 cJSON *cli_grasp_source_json(const cli_grasp *g);
 cJSON *cli_grasp_final_json(const cli_grasp *g);
 
-/* A number that reads back to the same double (17 significant digits); null when not finite. */
-cJSON *cli_json_exact(double v);
-cJSON *cli_json_exact_doubles(const double *v, int n);
 
 #endif

@@ -19,7 +19,8 @@
 #define PRINTF(f, a)
 #endif
 
-int cli_parse_double(const char *s, double *out)
+/* A finite double: 0, or -1 if s is none. */
+static int cli_parse_double(const char *s, double *out)
 {
     if (!s || !*s)
         return -1;

@@ -116,7 +116,5 @@ int cli_usage(const cli_command *cmd, const char *fmt, ...)
 /* The help: usage, description, subcommands, options, notes. */
 void cli_help(const cli_command *cmd, FILE *f);
 
-/* A finite double: 0, or -1 if s is none. */
-int cli_parse_double(const char *s, double *out);
 
 #endif
