@@ -138,6 +138,20 @@ cJSON *cli_validation_json(const hands_validation *v)
     cJSON_AddBoolToObject(o, "force_closure", v->quality.force_closure);
     cJSON_AddNumberToObject(o, "max_penetration", v->max_penetration);
     cJSON_AddNumberToObject(o, "contacts", v->contacts);
+    cJSON *links = cJSON_CreateArray();
+    for (int i = 0; i < v->link_count; i++) {
+        const hands_validation_link *l = &v->links[i];
+        cJSON *q = cJSON_CreateObject();
+        cJSON_AddStringToObject(q, "digit", l->digit < 0 ? "palm" : hands_finger_name((hands_finger)l->digit));
+        if (l->digit < 0)
+            cJSON_AddNullToObject(q, "link");
+        else
+            cJSON_AddNumberToObject(q, "link", l->link);
+        cJSON_AddNumberToObject(q, "contacts", l->contacts);
+        cJSON_AddNumberToObject(q, "penetration", l->penetration);
+        cJSON_AddItemToArray(links, q);
+    }
+    cJSON_AddItemToObject(o, "links", links);
     return o;
 }
 

@@ -2,7 +2,7 @@
  * measures of docs/simulation.md and docs/quality.md on a closed hand around an object: the
  * MuJoCo six-direction hold test (simulate.h), force closure, the Ferrari-Canny Q1 and the grasp
  * wrench space's volume of its contacts (quality.h), the deepest penetration of the hand into the
- * object and the number of contacts. It is what `hands grasp --validate`, `hands validate` and
+ * object, and the contacts and penetration of each link. It is what `hands grasp --validate`, `hands validate` and
  * `hands eval` report.
  *
  * World frame, Z up, metres, seconds, radians, kilograms. Thread safe as the calls it makes
@@ -38,7 +38,7 @@ typedef struct hands_validate_input {
                                        then joins the hold test as a capsule fixed with the hand */
     const hands_mesh *object;       /* the object's triangles placed in the world, m */
     const hands_bvh *object_tree;   /* its query tree (hands_bvh_build), or NULL: built for the
-                                       call when something is measured (below) */
+                                       call (every link is measured on it) */
     double mass;                    /* kg; > 0: the object's mass (its density follows) */
     double density;                 /* kg/m^3, > 0, used when mass is 0 (scenes default 1000) */
     double friction;                /* Coulomb coefficient skin-object, > 0 (scenes default 0.5):
@@ -76,6 +76,21 @@ typedef struct hands_validate_options {
 
 hands_validate_options hands_validate_options_defaults(void);
 
+/* Room for the links hands_validation reports: the digits' links with a capsule and the palm. */
+#define HANDS_VALIDATE_MAX_LINKS 24
+
+/* One link of the hand at the grasp (hands_validation.links). */
+typedef struct hands_validation_link {
+    int digit;          /* hands_finger of a digit's link; -1: the palm */
+    int link;           /* the digit's link as in hands_body_part.link (a finger's 1-3, the
+                           thumb's 2-4); -1: the palm */
+    int contacts;       /* 1 when the link lies within contact_tolerance of the surface (or
+                           inside it), else 0: one contact per touching link, the measured
+                           contacts (HANDS_VALIDATE_MEASURE) are these links' nearest points */
+    double penetration; /* m, >= 0: how deep the link lies inside the object
+                           (hands_mesh_capsule_query; the palm as in max_penetration) */
+} hands_validation_link;
+
 /* What the validation found. */
 typedef struct hands_validation {
     hands_sim_result sim;       /* the six-direction hold test: stable, each direction's moved
@@ -83,6 +98,10 @@ typedef struct hands_validation {
     hands_quality quality;      /* force_closure, q1, gws_volume (dimensionless, quality.h) */
     double max_penetration;     /* m, >= 0: as given, or measured */
     int contacts;               /* the contacts the quality was computed from */
+    int link_count;             /* the hand's links measured: every digit link and the palm */
+    hands_validation_link links[HANDS_VALIDATE_MAX_LINKS]; /* [link_count], in hands_body order
+                                   (thumb first, each digit proximal to distal, then the palm):
+                                   the contacts per link and each link's penetration */
     double mass;                /* kg: the object's, as used by the hold test */
     hands_vec3 centre_of_mass;  /* world, m: the object's; the quality's torques are about it */
     double seconds;             /* wall time of the call */

@@ -29,31 +29,27 @@ static double seconds_now(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* The contacts within the tolerance and the deepest penetration of the hand at its state: each
- * digit link's capsule, and the palm as the capsule along the core of its box. points, normals
- * have room for HANDS_BODY_MAX_PARTS. */
-static hands_status measure(const hands_validate_input *in, const hands_validate_options *o, const hands_bvh *tree,
-                            hands_vec3 *points, hands_vec3 *normals, int *count, double *depth, hands_error *err)
+/* The hand's links and palm at the grasp, each measured against the object: into v->links, and
+ * each one's query result into res. */
+static hands_status measure_links(const hands_validate_input *in, const hands_bvh *tree, double tolerance,
+                                  hands_validation *v, hands_capsule_result *res, hands_error *err)
 {
     hands_body b;
     hands_status st = hands_body_of_hand(in->hand, in->state, &in->palm_pose, &b, err);
-    if (st != HANDS_OK)
-        return st;
-    *count = 0, *depth = 0;
-    for (int k = 0; k < b.count; k++) {
+    v->link_count = 0;
+    for (int k = 0; st == HANDS_OK && k < b.count; k++) {
         const hands_body_part *p = &b.part[k];
         int palm = p->kind == HANDS_BODY_PALM;
-        if (p->kind != HANDS_BODY_LINK && !palm)
+        if ((p->kind != HANDS_BODY_LINK && !palm) || v->link_count >= HANDS_VALIDATE_MAX_LINKS)
             continue;
+        int i = v->link_count++;
         hands_capsule cap = hands_body_part_query_capsule(p);
-        hands_capsule_result r;
-        if ((st = hands_mesh_capsule_query(tree, &cap, &r, err)) != HANDS_OK)
-            return st;
-        *depth = fmax(*depth, r.depth);
-        if (r.distance <= o->contact_tolerance)
-            points[*count] = r.mesh_point, normals[*count] = r.normal, (*count)++;
+        if ((st = hands_mesh_capsule_query(tree, &cap, &res[i], err)) != HANDS_OK)
+            break;
+        v->links[i] = (hands_validation_link){palm ? -1 : p->digit, palm ? -1 : p->link,
+                                              res[i].distance <= tolerance, res[i].depth};
     }
-    return HANDS_OK;
+    return st;
 }
 
 hands_status hands_grasp_validate(const hands_validate_input *in, const hands_validate_options *opts,
@@ -85,30 +81,36 @@ hands_status hands_grasp_validate(const hands_validate_input *in, const hands_va
     if (st != HANDS_OK)
         return st;
 
-    /* the contacts and the penetration: given, or measured on a tree of the object */
-    hands_vec3 found_points[HANDS_BODY_MAX_PARTS], found_normals[HANDS_BODY_MAX_PARTS];
+    /* every link measured on a tree of the object; the contacts and the penetration given, or
+     * those measures */
+    hands_validation v;
+    memset(&v, 0, sizeof v);
+    hands_capsule_result res[HANDS_VALIDATE_MAX_LINKS];
+    hands_vec3 found_points[HANDS_VALIDATE_MAX_LINKS], found_normals[HANDS_VALIDATE_MAX_LINKS];
     int count = in->contact_count;
     const hands_vec3 *points = in->contact_points, *outward = in->contact_normals;
     double depth = in->max_penetration;
-    if (count < 0 || depth < 0) {
-        hands_bvh *own = NULL;
-        const hands_bvh *tree = in->object_tree;
-        if (!tree && (st = hands_bvh_build(in->object, NULL, &own, err)) != HANDS_OK)
-            return st;
-        int n = 0;
-        double d = 0;
-        st = measure(in, &o, tree ? tree : own, found_points, found_normals, &n, &d, err);
-        hands_bvh_destroy(own);
-        if (st != HANDS_OK)
-            return st;
-        if (count < 0)
-            count = n, points = found_points, outward = found_normals;
-        if (depth < 0)
-            depth = d;
+    hands_bvh *own = NULL;
+    const hands_bvh *tree = in->object_tree;
+    if (!tree && (st = hands_bvh_build(in->object, NULL, &own, err)) != HANDS_OK)
+        return st;
+    st = measure_links(in, tree ? tree : own, o.contact_tolerance, &v, res, err);
+    hands_bvh_destroy(own);
+    if (st != HANDS_OK)
+        return st;
+    if (count < 0) {
+        count = 0;
+        for (int i = 0; i < v.link_count; i++)
+            if (v.links[i].contacts)
+                found_points[count] = res[i].mesh_point, found_normals[count++] = res[i].normal;
+        points = found_points, outward = found_normals;
+    }
+    if (depth < 0) {
+        depth = 0;
+        for (int i = 0; i < v.link_count; i++)
+            depth = fmax(depth, v.links[i].penetration);
     }
 
-    hands_validation v;
-    memset(&v, 0, sizeof v);
     if (o.simulate) {
         hands_sim_input si = {in->hand, in->state, in->palm_pose, in->arm, in->object, mp.mass, in->friction};
         if ((st = hands_sim_hold_test(&si, &o.sim, &v.sim, err)) != HANDS_OK)
@@ -120,8 +122,8 @@ hands_status hands_grasp_validate(const hands_validate_input *in, const hands_va
 
     /* the quality: inward normals; GraspIt!'s torque scale, the object's largest radius */
     hands_vec3 *inward = NULL;
-    hands_vec3 small[HANDS_BODY_MAX_PARTS];
-    if (count > HANDS_BODY_MAX_PARTS) {
+    hands_vec3 small[HANDS_VALIDATE_MAX_LINKS];
+    if (count > HANDS_VALIDATE_MAX_LINKS) {
         if (!(inward = malloc(sizeof *inward * (size_t)count)))
             return hands__fail(err, HANDS_ERR_NO_MEMORY, "validate: no memory for %d contacts", count);
     } else {

@@ -198,6 +198,22 @@ if rc == 0:
           all(set(d) >= {'axis', 'moved', 'turned', 'ok'} for d in v['directions']), 'six directions, each with its numbers')
     check(v.get('stable') == all(d['ok'] for d in v.get('directions', [])) and v.get('q1', -1) >= 0,
           'stable = all six directions; q1 >= 0')
+    # the contacts and penetration per link: every link with a capsule (the thumb's 2-4, each
+    # finger's 1-3) and the palm; the closing's contacts (the report's, one per link) are the
+    # touching links, and its deepest penetration is the deepest link's
+    report = json.load(open(rep))
+    links = v.get('links', [])
+    names = [(l.get('digit'), l.get('link')) for l in links]
+    want = [('thumb', k) for k in (2, 3, 4)] + [(f, k) for f in ('index', 'middle', 'ring', 'little')
+                                                for k in (1, 2, 3)] + [('palm', None)]
+    check(names == want, f'validation.links: every link and the palm, in order ({names})')
+    touching = sorted((l['digit'], l['link']) for l in links if l.get('contacts'))
+    closing = sorted((c['digit'], c['link']) for c in report.get('contacts', []))
+    check(touching == closing and sum(l.get('contacts', 0) for l in links) == v.get('contacts'),
+          f'links: the touching ones are the closing\'s contacts ({touching} vs {closing})')
+    deepest = max((l.get('penetration', -1) for l in links), default=-1)
+    check(abs(deepest - v.get('max_penetration', 1)) < 1e-9 and all(l.get('penetration', -1) >= 0 for l in links),
+          f'links: the deepest penetration is max_penetration ({deepest} vs {v.get("max_penetration")})')
 
 # unreachable: exit 1, a message naming the tests, no file written
 far = scene('far', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}, pose={'position': [1.6, 0, 0.03]})

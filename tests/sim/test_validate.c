@@ -2,7 +2,7 @@
  * puts four finger pads on one face and the thumb on the opposite one, as in test_simulate.c).
  * With the contacts given, the result is exactly the hold test's and the quality's of the same
  * input; measured, the contacts are one per touching link and the penetration is the deepest
- * link's; the fingers alone are not force closure; the mass from the density; bad input. */
+ * link's; either way every link's contact and penetration; the fingers alone are not force closure; the mass from the density; bad input. */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
 #include <stdlib.h>
@@ -77,6 +77,37 @@ static double links_depth(const fixture *fx, const hands_hand_state *st, int *to
     return depth;
 }
 
+/* Every link and the palm in body order, each link's contact (within 0.5 mm) and penetration
+ * as the convex queries against the block as a box find them. */
+static void check_links(const fixture *fx, const hands_hand_state *st, const hands_validation *v)
+{
+    hands_body b;
+    assert_int_equal(hands_body_of_hand(fx->hand, st, &fx->palm, &b, NULL), HANDS_OK);
+    int n = 0, touching = 0;
+    for (int i = 0; i < b.count; i++) {
+        int palm = b.part[i].kind == HANDS_BODY_PALM;
+        if (b.part[i].kind != HANDS_BODY_LINK && !palm)
+            continue;
+        assert_true(n < v->link_count);
+        const hands_validation_link *l = &v->links[n++];
+        assert_int_equal(l->digit, palm ? -1 : b.part[i].digit);
+        assert_int_equal(l->link, palm ? -1 : b.part[i].link);
+        hands_convex_result r;
+        assert_int_equal(hands_convex_query(&b.part[i].shape, &fx->box, NULL, &r, NULL), HANDS_OK);
+        if (palm) {
+            assert_int_equal(l->contacts, 0);
+            assert_true(l->penetration == 0);
+            continue;
+        }
+        assert_int_equal(l->contacts, r.distance <= 0.0005);
+        assert_near(l->penetration, fmax(0, -r.distance), 1e-9);
+        touching += l->contacts;
+    }
+    assert_int_equal(n, v->link_count);
+    assert_int_equal(n, 3 + 4 * 3 + 1); /* the thumb's three links, the fingers' three, the palm */
+    assert_true(touching >= HANDS_FINGER_COUNT);
+}
+
 /* Measured: one contact per touching link, the deepest link's penetration; five digits on
  * opposite faces are force closure, and the block holds in all six directions. */
 static void test_measured_block_grasp(void **state)
@@ -95,6 +126,7 @@ static void test_measured_block_grasp(void **state)
                   1e3 * v.seconds);
     assert_int_equal(v.contacts, touching);
     assert_true(v.contacts >= HANDS_FINGER_COUNT);
+    check_links(fx, &fx->grasp, &v);
     assert_near(v.max_penetration, depth, 1e-9);
     assert_true(v.max_penetration > 0 && v.max_penetration < 4e-4);
     assert_true(v.quality.force_closure);
@@ -148,6 +180,7 @@ static void test_given_equals_parts(void **state)
     assert_int_equal(hands_grasp_validate(&in, NULL, &v, NULL), HANDS_OK);
     assert_int_equal(v.contacts, n);
     assert_true(v.max_penetration == 0.000123);
+    check_links(fx, &fx->grasp, &v); /* the links measured all the same */
 
     hands_sim_input si = {fx->hand, &fx->grasp, fx->palm, NULL, fx->block, 0.1, 0.5};
     hands_sim_result sr;
