@@ -20,7 +20,7 @@ import tempfile
 from e2e import check, finish, run
 
 tmp = tempfile.mkdtemp()
-VALIDATION_KEYS = {'stable', 'directions', 'q1', 'gws_volume', 'force_closure', 'max_penetration', 'contacts'}
+VALIDATION_KEYS = {'stable', 'directions', 'q1', 'gws_volume', 'force_closure', 'max_penetration', 'contacts', 'links'}
 
 
 def obj(path, verts, faces):
