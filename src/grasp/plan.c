@@ -245,21 +245,33 @@ typedef struct preshape_cache {
         double aperture;
         hands_status st;
         hands_preshape pre;
+        int aimed;                      /* 1 + the mode its thumb was re-aimed for (reaim_thumb:
+                                           the palm frames of modes differ) into thumb[]; 0 none */
+        double thumb[HANDS_THUMB_DOF];
     } e[CACHE];
 } preshape_cache;
+
+/* The cache entry of a preshape, -1 if none. */
+static int cache_find(const preshape_cache *pc, hands_structure s, double aperture)
+{
+    for (int i = 0; i < pc->count; i++)
+        if (pc->e[i].s == s && pc->e[i].aperture == aperture)
+            return i;
+    return -1;
+}
 
 static hands_status preshape(preshape_cache *pc, const hands_plan_input *in, const hands_system_postures *sys,
                              hands_structure s, double aperture, hands_preshape *out)
 {
-    for (int i = 0; i < pc->count; i++)
-        if (pc->e[i].s == s && pc->e[i].aperture == aperture) {
-            *out = pc->e[i].pre;
-            return pc->e[i].st;
-        }
+    int i = cache_find(pc, s, aperture);
+    if (i >= 0) {
+        *out = pc->e[i].pre;
+        return pc->e[i].st;
+    }
     hands_status st = hands_plan_preshape(in->hand, sys, s, aperture, out, NULL);
     if (pc->count < CACHE) {
         int k = pc->count++;
-        pc->e[k].s = s, pc->e[k].aperture = aperture, pc->e[k].st = st, pc->e[k].pre = *out;
+        pc->e[k].s = s, pc->e[k].aperture = aperture, pc->e[k].st = st, pc->e[k].pre = *out, pc->e[k].aimed = 0;
     }
     return st;
 }
@@ -375,10 +387,50 @@ static void center_fingers(const hands_candidate *c, v3 middle, v3 side, hands_t
     palm->pos = v3_madd(palm->pos, row, -v3_dot(quat_rotate(palm->rot, middle), row));
 }
 
+/* The fingers' middle moved the hand across the fingers, and the thumb with it: its tip goes
+ * back where the placement put it (`before`: the palm placed, `after`: moved), on the pinch
+ * line opposite the fingers' middle, its pad facing as it did (thumb IK; left as it was when
+ * the IK misses by more than a millimetre). The move is the same for every roll and shift of a
+ * preshape in a mode (the palm frame turns with them), so it is done once per preshape and
+ * mode. */
+static void reaim_thumb(context *x, const hands_candidate *c, double aperture, const hands_transform *before,
+                        const hands_transform *after, hands_preshape *pre)
+{
+    int slot = cache_find(&x->cache, c->structure, aperture);
+    if (slot >= 0 && x->cache.e[slot].aimed == 1 + (int)x->mode) {
+        memcpy(pre->state.q, x->cache.e[slot].thumb, sizeof x->cache.e[slot].thumb);
+        return;
+    }
+    hands_digit_pose dp;
+    if (hands_digit_fk(x->in->hand, HANDS_THUMB, pre->state.q, NULL, &dp, NULL) != HANDS_OK)
+        return;
+    v3 target = xform_apply(xform_inv(*after), xform_apply(*before, dp.tip));
+    hands_thumb_ik_options o = hands_thumb_ik_options_defaults();
+    o.tolerance = 1e-4, o.max_iterations = 10; /* per start, five starts: a reachable target takes a few */
+    o.use_direction = 1, o.direction = dp.pad_normal;
+    double q[HANDS_THUMB_DOF];
+    hands_ik_result r;
+    if (hands_thumb_ik(x->in->hand, target, pre->state.q, &o, q, &r, NULL) == HANDS_OK && r.error <= 0.001)
+        memcpy(pre->state.q, q, sizeof q);
+    if (slot >= 0) {
+        x->cache.e[slot].aimed = 1 + (int)x->mode;
+        memcpy(x->cache.e[slot].thumb, pre->state.q, sizeof x->cache.e[slot].thumb);
+    }
+}
+
+/* Whether a pose's thumb is re-aimed (reaim_thumb): its preshape's aperture and the palm as
+ * placed before the fingers' middle moved it. */
+typedef struct aim_request {
+    int thumb;
+    double aperture;
+    hands_transform placed;
+} aim_request;
+
 /* One pose of a candidate, placed: the hand's posture for it (a power wrap closes onto the
  * part; a pinch's other fingers settle), then tests 5 and 6. The wrist's pose is tested before
  * the fingers move, which costs the most. Returns 1 when both pass; *reached when test 5 did. */
-static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, hands_preshape *placed, hands_transform *palm,
+static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, const aim_request *aim,
+                    hands_preshape *placed, hands_transform *palm,
                     double *q, double *clear, int *reached, double *excess, hands_status *st, hands_error *err)
 {
     const hands_plan_input *in = x->in;
@@ -399,11 +451,15 @@ static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, hands_
     if (!reach_pose(in, x->ws, power, palm, q, excess, st, err))
         return 0;
     *reached = 1;
+    /* a thumb to re-aim is judged after it moves, as the settling fingers are */
     unsigned movable = power ? (1u << HANDS_FINGER_COUNT) - 1
-                             : hands_structure_fingers(c->structure) & ~HANDS_FINGER_BIT_THUMB &
-                                   ~(1u << placed->pinch_finger);
+                             : (hands_structure_fingers(c->structure) & ~HANDS_FINGER_BIT_THUMB &
+                                ~(1u << placed->pinch_finger)) |
+                                   (aim->thumb ? HANDS_FINGER_BIT_THUMB : 0u);
     if (!clear_pose(in, &placed->state, palm, q, movable, clear, st, err))
         return 0;
+    if (aim->thumb) /* only now: most poses fail the tests before */
+        reaim_thumb(x, c, aim->aperture, &aim->placed, palm, placed);
     if (power)
         hands__plan_wrap_close(in->hand, x->sys, target, in->support, palm, x->o->clearance, &placed->state);
     else
@@ -423,6 +479,7 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
         if (preshape(&x->cache, in, x->sys, c->structure, c->gap + k * x->o->clearance, pre) != HANDS_OK)
             break;
         v3 middle = finger_middle(x, c, pre);
+        int aim = v3_norm(middle) > 0;
         double ex[ROLLS]; /* the limit excess of each roll's unshifted pose the arm missed, else NAN */
         for (int r = 0; r < ROLLS; r++) {
             ex[r] = NAN;
@@ -439,6 +496,7 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                 v3 at = v3_madd(c->center, c->palm, shifts[h] * fmax(room, 0));
                 if ((st = hands_plan_place(in->hand, pre, at, c->pinch, side, x->mode, &palm, err)) != HANDS_OK)
                     return st;
+                hands_transform placed_at = palm;
                 center_fingers(c, middle, side, &palm);
                 reach = v3_dist(palm.pos, in->parts[c->part].env.shoulder);
                 if (reach > limit)
@@ -446,7 +504,8 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                 int here = 0;
                 hands_preshape placed = *pre;
                 double e = INFINITY;
-                int ok = try_pose(x, c, at, side, &placed, &palm, q, clear, &here, &e, &st, err);
+                const aim_request ar = {aim, c->gap + k * x->o->clearance, placed_at};
+                int ok = try_pose(x, c, at, side, &ar, &placed, &palm, q, clear, &here, &e, &st, err);
                 excess = fmin(excess, e);
                 if (!here && h == 0)
                     ex[r] = e;

@@ -64,9 +64,6 @@ static hands_vec3 across(hands_vec3 v, hands_vec3 d)
     return (hands_vec3){v.x - k * d.x, v.y - k * d.y, v.z - k * d.z};
 }
 
-/* How far (m) the pinch line of the chosen preshape (thumb tip - pinch finger tip), moved by
- * `shift`, passes from the block's centre, leaving out any offset along the palm side (the
- * shift toward the palm); 0 < along (m) the offset along it, which must lie on the palm's side. */
 /* The chosen preshape's thumb tip, and the unit pinch line from it to the pinch finger's tip. */
 static hands_vec3 pinch_line(const world *w, const hands_plan *p, hands_vec3 *d)
 {
@@ -80,73 +77,67 @@ static hands_vec3 pinch_line(const world *w, const hands_plan *p, hands_vec3 *d)
     return tp.tip;
 }
 
-static double line_miss(const world *w, const hands_plan *p, hands_vec3 shift, double *along)
+/* How far (m) point x lies from the centre line, the line through the block's centre along
+ * unit d, leaving out any offset along the palm side (the shift toward the palm); *along the
+ * offset along it, which must lie on the palm's side. */
+static double centre_miss(const hands_candidate *c, hands_vec3 x, hands_vec3 d, double *along)
 {
-    const hands_candidate *c = &p->candidates[p->chosen];
-    hands_digit_pose tp;
-    hands_vec3 d;
-    tp.tip = pinch_line(w, p, &d);
-    hands_vec3 off = across((hands_vec3){0.1 - tp.tip.x - shift.x, -0.2 - tp.tip.y - shift.y, 0.03 - tp.tip.z - shift.z}, d);
-    hands_vec3 side = c->palm;
+    hands_vec3 off = across((hands_vec3){0.1 - x.x, -0.2 - x.y, 0.03 - x.z}, d), side = c->palm;
     *along = off.x * side.x + off.y * side.y + off.z * side.z;
     hands_vec3 rest = {off.x - *along * side.x, off.y - *along * side.y, off.z - *along * side.z};
     return sqrt(rest.x * rest.x + rest.y * rest.y + rest.z * rest.z);
 }
 
-/* The chosen preshape's pinch line within 2 degrees of the thumb face's normal, and through the
- * block's centre (1 mm) when `pinch` (the paper's placement); else moved across the fingers
- * (pinch x palm side, the side turned by the pose's roll) by the offset of the grasp fingers'
- * tips' middle from the pinch finger's tip in the preshape before the fingers settled (that
- * preshape at one of the three apertures tried: the gap plus 1, 2 or 3 clearances), so that
- * the thumb opposes their middle. */
+/* With the paper's placement (`pinch`), the chosen preshape's pinch line (thumb tip - pinch
+ * finger tip) within 2 degrees of the thumb face's normal and through the block's centre
+ * (1 mm). Else the thumb opposes the grasp fingers' middle: the thumb's tip and the middle of
+ * the fingers' tips (in the preshape before the other fingers settled: that preshape at one of
+ * the three apertures tried, the gap plus 1, 2 or 3 clearances) both lie on the line through
+ * the centre along the normal (1 mm), the hand moved across the fingers and the thumb aimed
+ * back onto the line. */
 static void check_opposition(const world *w, const hands_plan *p, int pinch)
 {
     const hands_candidate *c = &p->candidates[p->chosen];
-    hands_vec3 d;
-    pinch_line(w, p, &d);
-    hands_vec3 normal = w->part.env.surfaces[c->thumb_surface].normal;
-    assert_true(acos(fmin(1, -(d.x * normal.x + d.y * normal.y + d.z * normal.z))) < 2 * 3.14159265358979 / 180);
-    double best = INFINITY, best_along = 0;
+    hands_vec3 d, normal = w->part.env.surfaces[c->thumb_surface].normal, inward = {-normal.x, -normal.y, -normal.z};
+    hands_vec3 thumb = pinch_line(w, p, &d);
+    double along, miss;
     if (pinch) {
-        best = line_miss(w, p, (hands_vec3){0, 0, 0}, &best_along);
-    } else {
-        /* the side turned by the roll about the pinch line (Rodrigues), and across it */
-        hands_vec3 k = c->pinch, v = c->palm;
-        double cr = cos(c->roll), sr = sin(c->roll), kv = k.x * v.x + k.y * v.y + k.z * v.z;
-        hands_vec3 kxv = {k.y * v.z - k.z * v.y, k.z * v.x - k.x * v.z, k.x * v.y - k.y * v.x};
-        hands_vec3 side = {v.x * cr + kxv.x * sr + k.x * kv * (1 - cr), v.y * cr + kxv.y * sr + k.y * kv * (1 - cr),
-                           v.z * cr + kxv.z * sr + k.z * kv * (1 - cr)};
-        hands_vec3 row = {k.y * side.z - k.z * side.y, k.z * side.x - k.x * side.z, k.x * side.y - k.y * side.x};
-        double rn = sqrt(row.x * row.x + row.y * row.y + row.z * row.z);
-        row.x /= rn, row.y /= rn, row.z /= rn;
-        hands_system_postures sys;
-        assert_int_equal(hands_system_postures_compute(w->hand, &sys, NULL), HANDS_OK);
-        unsigned bits = hands_structure_fingers(p->structure) & ~HANDS_FINGER_BIT_THUMB;
-        for (int width = 1; width <= 3; width++) {
-            hands_preshape pre;
-            if (hands_plan_preshape(w->hand, &sys, p->structure, c->gap + width * 0.015, &pre, NULL) != HANDS_OK)
-                continue;
-            hands_vec3 sum = {0, 0, 0}, at = {0, 0, 0};
-            int count = 0;
-            for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
-                hands_digit_pose dp;
-                if (!(bits & (1u << f)))
-                    continue;
-                hands_digit_fk(w->hand, (hands_finger)f, pre.state.q + hands_finger_offset((hands_finger)f), &c->wrist,
-                               &dp, NULL);
-                sum.x += dp.tip.x, sum.y += dp.tip.y, sum.z += dp.tip.z, count++;
-                if (f == (int)pre.pinch_finger)
-                    at = dp.tip;
-            }
-            assert_true(count >= 2);
-            double s = (sum.x / count - at.x) * row.x + (sum.y / count - at.y) * row.y + (sum.z / count - at.z) * row.z;
-            double a, miss = line_miss(w, p, (hands_vec3){s * row.x, s * row.y, s * row.z}, &a);
-            if (miss < best)
-                best = miss, best_along = a;
-        }
+        assert_true(acos(fmin(1, d.x * inward.x + d.y * inward.y + d.z * inward.z)) < 2 * 3.14159265358979 / 180);
+        miss = centre_miss(c, thumb, d, &along);
+        assert_true(miss < 1e-3);
+        assert_true(along <= 1e-3 && along >= -0.03);
+        return;
     }
+    miss = centre_miss(c, thumb, inward, &along);
+    print_message("thumb tip %.2f mm from the centre line\n", 1e3 * miss);
+    assert_true(miss < 1e-3);
+    assert_true(along <= 1e-3 && along >= -0.03);
+    hands_system_postures sys;
+    assert_int_equal(hands_system_postures_compute(w->hand, &sys, NULL), HANDS_OK);
+    unsigned bits = hands_structure_fingers(p->structure) & ~HANDS_FINGER_BIT_THUMB;
+    double best = INFINITY, best_along = 0;
+    for (int width = 1; width <= 3; width++) {
+        hands_preshape pre;
+        if (hands_plan_preshape(w->hand, &sys, p->structure, c->gap + width * 0.015, &pre, NULL) != HANDS_OK)
+            continue;
+        hands_vec3 sum = {0, 0, 0};
+        int count = 0;
+        for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+            hands_digit_pose dp;
+            if (!(bits & (1u << f)))
+                continue;
+            hands_digit_fk(w->hand, (hands_finger)f, pre.state.q + hands_finger_offset((hands_finger)f), &c->wrist,
+                           &dp, NULL);
+            sum.x += dp.tip.x, sum.y += dp.tip.y, sum.z += dp.tip.z, count++;
+        }
+        assert_true(count >= 2);
+        double a, m = centre_miss(c, (hands_vec3){sum.x / count, sum.y / count, sum.z / count}, inward, &a);
+        if (m < best)
+            best = m, best_along = a;
+    }
+    print_message("fingers' middle %.2f mm from the centre line\n", 1e3 * best);
     assert_true(best < 1e-3);
-    assert_true(best_along <= 1e-3 && best_along >= -0.03); /* the line lies on the palm's side of the centre */
+    assert_true(best_along <= 1e-3 && best_along >= -0.03);
 }
 
 static void test_block_on_table(void **state)
