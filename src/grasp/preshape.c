@@ -34,9 +34,11 @@ hands_status hands_plan_structure(const hands_hand_model *model, double free_len
             c.spread_ok |= 1u << f;
     }
     /* fingers side by side lie a knuckle pitch apart: n of them span (n - 1) pitches and a
-     * finger's breadth */
+     * finger's breadth; but two can press pad beside pad, the tripod of thumb, index and
+     * middle finger: two breadths */
     double pitch = fabs(sp->digit[HANDS_INDEX].base.pos.y - sp->digit[HANDS_LITTLE].base.pos.y) / 3;
-    c.max_fingers = (int)fmin(4, fmax(1, floor((free_length - w) / pitch + 1e-9) + 1));
+    double fanned = floor((free_length - w) / pitch + 1e-9) + 1, tripod = fmin(2, floor(free_length / w + 1e-9));
+    c.max_fingers = (int)fmin(4, fmax(1, fmax(fanned, tripod)));
     int best_count = 0, best_sum = 0;
     for (int s = 0; s < HANDS_STRUCTURE_COUNT; s++) {
         unsigned bits = hands_structure_fingers((hands_structure)s) & ~HANDS_FINGER_BIT_THUMB;

@@ -1,6 +1,7 @@
 /* Hand structure, preshape and placement (paper 4.4.3, 4.4.4). Expected values worked out here
  * from the model's own numbers: the finger breadths (twice the intermediate phalanx radii) and
- * the maximum spreads give the structures of 2, 5 and 8 cm finger-side faces; the preshape's
+ * the maximum spreads give the structures of 2, 5 and 8 cm finger-side faces and of a tripod's
+ * two breadths; the preshape's
  * aperture is met; the placed pinch line runs through the centre along the face normal, the
  * palm on its side; a preshaped hand does not penetrate the block it is placed on. */
 #include <math.h>
@@ -45,6 +46,26 @@ static void test_structure_by_face_length(void **state)
         assert_int_equal(c.structure, want[k]);
         assert_int_equal(c.spread_ok, 0x1eu);
     }
+    hands_hand_model_destroy(m);
+}
+
+/* The tripod: a face two finger breadths long, shorter than a breadth and a pitch, takes the
+ * index and middle finger pad beside pad (three-TIM); a little shorter, the index alone. */
+static void test_structure_tripod(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    const hands_hand_spec *sp = hands_hand_model_spec(m);
+    double w = finger_breadth(m);
+    double pitch = fabs(sp->digit[HANDS_INDEX].base.pos.y - sp->digit[HANDS_LITTLE].base.pos.y) / 3;
+    assert_true(2 * w + 0.0005 < w + pitch); /* fanned out a pitch apart, two would not fit */
+    hands_structure_choice c;
+    assert_int_equal(hands_plan_structure(m, 2 * w + 0.0005, 0.04, HANDS_STRUCTURE_AUTO, &c, NULL), HANDS_OK);
+    assert_int_equal(c.max_fingers, 2);
+    assert_int_equal(c.structure, HANDS_STRUCTURE_THREE_TIM);
+    assert_int_equal(hands_plan_structure(m, 2 * w - 0.0005, 0.04, HANDS_STRUCTURE_AUTO, &c, NULL), HANDS_OK);
+    assert_int_equal(c.max_fingers, 1);
+    assert_int_equal(c.structure, HANDS_STRUCTURE_PINCH_TI);
     hands_hand_model_destroy(m);
 }
 
@@ -158,6 +179,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_structure_by_face_length),
+        cmocka_unit_test(test_structure_tripod),
         cmocka_unit_test(test_structure_by_spread),
         cmocka_unit_test(test_preshape_aperture),
         cmocka_unit_test(test_place_on_block),
