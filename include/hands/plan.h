@@ -241,12 +241,14 @@ typedef struct hands_plan_options {
                                   their nominal costs until one passes (the others stay
                                   UNTESTED); true: on every candidate, for a full account */
     bool oppose_pinch_finger;  /* false (default): with more than one grasp finger the hand moves
-                                  across the fingers until the thumb opposes their middle (the
-                                  fingers as one "virtual finger", Iberall 1987): that line runs
-                                  through the centre of mass, and the fingers' pressure balances
-                                  about it; true: the paper's placement, the line from the thumb to
-                                  the pinch finger through the centre of mass. One grasp finger:
-                                  the same either way */
+                                  across the fingers until their middle lies on the line through
+                                  the centre of mass, and the thumb is aimed back onto that line
+                                  (thumb IK, its pad turned as before; left where the hand took it
+                                  when the IK misses by more than 1 mm): the thumb opposes their
+                                  middle (the fingers as one "virtual finger", Iberall 1987) and
+                                  their pressure balances about it; true: the paper's placement,
+                                  the line from the thumb to the pinch finger through the centre
+                                  of mass. One grasp finger: the same either way */
 } hands_plan_options;
 
 hands_plan_options hands_plan_options_defaults(void);
