@@ -164,7 +164,7 @@ static void plan_keys(cJSON *row, const cli_planned *p)
     }
 }
 
-/* Imports (to measure it), plans, grasps and validates dir/name; the row. */
+/* Plans, grasps and validates dir/name (importing it first only to fit its size); the row. */
 static cJSON *eval_one(const args *a, const char *dir, const char *name)
 {
     cJSON *row = cJSON_CreateObject();
@@ -182,23 +182,22 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
     snprintf(path, len, "%s%s%s", dir, dl && dir[dl - 1] == '/' ? "" : "/", name);
     hands_error err;
     hands_error_clear(&err);
-    /* the object as the options read it: its size, and the scale that fits it */
-    hands_import_options io = hands_import_options_defaults();
-    io.units = a->object.units, io.scale = a->object.scale, io.up = a->object.y_up ? HANDS_UP_Y : HANDS_UP_Z;
-    hands_mesh *m = NULL;
-    static hands_import_report ir;
-    if (hands_mesh_import(path, &io, &m, &ir, &err) != HANDS_OK) {
-        failure_keys(row, "import", err.message);
-        free(path);
-        return row;
+    /* --fit-size: the object imported first to measure it, for the scale that fits it */
+    double scale = a->object.scale;
+    if (a->fit_size > 0) {
+        hands_import_options io = hands_import_options_defaults();
+        io.units = a->object.units, io.scale = a->object.scale, io.up = a->object.y_up ? HANDS_UP_Y : HANDS_UP_Z;
+        hands_mesh *m = NULL;
+        static hands_import_report ir;
+        if (hands_mesh_import(path, &io, &m, &ir, &err) != HANDS_OK) {
+            failure_keys(row, "import", err.message);
+            free(path);
+            return row;
+        }
+        hands_mesh_destroy(m);
+        if (ir.size > 0)
+            scale *= a->fit_size / ir.size;
     }
-    hands_mesh_destroy(m);
-    double scale = a->object.scale, size = ir.size;
-    if (a->fit_size > 0 && size > 0)
-        scale *= a->fit_size / size, size = a->fit_size;
-    cJSON_AddNumberToObject(row, "scale", scale);
-    cJSON_AddNumberToObject(row, "size", size);
-    cJSON_AddNumberToObject(row, "triangles", ir.triangles);
 
     cli_task task;
     cli_task_defaults(&task);
@@ -211,6 +210,18 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
     static cli_grasp g;
     hands_motion_options mo = hands_motion_options_defaults();
     int rc = cli_grasp_make(&task, &mo, NULL, &g, &err);
+    const hands_mesh *target = g.p.world ? g.p.world->target : NULL;
+    if (!target) { /* the scene was not made: the file did not import */
+        failure_keys(row, "import", err.message);
+        cli_grasp_free(&g);
+        free(path);
+        return row;
+    }
+    hands_vec3 lo, hi; /* the object as the grasp imported it (scaled): its size */
+    hands_mesh_bounds(target, &lo, &hi);
+    cJSON_AddNumberToObject(row, "scale", scale);
+    cJSON_AddNumberToObject(row, "size", fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z)));
+    cJSON_AddNumberToObject(row, "triangles", target->triangle_count);
     plan_keys(row, &g.p);
     if (rc >= 0) {
         failure_keys(row, g.stage ? g.stage : "plan", err.message);
