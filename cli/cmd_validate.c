@@ -73,6 +73,7 @@ typedef struct report {
     cli_task task;
     char scene[4096], file[4096], goal[64];
     hands_vec3 lo, hi;
+    double mass, density, friction; /* the target's, as the report's source gives them */
     hands_hand_state hand;
     double arm[HANDS_ARM_JOINTS];
     hands_transform palm;
@@ -137,6 +138,9 @@ static int read_report(const char *path, report *rp)
     jr_enum(&c, src, "source", "hand", true, hands, &hand);
     jr_string(&c, src, "source", "goal", true, rp->goal, sizeof rp->goal);
     jr_number(&c, src, "source", "scale", true, &scale);
+    jr_number(&c, src, "source", "mass", true, &rp->mass);
+    jr_number(&c, src, "source", "density", true, &rp->density);
+    jr_number(&c, src, "source", "friction", true, &rp->friction);
     jr_object(&c, src, "source", "bounds", true, &bounds);
     double lo[3], hi[3];
     jr_numbers(&c, bounds, "source.bounds", "min", true, 3, lo);
@@ -248,6 +252,17 @@ static int validate_report(const args *a)
                 "hands: %s: the object rebuilt from %s is not the one grasped: its bounds differ by %.3g m from "
                 "source.bounds (was the file changed?)\n",
                 a->report, rp.task.scene ? rp.task.scene : rp.task.file, d);
+        hands_scene_world_destroy(w);
+        return CLI_EXIT_FAIL;
+    }
+    const hands_scene_object *o = &scene.target;
+    if (o->mass != rp.mass || o->density != rp.density || o->friction != rp.friction) {
+        fprintf(stderr,
+                "hands: %s: the object rebuilt from %s is not the one grasped: its mass %g kg, density %g kg/m^3 and "
+                "friction %g differ from source.mass %g, source.density %g and source.friction %g (was the scene "
+                "changed?)\n",
+                a->report, rp.task.scene ? rp.task.scene : rp.task.file, o->mass, o->density, o->friction, rp.mass,
+                rp.density, rp.friction);
         hands_scene_world_destroy(w);
         return CLI_EXIT_FAIL;
     }

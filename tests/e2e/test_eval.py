@@ -152,6 +152,19 @@ check(rc == 0, 'grasp changed.obj: exit 0')
 rc, out, err = hands('validate', os.path.join(tmp, 'changed.report.json'))
 check(rc == 1 and 'changed.report.json' in err and 'bounds' in err,
       f'a report whose mesh changed since: exit 1, says so ({err.strip()[:200]})')
+# a scene whose object's friction (or mass) changed since: the grasp is not the one reported
+heavier = os.path.join(tmp, 'heavier-scene.json')
+with open(heavier, 'w') as f:
+    json.dump({'schema': 'hands.scene', 'version': 1,
+               'target': {'name': 'block', 'primitive': {'type': 'block', 'attributes': {'dx': 0.03, 'dy': 0.03, 'dz': 0.03}}}}, f)
+rc, _, _ = hands('grasp', '--scene', heavier, '--json', os.path.join(tmp, 'heavier.report.json'), '--quiet')
+with open(heavier, 'w') as f:
+    json.dump({'schema': 'hands.scene', 'version': 1,
+               'target': {'name': 'block', 'friction': 0.3,
+                          'primitive': {'type': 'block', 'attributes': {'dx': 0.03, 'dy': 0.03, 'dz': 0.03}}}}, f)
+rc2, out, err = hands('validate', os.path.join(tmp, 'heavier.report.json'))
+check(rc == 0 and rc2 == 1 and out == '' and 'heavier.report.json' in err and 'source.friction 0.5' in err,
+      f'a report whose scene changed its friction since: exit 1, says so ({err.strip()[:240]})')
 
 # ---- eval ----
 d = os.path.join(tmp, 'objects')
