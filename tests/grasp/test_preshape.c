@@ -22,6 +22,13 @@ static double finger_breadth(const hands_hand_model *m)
     return w;
 }
 
+/* A third of the index-little knuckle distance. */
+static double knuckle_pitch(const hands_hand_model *m)
+{
+    const hands_hand_spec *sp = hands_hand_model_spec(m);
+    return fabs(sp->digit[HANDS_INDEX].base.pos.y - sp->digit[HANDS_LITTLE].base.pos.y) / 3;
+}
+
 /* 2, 5 and 8 cm faces, a 4 cm gap (every finger's spread covers it): side by side the fingers
  * lie a knuckle pitch (~2 cm on the default hand) apart and are ~1.5 cm broad, so 1, 2 and 4
  * fit: pinch-TI, three-TIM, five-TIMRL (the names count the thumb). */
@@ -29,9 +36,7 @@ static void test_structure_by_face_length(void **state)
 {
     (void)state;
     hands_hand_model *m = test_hand_model(HANDS_RIGHT);
-    const hands_hand_spec *sp = hands_hand_model_spec(m);
-    double w = finger_breadth(m);
-    double pitch = fabs(sp->digit[HANDS_INDEX].base.pos.y - sp->digit[HANDS_LITTLE].base.pos.y) / 3;
+    double w = finger_breadth(m), pitch = knuckle_pitch(m);
     assert_true(w > 0.0125 && w < 0.0167);       /* so that the counts below follow */
     assert_true(pitch > 0.0175 && pitch < 0.022);
     const double lengths[3] = {0.02, 0.05, 0.08};
@@ -55,9 +60,7 @@ static void test_structure_tripod(void **state)
 {
     (void)state;
     hands_hand_model *m = test_hand_model(HANDS_RIGHT);
-    const hands_hand_spec *sp = hands_hand_model_spec(m);
-    double w = finger_breadth(m);
-    double pitch = fabs(sp->digit[HANDS_INDEX].base.pos.y - sp->digit[HANDS_LITTLE].base.pos.y) / 3;
+    double w = finger_breadth(m), pitch = knuckle_pitch(m);
     assert_true(2 * w + 0.0005 < w + pitch); /* fanned out a pitch apart, two would not fit */
     hands_structure_choice c;
     assert_int_equal(hands_plan_structure(m, 2 * w + 0.0005, 0.04, HANDS_STRUCTURE_AUTO, &c, NULL), HANDS_OK);
