@@ -41,6 +41,15 @@ typedef struct args {
     bool quiet, scale_given;
 } args;
 
+/* Whether the built-in knowledge base has the goal. */
+static bool known_goal(const char *name)
+{
+    hands_goal_base *kb = malloc(sizeof *kb);
+    bool found = kb && hands_goal_base_builtin(kb, NULL) == HANDS_OK && hands_goal_find(kb, name);
+    free(kb);
+    return found;
+}
+
 static int parse_args(int argc, char **argv, args *a)
 {
     memset(a, 0, sizeof *a);
@@ -72,6 +81,8 @@ static int parse_args(int argc, char **argv, args *a)
         return cli_usage(&cmd, "no DIR given");
     if (a->fit_size > 0 && a->scale_given)
         return cli_usage(&cmd, "give --scale or --fit-size, not both");
+    if (a->goal && !known_goal(a->goal)) /* refused once, not in every object's row */
+        return cli_usage(&cmd, "--goal %s is not a goal of the knowledge base (data/goals.json)", a->goal);
     return -1;
 }
 
@@ -211,7 +222,7 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
     hands_motion_options mo = hands_motion_options_defaults();
     int rc = cli_grasp_make(&task, &mo, NULL, &g, &err);
     const hands_mesh *target = g.p.world ? g.p.world->target : NULL;
-    if (!target) { /* the scene was not made: the file did not import */
+    if (!target) { /* no world: the file did not import */
         failure_keys(row, "import", err.message);
         cli_grasp_free(&g);
         free(path);

@@ -152,19 +152,25 @@ check(rc == 0, 'grasp changed.obj: exit 0')
 rc, out, err = hands('validate', os.path.join(tmp, 'changed.report.json'))
 check(rc == 1 and 'changed.report.json' in err and 'bounds' in err,
       f'a report whose mesh changed since: exit 1, says so ({err.strip()[:200]})')
-# a scene whose object's friction (or mass) changed since: the grasp is not the one reported
-heavier = os.path.join(tmp, 'heavier-scene.json')
-with open(heavier, 'w') as f:
-    json.dump({'schema': 'hands.scene', 'version': 1,
-               'target': {'name': 'block', 'primitive': {'type': 'block', 'attributes': {'dx': 0.03, 'dy': 0.03, 'dz': 0.03}}}}, f)
-rc, _, _ = hands('grasp', '--scene', heavier, '--json', os.path.join(tmp, 'heavier.report.json'), '--quiet')
-with open(heavier, 'w') as f:
-    json.dump({'schema': 'hands.scene', 'version': 1,
-               'target': {'name': 'block', 'friction': 0.3,
-                          'primitive': {'type': 'block', 'attributes': {'dx': 0.03, 'dy': 0.03, 'dz': 0.03}}}}, f)
-rc2, out, err = hands('validate', os.path.join(tmp, 'heavier.report.json'))
-check(rc == 0 and rc2 == 1 and out == '' and 'heavier.report.json' in err and 'source.friction 0.5' in err,
-      f'a report whose scene changed its friction since: exit 1, says so ({err.strip()[:240]})')
+# a scene whose object's friction or mass changed since: the grasp is not the one reported
+def edited_scene(name, **target):
+    path = os.path.join(tmp, name + '-scene.json')
+    block = {'type': 'block', 'attributes': {'dx': 0.03, 'dy': 0.03, 'dz': 0.03}}
+    with open(path, 'w') as f:
+        json.dump({'schema': 'hands.scene', 'version': 1, 'target': {'name': 'block', 'primitive': block}}, f)
+    rc, _, _ = hands('grasp', '--scene', path, '--json', os.path.join(tmp, name + '.report.json'), '--quiet')
+    with open(path, 'w') as f:
+        json.dump({'schema': 'hands.scene', 'version': 1, 'target': dict({'name': 'block', 'primitive': block}, **target)},
+                  f)
+    rc2, out, err = hands('validate', os.path.join(tmp, name + '.report.json'))
+    return rc, rc2, out, err
+
+
+for name, edit, says in (('slippery', {'friction': 0.3}, 'source.friction 0.5'),
+                         ('heavier', {'mass': 0.2}, 'source.mass 0')):
+    rc, rc2, out, err = edited_scene(name, **edit)
+    check(rc == 0 and rc2 == 1 and out == '' and name + '.report.json' in err and says in err,
+          f'a report whose scene changed ({edit}) since: exit 1, says so ({err.strip()[:240]})')
 
 # ---- eval ----
 d = os.path.join(tmp, 'objects')
@@ -309,5 +315,9 @@ check(rc == 1 and 'no mesh' in err, f'eval of a folder without meshes: exit 1 ({
 for args in (['eval'], ['eval', d, '-j', '0'], ['eval', d, '--fit-size', '0.05', '--scale', '2'], ['eval', d, '--bogus']):
     rc, _, _ = hands(*args)
     check(rc == 2, f'hands {" ".join(args[2:]) or "eval"}: bad usage, exit 2')
+# a goal the knowledge base lacks is refused once, before any object (not an import failure per row)
+rc, out, err = hands('eval', d, '--goal', 'no-such-goal', '--json', os.path.join(tmp, 'nogoal.json'))
+check(rc == 2 and 'no-such-goal' in err and 'goal' in err and not os.path.exists(os.path.join(tmp, 'nogoal.json')),
+      f'eval --goal no-such-goal: bad usage, exit 2, nothing written ({err.strip()[:120]})')
 
 finish()
