@@ -256,11 +256,12 @@ static int validate_report(const args *a)
         return CLI_EXIT_FAIL;
     }
     const hands_scene_object *o = &scene.target;
-    if (o->mass != rp.mass || o->density != rp.density || o->friction != rp.friction) {
+    /* the density counts only when the mass is not given */
+    if (o->mass != rp.mass || (o->mass == 0 && o->density != rp.density) || o->friction != rp.friction) {
         fprintf(stderr,
-                "hands: %s: the object rebuilt from %s is not the one grasped: its mass %g kg, density %g kg/m^3 and "
-                "friction %g differ from source.mass %g, source.density %g and source.friction %g (was the scene "
-                "changed?)\n",
+                "hands: %s: the object rebuilt from %s is not the one grasped: its mass %.17g kg, density %.17g kg/m^3 "
+                "and friction %.17g differ from source.mass %.17g, source.density %.17g and source.friction %.17g (was "
+                "the scene changed?)\n",
                 a->report, rp.task.scene ? rp.task.scene : rp.task.file, o->mass, o->density, o->friction, rp.mass,
                 rp.density, rp.friction);
         hands_scene_world_destroy(w);
@@ -268,7 +269,7 @@ static int validate_report(const args *a)
     }
     hands_validation v;
     double t0 = cli_now_ms();
-    hands_status st = cli_validate_state(w, &scene.target, &rp.hand, rp.palm, rp.arm, rp.contact_count, rp.points,
+    hands_status st = cli_validate_state(w, &scene.target, NULL, &rp.hand, rp.palm, rp.arm, rp.contact_count, rp.points,
                                          rp.normals, rp.max_penetration, &v, &err);
     double ms = cli_now_ms() - t0;
     hands_scene_world_destroy(w);

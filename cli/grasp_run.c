@@ -91,7 +91,7 @@ static int cli_grasp_frame(const hands_timeline *t)
 
 /* ---- validation (issue 13's measures on the final grasp) ---- */
 
-hands_status cli_validate_state(const hands_scene_world *w, const hands_scene_object *target,
+hands_status cli_validate_state(const hands_scene_world *w, const hands_scene_object *target, const hands_bvh *tree,
                                 const hands_hand_state *hand, hands_transform palm, const double *arm_q,
                                 int contact_count, const hands_vec3 *points, const hands_vec3 *normals,
                                 double max_penetration, hands_validation *v, hands_error *err)
@@ -100,7 +100,7 @@ hands_status cli_validate_state(const hands_scene_world *w, const hands_scene_ob
     hands_status st = hands_arm_fk(w->arm, arm_q, &ap, err);
     if (st != HANDS_OK)
         return st;
-    hands_validate_input in = {w->hand,   hand,        palm,           &ap,     w->target,      NULL,
+    hands_validate_input in = {w->hand,   hand,        palm,           &ap,     w->target,      tree,
                                target->mass, target->density, target->friction, contact_count, points, normals,
                                max_penetration};
     return hands_grasp_validate(&in, NULL, v, err);
@@ -113,8 +113,8 @@ hands_status cli_grasp_validate(cli_grasp *g, hands_error *err)
     hands_vec3 points[HANDS_TIMELINE_MAX_CONTACTS], normals[HANDS_TIMELINE_MAX_CONTACTS];
     for (int i = 0; i < t->contact_count; i++)
         points[i] = t->contacts[i].point, normals[i] = t->contacts[i].normal;
-    hands_status st = cli_validate_state(g->p.world, &g->p.scene.target, &f->hand, f->palm, f->arm, t->contact_count,
-                                         points, normals, g->rep.max_penetration, &g->v, err);
+    hands_status st = cli_validate_state(g->p.world, &g->p.scene.target, g->bvh, &f->hand, f->palm, f->arm,
+                                         t->contact_count, points, normals, g->rep.max_penetration, &g->v, err);
     g->validated = st == HANDS_OK;
     return st;
 }

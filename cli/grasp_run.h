@@ -37,10 +37,10 @@ void cli_grasp_free(cli_grasp *g);
 
 
 /* Validates a grasp in world w (its hand, arm and target; the target's mass, density and
- * friction from the scene object): the hand at `hand` with the palm at `palm` (world), the arm
- * at arm_q (7 angles, rad), the contacts (points on the object, outward normals, world) and the
- * closing's max penetration (m). */
-hands_status cli_validate_state(const hands_scene_world *w, const hands_scene_object *target,
+ * friction from the scene object; tree: the target's query tree, or NULL to build one): the
+ * hand at `hand` with the palm at `palm` (world), the arm at arm_q (7 angles, rad), the contacts
+ * (points on the object, outward normals, world) and the closing's max penetration (m). */
+hands_status cli_validate_state(const hands_scene_world *w, const hands_scene_object *target, const hands_bvh *tree,
                                 const hands_hand_state *hand, hands_transform palm, const double *arm_q,
                                 int contact_count, const hands_vec3 *points, const hands_vec3 *normals,
                                 double max_penetration, hands_validation *v, hands_error *err);

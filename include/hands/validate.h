@@ -2,12 +2,12 @@
  * measures of docs/simulation.md and docs/quality.md on a closed hand around an object: the
  * MuJoCo six-direction hold test (simulate.h), force closure, the Ferrari-Canny Q1 and the grasp
  * wrench space's volume of its contacts (quality.h), the deepest penetration of the hand into the
- * object, and the contacts and penetration of each link. It is what `hands grasp --validate`, `hands validate` and
- * `hands eval` report.
+ * object, and the contacts and penetration of each link. It is what `hands grasp --validate`,
+ * `hands validate` and `hands eval` report.
  *
  * World frame, Z up, metres, seconds, radians, kilograms. Thread safe as the calls it makes
- * (each call builds and frees its own MuJoCo model, qhull state and, when it measures, query
- * tree). The library prints nothing. */
+ * (each call builds and frees its own MuJoCo model, qhull state and, unless the caller gives
+ * one, query tree). The library prints nothing. */
 #ifndef HANDS_VALIDATE_H
 #define HANDS_VALIDATE_H
 
@@ -108,14 +108,16 @@ typedef struct hands_validation {
 } hands_validation;
 
 /* Validates a grasp: the object's mass properties (hands_mesh_mass_properties with the input's
- * mass or density), when asked the measured contacts and penetration, the hold test
+ * mass or density), every link measured on the object's query tree (the caller's, else one
+ * built: hands_bvh_build's errors), the contacts and penetration from them when asked, the hold test
  * (hands_sim_hold_test, with the input's mass and friction), then the quality of the contacts
  * (hands_quality_evaluate, inward normals: the negated outward ones). opts NULL: defaults.
  * HANDS_ERR_INVALID_ARGUMENT for NULL in, out, hand, state or object, contacts > 0 with NULL
  * arrays, a contact count below HANDS_VALIDATE_MEASURE, a bad tolerance, and the checks of the
  * calls (a non-unit palm rotation, mass or friction <= 0, non-finite values, bad options: the
  * message names the value); HANDS_ERR_BAD_MESH for an object that spans no volume; HANDS_ERR_LIMIT
- * for more than HANDS_QUALITY_MAX_CONTACTS contacts; HANDS_ERR_NO_MEMORY; HANDS_ERR_INTERNAL when
+ * for more than HANDS_QUALITY_MAX_CONTACTS contacts or a hand with more than
+ * HANDS_VALIDATE_MAX_LINKS links; HANDS_ERR_NO_MEMORY; HANDS_ERR_INTERNAL when
  * MuJoCo or qhull fail (their message quoted). out is written only on success. */
 hands_status hands_grasp_validate(const hands_validate_input *in, const hands_validate_options *opts,
                                   hands_validation *out, hands_error *err);

@@ -1,5 +1,6 @@
-/* Grasp validation (validate.h): the object's mass properties, the contacts and penetration when
- * asked to measure them, the six-direction hold test and the quality of the contacts. */
+/* Grasp validation (validate.h): the object's mass properties, every link's contact and
+ * penetration (and from them the contacts when asked to measure them), the six-direction hold
+ * test and the quality of the contacts. */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
 #include <stdlib.h>
@@ -40,8 +41,10 @@ static hands_status measure_links(const hands_validate_input *in, const hands_bv
     for (int k = 0; st == HANDS_OK && k < b.count; k++) {
         const hands_body_part *p = &b.part[k];
         int palm = p->kind == HANDS_BODY_PALM;
-        if ((p->kind != HANDS_BODY_LINK && !palm) || v->link_count >= HANDS_VALIDATE_MAX_LINKS)
+        if (p->kind != HANDS_BODY_LINK && !palm)
             continue;
+        if (v->link_count >= HANDS_VALIDATE_MAX_LINKS)
+            return hands__fail(err, HANDS_ERR_LIMIT, "validate: the hand has more than %d links", HANDS_VALIDATE_MAX_LINKS);
         int i = v->link_count++;
         hands_capsule cap = hands_body_part_query_capsule(p);
         if ((st = hands_mesh_capsule_query(tree, &cap, &res[i], err)) != HANDS_OK)
