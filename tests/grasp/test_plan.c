@@ -78,11 +78,17 @@ static hands_vec3 pinch_line(const world *w, const hands_plan *p, hands_vec3 *d)
 }
 
 /* How far (m) point x lies from the centre line, the line through the block's centre along
- * unit d, leaving out any offset along the palm side (the shift toward the palm); *along the
- * offset along it, which must lie on the palm's side. */
+ * unit d, leaving out any offset along the palm side as the pose's roll turned it (the shift
+ * toward the palm); *along the offset along it, which must lie on the palm's side. */
 static double centre_miss(const hands_candidate *c, hands_vec3 x, hands_vec3 d, double *along)
 {
-    hands_vec3 off = across((hands_vec3){0.1 - x.x, -0.2 - x.y, 0.03 - x.z}, d), side = c->palm;
+    /* the palm side turned by the pose's roll about the pinch line (Rodrigues) */
+    hands_vec3 k = c->pinch, v = c->palm;
+    double cr = cos(c->roll), sr = sin(c->roll), kv = k.x * v.x + k.y * v.y + k.z * v.z;
+    hands_vec3 kxv = {k.y * v.z - k.z * v.y, k.z * v.x - k.x * v.z, k.x * v.y - k.y * v.x};
+    hands_vec3 side = {v.x * cr + kxv.x * sr + k.x * kv * (1 - cr), v.y * cr + kxv.y * sr + k.y * kv * (1 - cr),
+                       v.z * cr + kxv.z * sr + k.z * kv * (1 - cr)};
+    hands_vec3 off = across((hands_vec3){0.1 - x.x, -0.2 - x.y, 0.03 - x.z}, d);
     *along = off.x * side.x + off.y * side.y + off.z * side.z;
     hands_vec3 rest = {off.x - *along * side.x, off.y - *along * side.y, off.z - *along * side.z};
     return sqrt(rest.x * rest.x + rest.y * rest.y + rest.z * rest.z);
@@ -112,6 +118,13 @@ static void check_opposition(const world *w, const hands_plan *p, int pinch)
     print_message("thumb tip %.2f mm from the centre line\n", 1e3 * miss);
     assert_true(miss < 1e-3);
     assert_true(along <= 1e-3 && along >= -0.03);
+    /* re-aimed, the thumb still presses with its pad: within 1 rad of facing the face (reaching
+     * across the fingers turns it: 0.66 and 0.85 rad here, 0.28 and 0.49 where the hand left it) */
+    hands_digit_pose tp;
+    hands_digit_fk(w->hand, HANDS_THUMB, p->preshape.q, &c->wrist, &tp, NULL);
+    double facing = tp.pad_normal.x * inward.x + tp.pad_normal.y * inward.y + tp.pad_normal.z * inward.z;
+    print_message("thumb pad %.2f rad from facing the face\n", acos(fmin(1, facing)));
+    assert_true(acos(fmin(1, facing)) < 1);
     hands_system_postures sys;
     assert_int_equal(hands_system_postures_compute(w->hand, &sys, NULL), HANDS_OK);
     unsigned bits = hands_structure_fingers(p->structure) & ~HANDS_FINGER_BIT_THUMB;
@@ -135,9 +148,9 @@ static void check_opposition(const world *w, const hands_plan *p, int pinch)
         if (m < best)
             best = m, best_along = a;
     }
-    print_message("fingers' middle %.2f mm from the centre line\n", 1e3 * best);
-    assert_true(best < 1e-3);
-    assert_true(best_along <= 1e-3 && best_along >= -0.03);
+    print_message("fingers' middle %.2f mm from the centre line, %.1f mm along the palm side\n", 1e3 * best,
+                  1e3 * best_along);
+    assert_true(best < 1e-3); /* (along the palm side the fingers' tips lie as deep as they reach) */
 }
 
 static void test_block_on_table(void **state)
@@ -198,6 +211,19 @@ static void test_block_on_table(void **state)
      * along the thumb face's normal; with the paper's placement the pinch line (thumb - pinch
      * finger) */
     check_opposition(&w, &p, 0);
+    /* another feasible candidate, picked from a plan that tested them all: its thumb may come
+     * from the re-aim cached for an earlier one of the same preshape */
+    for (int i = 0, done = 0; i < p.count && !done; i++)
+        if (i != p.chosen && p.candidates[i].status == HANDS_CANDIDATE_FEASIBLE &&
+            p.candidates[i].structure == p.structure) {
+            hands_plan_options o = all;
+            o.pick = i;
+            static hands_plan other;
+            assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &other, NULL), HANDS_OK);
+            assert_int_equal(other.chosen, i);
+            check_opposition(&w, &other, 0);
+            done = 1;
+        }
     static hands_plan paper;
     hands_plan_options po = all;
     po.oppose_pinch_finger = true;

@@ -55,7 +55,8 @@ static void test_structure_by_face_length(void **state)
 }
 
 /* The tripod: a face two finger breadths long, shorter than a breadth and a pitch, takes the
- * index and middle finger pad beside pad (three-TIM); a little shorter, the index alone. */
+ * index and middle finger (three-TIM); a little shorter, the index alone; three breadths, still
+ * two. */
 static void test_structure_tripod(void **state)
 {
     (void)state;
@@ -69,6 +70,10 @@ static void test_structure_tripod(void **state)
     assert_int_equal(hands_plan_structure(m, 2 * w - 0.0005, 0.04, HANDS_STRUCTURE_AUTO, &c, NULL), HANDS_OK);
     assert_int_equal(c.max_fingers, 1);
     assert_int_equal(c.structure, HANDS_STRUCTURE_PINCH_TI);
+    /* three breadths still take two: a third finger needs two pitches and a breadth */
+    assert_true(3 * w + 0.0005 < 2 * pitch + w);
+    assert_int_equal(hands_plan_structure(m, 3 * w + 0.0005, 0.04, HANDS_STRUCTURE_AUTO, &c, NULL), HANDS_OK);
+    assert_int_equal(c.max_fingers, 2);
     hands_hand_model_destroy(m);
 }
 

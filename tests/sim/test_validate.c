@@ -94,7 +94,8 @@ static void check_links(const fixture *fx, const hands_hand_state *st, const han
         assert_int_equal(l->link, palm ? -1 : b.part[i].link);
         hands_convex_result r;
         assert_int_equal(hands_convex_query(&b.part[i].shape, &fx->box, NULL, &r, NULL), HANDS_OK);
-        if (palm) {
+        if (palm) { /* clear of the block as a box by more than the tolerance: no contact, no depth */
+            assert_true(r.distance > 0.0005);
             assert_int_equal(l->contacts, 0);
             assert_true(l->penetration == 0);
             continue;
