@@ -328,8 +328,9 @@ typedef struct hands_structure_choice {
  * n fingers where n - 1 knuckle pitches p and a finger's breadth w fit in it, (n - 1) p + w <=
  * free_length (p a third of the index-little knuckle distance, w the mean breadth of the four
  * fingers: twice the capsule radius of their intermediate phalanges), or two where two
- * breadths fit, 2 w <= free_length (the tripod: two pads side by side, not fanned out), at
- * least one and at most four; only fingers whose maximum spread
+ * breadths fit, 2 w <= free_length (the tripod; the preshape does not close the two together,
+ * so on a flat face that short their pads overhang its edges a little), at least one and at
+ * most four; only fingers whose maximum spread
  * (hands_hand_max_spread) covers gap; the most fingers, then the fingers closest to the thumb
  * (the least sum of finger numbers: TIM before TMR). forced (not HANDS_STRUCTURE_AUTO) is taken
  * when valid. HANDS_ERR_UNREACHABLE when no structure is valid; HANDS_ERR_INVALID_ARGUMENT for a

@@ -390,9 +390,11 @@ static void center_fingers(const hands_candidate *c, v3 middle, v3 side, hands_t
 /* The fingers' middle moved the hand across the fingers, and the thumb with it: its tip goes
  * back where the placement put it (`before`: the palm placed, `after`: moved), on the pinch
  * line opposite the fingers' middle, its pad facing as it did (thumb IK; left as it was when
- * the IK misses by more than a millimetre). The move is the same for every roll and shift of a
- * preshape in a mode (the palm frame turns with them), so it is done once per preshape and
- * mode. */
+ * the IK misses by more than a millimetre). The move is the same for every candidate, roll and
+ * shift of a preshape in a mode, so it is done once per preshape and mode: hands_plan_place
+ * turns the preshape's pinch line and palm normal onto the pose's, so the row the fingers' middle
+ * moves the hand along (center_fingers) is fixed in the palm frame; and the palm is not moved
+ * after (reach_pose moves it only for a power wrap, which re-aims nothing). */
 static void reaim_thumb(context *x, const hands_candidate *c, double aperture, const hands_transform *before,
                         const hands_transform *after, hands_preshape *pre)
 {

@@ -34,8 +34,12 @@ hands_status hands_plan_structure(const hands_hand_model *model, double free_len
             c.spread_ok |= 1u << f;
     }
     /* fingers side by side lie a knuckle pitch apart: n of them span (n - 1) pitches and a
-     * finger's breadth; but two can press pad beside pad, the tripod of thumb, index and
-     * middle finger: two breadths */
+     * finger's breadth; or two where two breadths fit, the tripod of thumb, index and middle
+     * finger. The preshape does not bring those two together (their tips lie 2.1-2.5 cm apart
+     * across the fingers), so on a flat face two breadths long their pads overhang its edges a
+     * little; on the round sides of 3-4 cm cylinders and spheres both touch (the generated 4 cm
+     * cylinder and sphere: held, Q1 0.053 and 0.101, against 0.043 and 0.035 with the index
+     * alone) */
     double pitch = fabs(sp->digit[HANDS_INDEX].base.pos.y - sp->digit[HANDS_LITTLE].base.pos.y) / 3;
     double fanned = floor((free_length - w) / pitch + 1e-9) + 1, tripod = fmin(2, floor(free_length / w + 1e-9));
     c.max_fingers = (int)fmin(4, fmax(1, fmax(fanned, tripod)));
