@@ -362,6 +362,15 @@ typedef struct hands_preshape {
 hands_status hands_plan_preshape(const hands_hand_model *model, const hands_system_postures *sys, hands_structure s,
                                  double aperture, hands_preshape *out, hands_error *err);
 
+/* A preshape hooked: each finger of structure s with its MCP flexion extended by `hook` (rad, in
+ * [0, 1]) and its PIP flexed as much (the DIP following by the hand's coupling), within the
+ * limits; the thumb and the other fingers as they were; the pinch finger's tip and the aperture
+ * recomputed. The proximal phalanges lie nearer the palm's plane and the rest bends down from
+ * them: the fingers hook over an edge instead of reaching into it (a box taken from its top,
+ * over its top edge, down its sides). out may be pre. HANDS_ERR_INVALID_ARGUMENT for NULL arguments, a bad structure or hook. */
+hands_status hands_plan_preshape_hook(const hands_hand_model *model, const hands_preshape *pre, hands_structure s,
+                                      double hook, hands_preshape *out, hands_error *err);
+
 /* The palm pose (palm frame -> world) that puts the preshape's pinch line through `center` with
  * its midpoint there, along `pinch` (unit, world: thumb toward finger), and the palm on the side
  * `palm_side` (unit, world, across the pinch line: from the object toward the palm): in a

@@ -83,6 +83,9 @@ static const int IK_ITERATIONS = 15, IK_SWIVELS = 12; /* the screen's swivel sam
  * within 0.1 rad of the wrist's angle needs the joints about that close to their limits) */
 static const double SLACK_EXCESS = 0.1;
 #define SHIFTS 4
+/* rad: how far a box's hooked preshape extends the MCP and flexes the PIP (hands_plan_preshape_hook;
+ * of 0.3, 0.5 and 0.7 rad tried on the generated blocks, 0.3 held most and 0.7 took no top grasp) */
+static const double HOOK = 0.3;
 static const double rolls[ROLLS] = {0, 0.2618, -0.2618, 0.5236, -0.5236, 0.7854, -0.7854};
 static const double shifts[SHIFTS] = {0, 0.3, 0.6, 0.9};
 
@@ -245,8 +248,10 @@ typedef struct preshape_cache {
         double aperture;
         hands_status st;
         hands_preshape pre;
-        int aimed;                      /* 1 + the mode its thumb was re-aimed for (reaim_thumb:
-                                           the palm frames of modes differ) into thumb[]; 0 none */
+        int aimed;                      /* the thumb re-aimed (reaim_thumb) into thumb[] for mode m
+                                           and the preshape hooked (h, 0 or 1) or not: 1 + m +
+                                           HANDS_GRASP_MODE_COUNT h (the palm frames of modes and
+                                           the fingers' middles differ); 0 none */
         double thumb[HANDS_THUMB_DOF];
     } e[CACHE];
 } preshape_cache;
@@ -395,11 +400,11 @@ static void center_fingers(const hands_candidate *c, v3 middle, v3 side, hands_t
  * turns the preshape's pinch line and palm normal onto the pose's, so the row the fingers' middle
  * moves the hand along (center_fingers) is fixed in the palm frame; and the palm is not moved
  * after (reach_pose moves it only for a power wrap, which re-aims nothing). */
-static void reaim_thumb(context *x, const hands_candidate *c, double aperture, const hands_transform *before,
+static void reaim_thumb(context *x, const hands_candidate *c, double aperture, int hooked, const hands_transform *before,
                         const hands_transform *after, hands_preshape *pre)
 {
-    int slot = cache_find(&x->cache, c->structure, aperture);
-    if (slot >= 0 && x->cache.e[slot].aimed == 1 + (int)x->mode) {
+    int slot = cache_find(&x->cache, c->structure, aperture), key = 1 + (int)x->mode + HANDS_GRASP_MODE_COUNT * hooked;
+    if (slot >= 0 && x->cache.e[slot].aimed == key) {
         memcpy(pre->state.q, x->cache.e[slot].thumb, sizeof x->cache.e[slot].thumb);
         return;
     }
@@ -415,7 +420,7 @@ static void reaim_thumb(context *x, const hands_candidate *c, double aperture, c
     if (hands_thumb_ik(x->in->hand, target, pre->state.q, &o, q, &r, NULL) == HANDS_OK && r.error <= 0.001)
         memcpy(pre->state.q, q, sizeof q);
     if (slot >= 0) {
-        x->cache.e[slot].aimed = 1 + (int)x->mode;
+        x->cache.e[slot].aimed = key;
         memcpy(x->cache.e[slot].thumb, pre->state.q, sizeof x->cache.e[slot].thumb);
     }
 }
@@ -423,7 +428,7 @@ static void reaim_thumb(context *x, const hands_candidate *c, double aperture, c
 /* Whether a pose's thumb is re-aimed (reaim_thumb): its preshape's aperture and the palm as
  * placed before the fingers' middle moved it. */
 typedef struct aim_request {
-    int thumb;
+    int thumb, hooked;
     double aperture;
     hands_transform placed;
 } aim_request;
@@ -461,7 +466,7 @@ static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, const 
     if (!clear_pose(in, &placed->state, palm, q, movable, clear, st, err))
         return 0;
     if (aim->thumb) /* only now: most poses fail the tests before */
-        reaim_thumb(x, c, aim->aperture, &aim->placed, palm, placed);
+        reaim_thumb(x, c, aim->aperture, aim->hooked, &aim->placed, palm, placed);
     if (power)
         hands__plan_wrap_close(in->hand, x->sys, target, in->support, palm, x->o->clearance, &placed->state);
     else
@@ -476,9 +481,15 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
     const hands_plan_input *in = x->in;
     double limit = hands_arm_length(in->arm), clear[3] = {0}, reach = 0, excess = INFINITY, room = room_along(x, c);
     int reached = 0, widths = x->mode == HANDS_GRASP_MODE_POWER ? 1 : 3;
+    /* a box's faces are tried hooked too, after the plain preshapes: over its top edge from above,
+     * where a plain preshape's fingers reach into the top */
+    int hooks = x->mode != HANDS_GRASP_MODE_POWER && c->family == HANDS_FAMILY_FACES ? widths : 0;
     hands_status st = HANDS_OK;
-    for (int k = 1; k <= widths; k++) {
-        if (preshape(&x->cache, in, x->sys, c->structure, c->gap + k * x->o->clearance, pre) != HANDS_OK)
+    for (int k = 1; k <= widths + hooks; k++) {
+        int hooked = k > widths, width = hooked ? k - widths : k;
+        double aperture = c->gap + width * x->o->clearance;
+        if (preshape(&x->cache, in, x->sys, c->structure, aperture, pre) != HANDS_OK ||
+            (hooked && hands_plan_preshape_hook(in->hand, pre, c->structure, HOOK, pre, NULL) != HANDS_OK))
             break;
         v3 middle = finger_middle(x, c, pre);
         int aim = v3_norm(middle) > 0;
@@ -506,7 +517,7 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                 int here = 0;
                 hands_preshape placed = *pre;
                 double e = INFINITY;
-                const aim_request ar = {aim, c->gap + k * x->o->clearance, placed_at};
+                const aim_request ar = {aim, hooked, aperture, placed_at};
                 int ok = try_pose(x, c, at, side, &ar, &placed, &palm, q, clear, &here, &e, &st, err);
                 excess = fmin(excess, e);
                 if (!here && h == 0)

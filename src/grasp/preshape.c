@@ -157,6 +157,28 @@ hands_status hands_plan_preshape(const hands_hand_model *model, const hands_syst
     return HANDS_OK;
 }
 
+hands_status hands_plan_preshape_hook(const hands_hand_model *model, const hands_preshape *pre, hands_structure s,
+                                      double hook, hands_preshape *out, hands_error *err)
+{
+    unsigned bits = hands_structure_fingers(s) & ~HANDS_FINGER_BIT_THUMB;
+    if (!model || !pre || !out || !bits || !(hook >= 0 && hook <= 1))
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "hook: NULL argument, bad structure or hook %g rad", hook);
+    hands_preshape p = *pre;
+    const hands_hand_spec *sp = hands_hand_model_spec(model);
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+        if (!(bits & (1u << f)))
+            continue;
+        double *q = p.state.q + hands_finger_offset((hands_finger)f);
+        const hands_digit_spec *d = &sp->digit[f];
+        q[1] = fmax(d->lower[1], q[1] - hook);
+        q[2] = fmin(d->upper[2], q[2] + hook);
+        hands_finger_apply_coupling(model, (hands_finger)f, q);
+    }
+    p.aperture = aperture_of(model, p.pinch_finger, &p.state, &p.thumb_tip, &p.finger_tip);
+    *out = p;
+    return HANDS_OK;
+}
+
 /* The rotation taking the orthonormal pair (a1, a2) onto (b1, b2). */
 static quat pair_rotation(v3 a1, v3 a2, v3 b1, v3 b2)
 {

@@ -264,6 +264,43 @@ static void test_block_on_table(void **state)
     free_world(&w);
 }
 
+/* A 6 x 6 x 7.2 cm block (the generated set's): the fingers of its plain preshapes reach into
+ * it past the edge of the face beside the palm, a hooked one (hands_plan_preshape_hook) takes
+ * it, clear of the block and the table. */
+static void test_tall_block_hooked(void **state)
+{
+    (void)state;
+    world w;
+    make_world(&w, v3_make(0, 0, 0.036), v3_make(0.06, 0.06, 0.072));
+    static hands_plan p;
+    hands_plan_options o = hands_plan_options_defaults();
+    o.mode = HANDS_GRASP_MODE_PALMAR;
+    assert_int_equal(hands_plan_make(&w.in, &o, w.ws, &p, NULL), HANDS_OK);
+    const hands_candidate *c = &p.candidates[p.chosen];
+    hands_system_postures sys;
+    assert_int_equal(hands_system_postures_compute(w.hand, &sys, NULL), HANDS_OK);
+    int f = hands_finger_offset(p.pinch_finger), hooked = 0;
+    for (int width = 1; width <= 3; width++) {
+        hands_preshape plain, hook;
+        if (hands_plan_preshape(w.hand, &sys, p.structure, c->gap + width * o.clearance, &plain, NULL) != HANDS_OK)
+            continue;
+        hands_plan_preshape_hook(w.hand, &plain, p.structure, 0.3, &hook, NULL);
+        hooked |= fabs(p.preshape.q[f + 1] - hook.state.q[f + 1]) < 1e-9 &&
+                  fabs(p.preshape.q[f + 2] - hook.state.q[f + 2]) < 1e-9;
+    }
+    print_message("candidate %d, palm side (%.2f %.2f %.2f), %s, hooked %d\n", p.chosen, c->palm.x, c->palm.y,
+                  c->palm.z, hands_structure_name(p.structure), hooked);
+    assert_true(hooked);
+    hands_body b;
+    double dist;
+    hands_body_of_hand(w.hand, &p.preshape, &c->wrist, &b, NULL);
+    hands_body_primitive_distance(&b, &w.block, &dist, NULL, NULL);
+    assert_true(dist >= 0);
+    hands_body_plane_distance(&b, v3_make(0, 0, 1), 0, &dist, NULL, NULL);
+    assert_true(dist >= 0);
+    free_world(&w);
+}
+
 /* Beyond reach: every candidate rejected by test 1, and the message counts them. */
 static void test_beyond_reach(void **state)
 {
@@ -445,6 +482,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_block_on_table),
+        cmocka_unit_test(test_tall_block_hooked),
         cmocka_unit_test(test_beyond_reach),
         cmocka_unit_test(test_forced_structure),
         cmocka_unit_test(test_power_by_weight),

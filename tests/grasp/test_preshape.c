@@ -143,6 +143,60 @@ static void test_preshape_aperture(void **state)
 /* Placed on a 4 cm block's x faces, the palm on its +y side: the pinch line passes within 1 mm of
  * the centre and within 2 degrees of the face normal, the palm faces the block, and opened
  * 1.5 cm wider than the block no part of the preshaped hand is inside it. */
+/* Hooked: the three-TIM preshape of a 7.5 cm aperture with its index and middle MCP 0.3 rad
+ * straighter and PIP 0.3 rad more bent: the thumb and the ring and little fingers untouched;
+ * the index's proximal phalanx nearer the palm's plane (its PIP higher, palm frame +Z) and the
+ * rest of it bent down from there; the tip and the aperture recomputed from the angles. */
+static void test_preshape_hook(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    hands_system_postures sys;
+    assert_int_equal(hands_system_postures_compute(m, &sys, NULL), HANDS_OK);
+    const hands_hand_spec *sp = hands_hand_model_spec(m);
+    hands_preshape p, h;
+    assert_int_equal(hands_plan_preshape(m, &sys, HANDS_STRUCTURE_THREE_TIM, 0.075, &p, NULL), HANDS_OK);
+    assert_int_equal(hands_plan_preshape_hook(m, &p, HANDS_STRUCTURE_THREE_TIM, 0.3, &h, NULL), HANDS_OK);
+    for (int j = 0; j < HANDS_THUMB_DOF; j++)
+        assert_true(h.state.q[j] == p.state.q[j]);
+    for (int j = 13; j < HANDS_HAND_DOF; j++) /* ring and little */
+        assert_true(h.state.q[j] == p.state.q[j]);
+    for (int f = HANDS_INDEX; f <= HANDS_MIDDLE; f++) {
+        int o = hands_finger_offset((hands_finger)f);
+        const hands_digit_spec *d = &sp->digit[f];
+        assert_near(h.state.q[o + 1], fmax(d->lower[1], p.state.q[o + 1] - 0.3), 1e-12);
+        assert_near(h.state.q[o + 2], fmin(d->upper[2], p.state.q[o + 2] + 0.3), 1e-12);
+        assert_true(h.state.q[o + 3] > p.state.q[o + 3]); /* the DIP follows the PIP */
+        assert_int_equal(hands_finger_check_limits(m, (hands_finger)f, h.state.q + o, 1), -1); /* q4 = f(q3) */
+    }
+    hands_digit_pose tip;
+    assert_int_equal(hands_digit_fk(m, HANDS_INDEX, h.state.q + hands_finger_offset(HANDS_INDEX), NULL, &tip, NULL),
+                     HANDS_OK);
+    assert_true(test_dist(tip.tip, h.finger_tip) < 1e-12);
+    assert_true(test_dist(h.thumb_tip, p.thumb_tip) < 1e-12);
+    hands_digit_pose plain;
+    assert_int_equal(hands_digit_fk(m, HANDS_INDEX, p.state.q + hands_finger_offset(HANDS_INDEX), NULL, &plain, NULL),
+                     HANDS_OK);
+    print_message("index PIP %.1f -> %.1f mm, tip %.1f -> %.1f mm below the palm; aperture %.1f -> %.1f mm\n",
+                  -1e3 * plain.frame[1].pos.z, -1e3 * tip.frame[1].pos.z, -1e3 * p.finger_tip.z, -1e3 * h.finger_tip.z,
+                  1e3 * p.aperture, 1e3 * h.aperture);
+    /* the proximal phalanx nearer the palm's plane, the rest bent down from it: a hook */
+    assert_true(tip.frame[1].pos.z > plain.frame[1].pos.z + 0.005);
+    assert_true(tip.tip.z < tip.frame[1].pos.z - 0.01);
+    double got = test_dist(h.thumb_tip, h.finger_tip) - sp->digit[0].radius[4] - sp->digit[1].radius[3];
+    assert_near(h.aperture, got, 1e-12);
+    assert_true(fabs(h.aperture - p.aperture) < 0.02);
+    /* in place, and bad input */
+    hands_preshape q = p;
+    assert_int_equal(hands_plan_preshape_hook(m, &q, HANDS_STRUCTURE_THREE_TIM, 0.3, &q, NULL), HANDS_OK);
+    assert_memory_equal(&q, &h, sizeof q);
+    hands_error e;
+    assert_int_equal(hands_plan_preshape_hook(m, &p, HANDS_STRUCTURE_THREE_TIM, -0.1, &h, &e), HANDS_ERR_INVALID_ARGUMENT);
+    assert_int_equal(hands_plan_preshape_hook(m, &p, HANDS_STRUCTURE_THREE_TIM, 1.5, &h, NULL), HANDS_ERR_INVALID_ARGUMENT);
+    assert_int_equal(hands_plan_preshape_hook(NULL, &p, HANDS_STRUCTURE_THREE_TIM, 0.3, &h, NULL), HANDS_ERR_INVALID_ARGUMENT);
+    hands_hand_model_destroy(m);
+}
+
 static void test_place_on_block(void **state)
 {
     (void)state;
@@ -190,6 +244,7 @@ int main(void)
         cmocka_unit_test(test_structure_tripod),
         cmocka_unit_test(test_structure_by_spread),
         cmocka_unit_test(test_preshape_aperture),
+        cmocka_unit_test(test_preshape_hook),
         cmocka_unit_test(test_place_on_block),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
