@@ -383,7 +383,9 @@ hands_status hands_plan_place(const hands_hand_model *model, const hands_preshap
  * rest with its back toward palm_side (unit, world: from the object toward the palm) and its
  * fingers along pinch (made perpendicular to palm_side), `center` (world) in front of the
  * distal half of the palm, so that a cylinder whose axis is across pinch lies across the palm;
- * the hand moved along palm_side until the palm is `clearance` (m) from target; then each
+ * the hand moved along palm_side until the palm is `clearance` (m) from target (a sphere: half
+ * of it, the palm nearer; a sphere curves away from the thumb's base, a cylinder's side does
+ * not); then each
  * finger and last the thumb closed from rest toward the fist, by tenths of the path to the
  * first contact, then bisected to 1e-3 of it, to the last posture that keeps clearance / 5 from
  * the target (3 mm at the planner's default: the fingers end at the surface, not over it); a

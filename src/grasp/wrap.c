@@ -143,14 +143,18 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
     hands_body_part local, placed;
     *palm_pose = wrap_frame(model, state, palm_local, center, pinch, palm_side, 0.1, &local);
     placed = local;
-    for (int i = 0; i < 4; i++) { /* the palm to `clearance` from the object, along the palm side */
+    /* the palm holds the object: a sphere curves away from it on every side, so the palm comes
+     * to half the clearance before the thumb's base (the thenar) meets it; a cylinder's or a
+     * box's side stays near the palm across it, and the thenar would cut in */
+    double away = target->type == HANDS_PRIMITIVE_SPHERE ? 0.5 * clearance : clearance;
+    for (int i = 0; i < 4; i++) { /* the palm to `away` from the object, along the palm side */
         double d = -INFINITY; /* the palm's box moves with the palm frame: no body to rebuild */
         placed.shape.pose = xform_mul(*palm_pose, local.shape.pose);
         if (v3_isfinite(placed.shape.pose.pos))
             hands_body_part_primitive_distance(&placed, target, &d, NULL);
         if (!isfinite(d))
             return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "wrap: the hand's pose is not finite");
-        palm_pose->pos = v3_madd(palm_pose->pos, palm_side, clearance - d);
+        palm_pose->pos = v3_madd(palm_pose->pos, palm_side, away - d);
     }
     return HANDS_OK;
 }

@@ -1,7 +1,8 @@
 /* The power wrap (plan.h) around a standing cylinder: the palm ends `clearance` from it, no
  * link comes nearer than a fifth of the clearance, the fingers closed until they nearly touch
  * (within 2 mm more) or reached the fist, nothing allocated; bad input refused. Distances measured
- * here with the body queries. The thumb is not held to it: across a cylinder longer than the palm
+ * here with the body queries; around a ball the palm comes to half the clearance. The thumb is
+ * not held to it: across a cylinder longer than the palm
  * is broad it has no clear place on its path. */
 #include <math.h>
 #include <string.h>
@@ -60,6 +61,35 @@ static void test_cylinder_wrap(void **state)
     hands_hand_model_destroy(m);
 }
 
+/* Around a ball the palm comes to half the clearance (its box's distance measured here by GJK
+ * against the ball as a sphere shape), the fingers a fifth of the clearance from it. */
+static void test_sphere_wrap(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    static hands_system_postures sys;
+    assert_int_equal(hands_system_postures_compute(m, &sys, NULL), HANDS_OK);
+    hands_vec3 c = v3_make(0.2, 0, 0.05);
+    hands_primitive ball = {HANDS_PRIMITIVE_SPHERE, {0.05, 0, 0}, xform_make(quat_identity(), c)};
+    hands_hand_state s;
+    hands_transform palm;
+    const double clearance = 0.015;
+    assert_int_equal(hands_plan_wrap(m, &sys, &ball, c, v3_make(0, 1, 0), v3_make(-1, 0, 0), clearance, &s, &palm, NULL),
+                     HANDS_OK);
+    hands_body b;
+    assert_int_equal(hands_body_of_hand(m, &s, &palm, &b, NULL), HANDS_OK);
+    hands_shape sphere = hands_shape_sphere(0.05, xform_make(quat_identity(), c));
+    hands_convex_result r;
+    assert_int_equal(hands_convex_query(&b.part[hands_body_find(&b, HANDS_BODY_PALM, -1, -1)].shape, &sphere, NULL, &r,
+                                        NULL),
+                     HANDS_OK);
+    print_message("palm %.2f mm from the ball\n", 1e3 * r.distance);
+    assert_near(r.distance, 0.5 * clearance, 1e-4);
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) /* the fingers; the thumb as for the cylinder */
+        assert_true(digit_distance(m, &s, &palm, &ball, f) >= 0.2 * clearance - 1e-9);
+    hands_hand_model_destroy(m);
+}
+
 static void test_bad_input(void **state)
 {
     (void)state;
@@ -85,6 +115,7 @@ static void test_bad_input(void **state)
 
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_cylinder_wrap), cmocka_unit_test(test_bad_input)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_cylinder_wrap), cmocka_unit_test(test_sphere_wrap),
+                                       cmocka_unit_test(test_bad_input)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
