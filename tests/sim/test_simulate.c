@@ -38,22 +38,6 @@ static double max_penetration(const fixture *fx, const hands_hand_state *st)
     return depth;
 }
 
-static int setup(void **state)
-{
-    fixture *fx = calloc(1, sizeof *fx);
-    assert_non_null(fx);
-    test_block_grasp_make(fx);
-    *state = fx;
-    return 0;
-}
-
-static int teardown(void **state)
-{
-    test_block_grasp_free(*state);
-    free(*state);
-    return 0;
-}
-
 /* 100 g, with the scene's default friction between skin and object. */
 static hands_sim_input input(const fixture *fx, const hands_hand_state *st)
 {
@@ -379,5 +363,5 @@ int main(void)
         cmocka_unit_test(test_with_forearm),      cmocka_unit_test(test_threads),
         cmocka_unit_test(test_mujoco_error),
     };
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, test_block_grasp_setup, test_block_grasp_teardown);
 }

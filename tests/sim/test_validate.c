@@ -30,22 +30,6 @@ static double seconds_now(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-static int setup(void **state)
-{
-    fixture *fx = calloc(1, sizeof *fx);
-    assert_non_null(fx);
-    test_block_grasp_make(fx);
-    *state = fx;
-    return 0;
-}
-
-static int teardown(void **state)
-{
-    test_block_grasp_free(*state);
-    free(*state);
-    return 0;
-}
-
 /* 100 g, friction 0.5, contacts and penetration measured by the call. */
 static hands_validate_input input(const fixture *fx, const hands_hand_state *st)
 {
@@ -302,5 +286,5 @@ int main(void)
         cmocka_unit_test(test_one_side_not_force_closure), cmocka_unit_test(test_mass_from_density),
         cmocka_unit_test(test_bad_input),
     };
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, test_block_grasp_setup, test_block_grasp_teardown);
 }

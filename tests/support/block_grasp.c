@@ -1,5 +1,6 @@
 /* The simulation tests' block grasp (block_grasp.h). */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "testutil.h"
@@ -89,4 +90,20 @@ void test_block_grasp_free(test_block_grasp *g)
     hands_bvh_destroy(g->tree);
     hands_mesh_destroy(g->block);
     hands_hand_model_destroy(g->hand);
+}
+
+int test_block_grasp_setup(void **state)
+{
+    test_block_grasp *g = calloc(1, sizeof *g);
+    assert_non_null(g);
+    test_block_grasp_make(g);
+    *state = g;
+    return 0;
+}
+
+int test_block_grasp_teardown(void **state)
+{
+    test_block_grasp_free(*state);
+    free(*state);
+    return 0;
 }

@@ -28,6 +28,10 @@ typedef struct test_block_grasp {
 void test_block_grasp_make(test_block_grasp *g);
 void test_block_grasp_free(test_block_grasp *g);
 
+/* cmocka group setup and teardown: *state a test_block_grasp made on the heap, then freed. */
+int test_block_grasp_setup(void **state);
+int test_block_grasp_teardown(void **state);
+
 /* The block whose centre is c in the palm frame `palm`, turned with it, as a mesh (world). */
 hands_mesh *test_block_at(hands_transform palm, hands_vec3 c);
 
