@@ -5,7 +5,6 @@
  * link's; either way every link's contact and penetration; the fingers alone are not force closure; the mass from the density; bad input. */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
