@@ -264,11 +264,7 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
         cJSON_AddBoolToObject(row, "stable", v->sim.stable);
         cJSON_AddNumberToObject(row, "directions_ok", v->sim.directions_ok);
         cJSON_AddItemToObject(row, "failed_directions", fd);
-        cJSON_AddBoolToObject(row, "force_closure", v->quality.force_closure);
-        cJSON_AddNumberToObject(row, "q1", v->quality.q1);
-        cJSON_AddNumberToObject(row, "gws_volume", v->quality.gws_volume);
-        cJSON_AddNumberToObject(row, "max_penetration", v->max_penetration);
-        cJSON_AddNumberToObject(row, "contacts", v->contacts);
+        cli_validation_measures(row, v);
         cJSON_AddNumberToObject(row, "mass", v->mass);
     }
     cli_grasp_free(&g);

@@ -119,6 +119,15 @@ hands_status cli_grasp_validate(cli_grasp *g, hands_error *err)
     return st;
 }
 
+void cli_validation_measures(cJSON *o, const hands_validation *v)
+{
+    cJSON_AddNumberToObject(o, "q1", v->quality.q1);
+    cJSON_AddNumberToObject(o, "gws_volume", v->quality.gws_volume);
+    cJSON_AddBoolToObject(o, "force_closure", v->quality.force_closure);
+    cJSON_AddNumberToObject(o, "max_penetration", v->max_penetration);
+    cJSON_AddNumberToObject(o, "contacts", v->contacts);
+}
+
 cJSON *cli_validation_json(const hands_validation *v)
 {
     cJSON *o = cJSON_CreateObject(), *dirs = cJSON_CreateArray();
@@ -133,11 +142,7 @@ cJSON *cli_validation_json(const hands_validation *v)
         cJSON_AddItemToArray(dirs, q);
     }
     cJSON_AddItemToObject(o, "directions", dirs);
-    cJSON_AddNumberToObject(o, "q1", v->quality.q1);
-    cJSON_AddNumberToObject(o, "gws_volume", v->quality.gws_volume);
-    cJSON_AddBoolToObject(o, "force_closure", v->quality.force_closure);
-    cJSON_AddNumberToObject(o, "max_penetration", v->max_penetration);
-    cJSON_AddNumberToObject(o, "contacts", v->contacts);
+    cli_validation_measures(o, v);
     cJSON *links = cJSON_CreateArray();
     for (int i = 0; i < v->link_count; i++) {
         const hands_validation_link *l = &v->links[i];

@@ -49,8 +49,13 @@ hands_status cli_validate_state(const hands_scene_world *w, const hands_scene_ob
 hands_status cli_grasp_validate(cli_grasp *g, hands_error *err);
 
 /* {stable, directions [{axis, moved, turned, ok}], q1, gws_volume, force_closure,
- * max_penetration, contacts}: the report's "validation" and `hands validate --json`. */
+ * max_penetration, contacts, links [{digit, link, contacts, penetration}]}: the report's
+ * "validation" and `hands validate --json`. */
 cJSON *cli_validation_json(const hands_validation *v);
+
+/* The validation's scalar measures into object o: q1, gws_volume, force_closure,
+ * max_penetration, contacts (the report's keys, and an eval row's). */
+void cli_validation_measures(cJSON *o, const hands_validation *v);
 
 /* The report's "source": what the grasp was made from (the scene or mesh file as an absolute
  * path, the object's units, up axis and scale, the hand's side and model, the goal, the target's
