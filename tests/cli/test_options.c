@@ -119,6 +119,15 @@ static fixture *make(void)
     return &f;
 }
 
+/* The line is bad usage (exit 2) and stderr says `message`; the result for more checks. */
+static result refused(fixture *f, const char *line, const char *message)
+{
+    result r = parse_line(&f->cmd, line);
+    assert_int_equal(r.rc, CLI_EXIT_USAGE);
+    assert_contains(r.err, message);
+    return r;
+}
+
 static void test_every_kind_takes_its_value(void **state)
 {
     (void)state;
@@ -175,10 +184,7 @@ static void test_ranges(void **state)
         {"--target 0 0 0 --grid abc", "not 'abc'"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        fixture *f = make();
-        result r = parse_line(&f->cmd, bad[i].line);
-        assert_int_equal(r.rc, CLI_EXIT_USAGE);
-        assert_contains(r.err, bad[i].message);
+        result r = refused(make(), bad[i].line, bad[i].message);
         assert_contains(r.err, "usage: hands test FILE");
         assert_string_equal(r.out, "");
     }
@@ -190,18 +196,14 @@ static void test_ranges(void **state)
     /* a whole number or a word that stands for one */
     assert_int_equal(parse_line(&f->cmd, "--target 0 0 0 --frame last").rc, -1);
     assert_int_equal(f->v.frame, 1000);
-    result r = parse_line(&f->cmd, "--target 0 0 0 --frame -2");
-    assert_int_equal(r.rc, CLI_EXIT_USAGE);
-    assert_contains(r.err, "--frame takes a whole number >= 0 or last, not '-2'");
+    refused(f, "--target 0 0 0 --frame -2", "--frame takes a whole number >= 0 or last, not '-2'");
 }
 
 static void test_enums(void **state)
 {
     (void)state;
     fixture *f = make();
-    result r = parse_line(&f->cmd, "--target 0 0 0 --side up");
-    assert_int_equal(r.rc, CLI_EXIT_USAGE);
-    assert_contains(r.err, "--side takes left or right, not 'up'");
+    result r = refused(f, "--target 0 0 0 --side up", "--side takes left or right, not 'up'");
     r = parse_line(&f->cmd, "--target 0 0 0 --up z --side left");
     assert_int_equal(r.rc, -1);
     assert_false(f->v.y_up);
@@ -223,12 +225,8 @@ static void test_numbers(void **state)
         {"f.obj --target 0 0 0 --angles 1 2 3 4 5 6", "--angles takes at most 5 numbers, not '6' too"},
         {"f.obj --angles 1 abc", "--angles: 'abc' is not a number"},
     };
-    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        fixture *f = make();
-        result r = parse_line(&f->cmd, bad[i].line);
-        assert_int_equal(r.rc, CLI_EXIT_USAGE);
-        assert_contains(r.err, bad[i].message);
-    }
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
+        refused(make(), bad[i].line, bad[i].message);
     /* a FILE may follow the numbers of a variable count */
     fixture *f = make();
     assert_int_equal(parse_line(&f->cmd, "--target 0 0 0 --angles 1 -2.5 a.obj").rc, -1);
@@ -250,12 +248,8 @@ static void test_missing_values(void **state)
         {"--target 0 0 0 --half", "--half needs EVEN"},
         {"--target", "--target takes 3 numbers (X Y Z), got 0"},
     };
-    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        fixture *f = make();
-        result r = parse_line(&f->cmd, bad[i].line);
-        assert_int_equal(r.rc, CLI_EXIT_USAGE);
-        assert_contains(r.err, bad[i].message);
-    }
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
+        refused(make(), bad[i].line, bad[i].message);
     /* a string takes the next word whatever it is: a path may start with '-' */
     fixture *f = make();
     assert_int_equal(parse_line(&f->cmd, "--target 0 0 0 --model --json").rc, -1);
@@ -267,17 +261,11 @@ static void test_unknown_options_and_words(void **state)
 {
     (void)state;
     fixture *f = make();
-    result r = parse_line(&f->cmd, "--target 0 0 0 --no-such-option");
-    assert_int_equal(r.rc, CLI_EXIT_USAGE);
-    assert_contains(r.err, "hands: unknown option '--no-such-option'");
+    result r = refused(f, "--target 0 0 0 --no-such-option", "hands: unknown option '--no-such-option'");
     assert_contains(r.err, "usage: hands test");
-    r = parse_line(&f->cmd, "--target 0 0 0 a.obj b.obj");
-    assert_int_equal(r.rc, CLI_EXIT_USAGE);
-    assert_contains(r.err, "one FILE only ('a.obj' and 'b.obj')");
+    r = refused(f, "--target 0 0 0 a.obj b.obj", "one FILE only ('a.obj' and 'b.obj')");
     f->cmd.words = NULL; /* a command without positional words */
-    r = parse_line(&f->cmd, "--target 0 0 0 a.obj");
-    assert_int_equal(r.rc, CLI_EXIT_USAGE);
-    assert_contains(r.err, "unexpected argument 'a.obj'");
+    r = refused(f, "--target 0 0 0 a.obj", "unexpected argument 'a.obj'");
 }
 
 static void test_double_dash_ends_the_options(void **state)
@@ -293,9 +281,7 @@ static void test_required(void **state)
 {
     (void)state;
     fixture *f = make();
-    result r = parse_line(&f->cmd, "--json");
-    assert_int_equal(r.rc, CLI_EXIT_USAGE);
-    assert_contains(r.err, "--target X Y Z is required");
+    refused(f, "--json", "--target X Y Z is required");
 }
 
 static void test_repeated(void **state)
@@ -306,9 +292,7 @@ static void test_repeated(void **state)
     assert_int_equal(parse_line(&f->cmd, "--target 0 0 0 --grid 8 --grid 16 --tag a").rc, -1);
     assert_int_equal(f->v.grid, 16);
     assert_int_equal(f->v.ntags, 1);
-    result r = parse_line(&f->cmd, "--target 0 0 0 --tag a --tag b --tag c");
-    assert_int_equal(r.rc, CLI_EXIT_USAGE);
-    assert_contains(r.err, "--tag: at most 2, not 'c' too");
+    refused(f, "--target 0 0 0 --tag a --tag b --tag c", "--tag: at most 2, not 'c' too");
     /* counters start again at each parse */
     assert_int_equal(parse_line(&f->cmd, "--target 0 0 0").rc, -1);
     assert_int_equal(f->v.ntags, 0);
@@ -318,9 +302,7 @@ static void test_call_says_why(void **state)
 {
     (void)state;
     fixture *f = make();
-    result r = parse_line(&f->cmd, "--target 0 0 0 --half 3");
-    assert_int_equal(r.rc, CLI_EXIT_USAGE);
-    assert_contains(r.err, "--half 3: 3 is odd");
+    refused(f, "--target 0 0 0 --half 3", "--half 3: 3 is odd");
 }
 
 static void test_help_comes_from_the_table(void **state)
