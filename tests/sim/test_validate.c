@@ -37,25 +37,39 @@ static hands_validate_input input(const fixture *fx, const hands_hand_state *st)
     return in;
 }
 
-/* The deepest any link of the hand lies in the block, and the links within 0.5 mm of it: the
- * convex queries against the block as a box, independent of the mesh queries. */
+/* Every digit link and the palm in body order (into b's parts, their indexes into k): each
+ * one's distance to the block as a box (convex query, independent of the mesh queries) into
+ * d; the count. */
+static int link_distances(const fixture *fx, const hands_hand_state *st, hands_body *b, int *k, double *d)
+{
+    assert_int_equal(hands_body_of_hand(fx->hand, st, &fx->palm, b, NULL), HANDS_OK);
+    int n = 0;
+    for (int i = 0; i < b->count; i++) {
+        if (b->part[i].kind != HANDS_BODY_LINK && b->part[i].kind != HANDS_BODY_PALM)
+            continue;
+        hands_convex_result r;
+        assert_int_equal(hands_convex_query(&b->part[i].shape, &fx->box, NULL, &r, NULL), HANDS_OK);
+        k[n] = i, d[n++] = r.distance;
+    }
+    return n;
+}
+
+/* The deepest any link of the hand lies in the block, and the links within 0.5 mm of it; the
+ * palm clear of it. */
 static double links_depth(const fixture *fx, const hands_hand_state *st, int *touching)
 {
     hands_body b;
-    assert_int_equal(hands_body_of_hand(fx->hand, st, &fx->palm, &b, NULL), HANDS_OK);
-    double depth = 0;
+    int k[HANDS_BODY_MAX_PARTS];
+    double d[HANDS_BODY_MAX_PARTS], depth = 0;
+    int n = link_distances(fx, st, &b, k, d);
     *touching = 0;
-    for (int i = 0; i < b.count; i++) {
-        hands_convex_result r;
-        assert_int_equal(hands_convex_query(&b.part[i].shape, &fx->box, NULL, &r, NULL), HANDS_OK);
-        if (b.part[i].kind == HANDS_BODY_PALM) {
-            assert_true(r.distance > 0.001); /* the palm is clear of the block */
+    for (int i = 0; i < n; i++) {
+        if (b.part[k[i]].kind == HANDS_BODY_PALM) {
+            assert_true(d[i] > 0.001); /* the palm is clear of the block */
             continue;
         }
-        if (b.part[i].kind != HANDS_BODY_LINK)
-            continue;
-        depth = fmax(depth, -r.distance);
-        *touching += r.distance <= 0.0005;
+        depth = fmax(depth, -d[i]);
+        *touching += d[i] <= 0.0005;
     }
     return depth;
 }
@@ -65,30 +79,27 @@ static double links_depth(const fixture *fx, const hands_hand_state *st, int *to
 static void check_links(const fixture *fx, const hands_hand_state *st, const hands_validation *v)
 {
     hands_body b;
-    assert_int_equal(hands_body_of_hand(fx->hand, st, &fx->palm, &b, NULL), HANDS_OK);
-    int n = 0, touching = 0;
-    for (int i = 0; i < b.count; i++) {
-        int palm = b.part[i].kind == HANDS_BODY_PALM;
-        if (b.part[i].kind != HANDS_BODY_LINK && !palm)
-            continue;
-        assert_true(n < v->link_count);
-        const hands_validation_link *l = &v->links[n++];
-        assert_int_equal(l->digit, palm ? -1 : b.part[i].digit);
-        assert_int_equal(l->link, palm ? -1 : b.part[i].link);
-        hands_convex_result r;
-        assert_int_equal(hands_convex_query(&b.part[i].shape, &fx->box, NULL, &r, NULL), HANDS_OK);
+    int k[HANDS_BODY_MAX_PARTS], touching = 0;
+    double d[HANDS_BODY_MAX_PARTS];
+    int n = link_distances(fx, st, &b, k, d);
+    assert_int_equal(n, v->link_count);
+    assert_int_equal(n, 3 + 4 * 3 + 1); /* the thumb's three links, the fingers' three, the palm */
+    for (int i = 0; i < n; i++) {
+        const hands_body_part *p = &b.part[k[i]];
+        const hands_validation_link *l = &v->links[i];
+        int palm = p->kind == HANDS_BODY_PALM;
+        assert_int_equal(l->digit, palm ? -1 : p->digit);
+        assert_int_equal(l->link, palm ? -1 : p->link);
         if (palm) { /* clear of the block as a box by more than the tolerance: no contact, no depth */
-            assert_true(r.distance > 0.0005);
+            assert_true(d[i] > 0.0005);
             assert_int_equal(l->contacts, 0);
             assert_true(l->penetration == 0);
             continue;
         }
-        assert_int_equal(l->contacts, r.distance <= 0.0005);
-        assert_near(l->penetration, fmax(0, -r.distance), 1e-9);
+        assert_int_equal(l->contacts, d[i] <= 0.0005);
+        assert_near(l->penetration, fmax(0, -d[i]), 1e-9);
         touching += l->contacts;
     }
-    assert_int_equal(n, v->link_count);
-    assert_int_equal(n, 3 + 4 * 3 + 1); /* the thumb's three links, the fingers' three, the palm */
     assert_true(touching >= HANDS_FINGER_COUNT);
 }
 
