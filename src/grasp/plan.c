@@ -365,8 +365,8 @@ static hands_status lift_off_support(const context *x, double clearance, hands_t
  * thumb opposes their middle, not the pinch finger alone. Their forces then balance about the
  * opposition line, and the outer ones stay on a face the pinch finger's place at its centre
  * would leave them half off (a block's three-TIM grasp held in 5 of the six directions, not
- * force closure, the middle finger on the side face; centred, in all six, Q1 0.032 when this came in). The
- * offset in the palm frame, once per preshape (0: no move). */
+ * force closure, the middle finger on the side face; centred, in all six, Q1 0.032 when this
+ * came in). The offset in the palm frame, once per preshape (0: no move). */
 static v3 finger_middle(const context *x, const hands_candidate *c, const hands_preshape *pre)
 {
     unsigned bits = hands_structure_fingers(c->structure) & ~HANDS_FINGER_BIT_THUMB;
