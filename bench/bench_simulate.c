@@ -66,7 +66,7 @@ int main(void)
         hands_hand_model_destroy(hand);
         return 1;
     }
-    hands_sim_input in = {hand, &st, palm, NULL, block, 0.1, 0.5};
+    hands_sim_input in = {hand, &st, palm, NULL, block, 0.1, 0.5, NULL};
     double ms[RUNS];
     int stable = 0, failed = 0;
     hands_error err;

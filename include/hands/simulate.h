@@ -27,6 +27,7 @@
 #include "hands/arm.h"
 #include "hands/hand.h"
 #include "hands/mesh.h"
+#include "hands/query.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -43,6 +44,8 @@ typedef struct hands_sim_input {
     const hands_mesh *object;      /* the object's triangles in the world, m (closed or not) */
     double mass;                   /* kg, > 0 */
     double friction;               /* Coulomb coefficient skin-object, > 0 (scenes default 0.5) */
+    const hands_bvh *object_tree;  /* the object's query tree (hands_bvh_build), or NULL: built for
+                                      the call (it finds the digits that touch) */
 } hands_sim_input;
 
 /* Options; get them from hands_sim_options_defaults(), then change fields. */

@@ -335,12 +335,13 @@ static hands_status write_model(sbuf *b, const hands_sim_input *in, const hands_
                                 const hands_mass_properties *mp, const sim_hulls *h, sim_plan *plan, hands_error *err)
 {
     hands_body body;
-    hands_bvh *bvh = NULL;
+    hands_bvh *own = NULL;
+    const hands_bvh *bvh = in->object_tree;
     hands_status st = hands_body_of_hand(in->hand, in->state, &in->palm_pose, &body, err);
     if (st == HANDS_OK && in->arm)
         st = hands_body_add_arm(&body, in->arm, NULL, err);
-    if (st == HANDS_OK)
-        st = hands_bvh_build(in->object, NULL, &bvh, err);
+    if (st == HANDS_OK && !bvh && (st = hands_bvh_build(in->object, NULL, &own, err)) == HANDS_OK)
+        bvh = own;
     if (st != HANDS_OK)
         return st;
     put_header(b, in, o, plan->kp);
@@ -350,7 +351,7 @@ static hands_status write_model(sbuf *b, const hands_sim_input *in, const hands_
     put_fixed(b, &body);
     for (int f = 0; f < HANDS_FINGER_COUNT && st == HANDS_OK; f++)
         st = put_digit(b, in, o, &body, bvh, (hands_finger)f, plan, err);
-    hands_bvh_destroy(bvh);
+    hands_bvh_destroy(own);
     put_object(b, h, mp);
     put(b, "</worldbody>\n");
     put_actuators(b, plan);

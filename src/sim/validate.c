@@ -97,10 +97,12 @@ hands_status hands_grasp_validate(const hands_validate_input *in, const hands_va
     const hands_bvh *tree = in->object_tree;
     if (!tree && (st = hands_bvh_build(in->object, NULL, &own, err)) != HANDS_OK)
         return st;
-    st = measure_links(in, tree ? tree : own, o.contact_tolerance, &v, res, err);
-    hands_bvh_destroy(own);
-    if (st != HANDS_OK)
+    tree = own ? own : tree;
+    st = measure_links(in, tree, o.contact_tolerance, &v, res, err);
+    if (st != HANDS_OK) {
+        hands_bvh_destroy(own);
         return st;
+    }
     if (count < 0) {
         count = 0;
         for (int i = 0; i < v.link_count; i++)
@@ -114,14 +116,15 @@ hands_status hands_grasp_validate(const hands_validate_input *in, const hands_va
             depth = fmax(depth, v.links[i].penetration);
     }
 
-    if (o.simulate) {
-        hands_sim_input si = {in->hand, in->state, in->palm_pose, in->arm, in->object, mp.mass, in->friction};
-        if ((st = hands_sim_hold_test(&si, &o.sim, &v.sim, err)) != HANDS_OK)
-            return st;
+    if (o.simulate) { /* on the same tree */
+        hands_sim_input si = {in->hand, in->state, in->palm_pose, in->arm, in->object, mp.mass, in->friction, tree};
+        st = hands_sim_hold_test(&si, &o.sim, &v.sim, err);
     } else if (!(in->friction > 0) || !isfinite(in->friction)) {
-        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "validate: friction %g must be finite and > 0",
-                           in->friction);
+        st = hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "validate: friction %g must be finite and > 0", in->friction);
     }
+    hands_bvh_destroy(own);
+    if (st != HANDS_OK)
+        return st;
 
     /* the quality: inward normals; GraspIt!'s torque scale, the object's largest radius */
     hands_vec3 *inward = NULL;

@@ -43,7 +43,7 @@ static hands_sim_input input(const fixture *fx, const hands_hand_state *st)
 {
     hands_scene_object obj;
     hands_scene_object_defaults(&obj);
-    hands_sim_input in = {fx->hand, st, fx->palm, NULL, fx->block, 0.1, obj.friction};
+    hands_sim_input in = {fx->hand, st, fx->palm, NULL, fx->block, 0.1, obj.friction, NULL};
     return in;
 }
 
@@ -192,7 +192,7 @@ static void test_pieces(void **state)
        0.3 kg body pulled by its weight moves 2 cm in 64 ms) */
     for (int v = 0; v < mug->vertex_count; v++)
         mug->vertices[3 * v] += 0.5;
-    hands_sim_input in = {fx->hand, &fx->grasp, fx->palm, NULL, mug, 0.3, 0.5};
+    hands_sim_input in = {fx->hand, &fx->grasp, fx->palm, NULL, mug, 0.3, 0.5, NULL};
     hands_sim_options o = hands_sim_options_defaults();
     o.settle_time = 0.01, o.pull_time = 0.1;
     hands_sim_result r;
@@ -266,7 +266,7 @@ static void test_left_hand_holds(void **state)
     hands_hand_model *left = test_hand_model(HANDS_LEFT);
     hands_transform palm = {{1, 0, 0, 0}, {-0.2, 0.1, 0.4}};
     hands_mesh *block = test_block_at(palm, (hands_vec3){test_block_centre.x, -test_block_centre.y, test_block_centre.z});
-    hands_sim_input in = {left, &fx->grasp, palm, NULL, block, 0.1, 0.5};
+    hands_sim_input in = {left, &fx->grasp, palm, NULL, block, 0.1, 0.5, NULL};
     hands_sim_result r;
     hands_error err;
     assert_int_equal(hands_sim_hold_test(&in, NULL, &r, &err), HANDS_OK);
@@ -287,7 +287,7 @@ static void test_with_forearm(void **state)
     hands_arm_pose pose;
     assert_int_equal(hands_arm_fk(arm, q, &pose, NULL), HANDS_OK);
     hands_mesh *block = test_block_at(pose.palm, test_block_centre);
-    hands_sim_input in = {fx->hand, &fx->grasp, pose.palm, &pose, block, 0.1, 0.5};
+    hands_sim_input in = {fx->hand, &fx->grasp, pose.palm, &pose, block, 0.1, 0.5, NULL};
     char *xml = NULL;
     assert_int_equal(hands_sim_mjcf(&in, NULL, &xml, NULL), HANDS_OK);
     assert_non_null(strstr(xml, "name='forearm'"));

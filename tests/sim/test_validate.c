@@ -177,7 +177,7 @@ static void test_given_equals_parts(void **state)
     assert_true(v.max_penetration == 0.000123);
     check_links(fx, &fx->grasp, &v); /* the links measured all the same */
 
-    hands_sim_input si = {fx->hand, &fx->grasp, fx->palm, NULL, fx->block, 0.1, 0.5};
+    hands_sim_input si = {fx->hand, &fx->grasp, fx->palm, NULL, fx->block, 0.1, 0.5, NULL};
     hands_sim_result sr;
     assert_int_equal(hands_sim_hold_test(&si, NULL, &sr, NULL), HANDS_OK);
     assert_int_equal(v.sim.stable, sr.stable);
