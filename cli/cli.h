@@ -49,7 +49,7 @@ cJSON *cli_json_vec3(hands_vec3 v);
 /* {"position": [x, y, z], "orientation": [w, x, y, z]} */
 cJSON *cli_json_pose(hands_transform t);
 
-/* Wall-clock time, ms (for the phases' timings). */
+/* A monotonic clock, ms (for timings and timeouts: differences only). */
 double cli_now_ms(void);
 
 /* "who: what   ms" on stderr, one line of a command's progress; who NULL: quiet. */

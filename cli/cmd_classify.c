@@ -104,13 +104,6 @@ static void merge_force(const args *a, hands_classify_options *o)
         k->pose.rot = (hands_quat){a->orientation[0], a->orientation[1], a->orientation[2], a->orientation[3]};
 }
 
-static double now_ms(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-
 /* ---- output ---- */
 
 static cJSON *json_attributes(const hands_primitive *p)
@@ -266,9 +259,9 @@ static int run_scene(const args *a, hands_error *err)
     o.override = w->classify;
     merge_force(a, &o);
     hands_classification c;
-    double t0 = now_ms();
+    double t0 = cli_now_ms();
     st = hands_classify(w->target, &o, &c, err);
-    double ms = now_ms() - t0;
+    double ms = cli_now_ms() - t0;
     hands_environment env;
     if (st == HANDS_OK)
         st = hands_environment_gather(&c.primitive, &w->support, w->obstacles, w->obstacle_count, w->shoulder, NULL,
@@ -301,9 +294,9 @@ static int run_file(const args *a, hands_error *err)
     hands_classify_options o = a->opts;
     merge_force(a, &o);
     hands_classification c;
-    double t0 = now_ms();
+    double t0 = cli_now_ms();
     hands_status st = hands_classify(m, &o, &c, err);
-    double ms = now_ms() - t0;
+    double ms = cli_now_ms() - t0;
     hands_mesh_destroy(m);
     if (st != HANDS_OK)
         return fail_named(a->file, err);

@@ -88,9 +88,7 @@ static int parse_args(int argc, char **argv, args *a)
 
 static double now_s(void)
 {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+    return 1e-3 * cli_now_ms();
 }
 
 /* ---- the folder ---- */

@@ -27,4 +27,7 @@ hands_status sim__mjcf(const hands_sim_input *in, const hands_sim_options *o, ch
  * mju_error). For the tests of the error paths. */
 hands_status sim__compile(const char *xml, hands_error *err);
 
+/* A monotonic clock, seconds (simulate.c): the calls' timings. */
+double sim__now(void);
+
 #endif

@@ -273,7 +273,7 @@ static hands_status guarded(sim_run *s, hands_error *err)
     return st;
 }
 
-static double now(void)
+double sim__now(void)
 {
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
@@ -295,7 +295,7 @@ static void run_free(sim_run *s)
 hands_status hands_sim_hold_test(const hands_sim_input *in, const hands_sim_options *opts, hands_sim_result *out,
                                  hands_error *err)
 {
-    double t0 = now();
+    double t0 = sim__now();
     hands_sim_options o = opts ? *opts : hands_sim_options_defaults();
     if (!out)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation: NULL result");
@@ -319,7 +319,7 @@ hands_status hands_sim_hold_test(const hands_sim_input *in, const hands_sim_opti
     if (st == HANDS_OK) {
         s->r.hulls = plan.hulls;
         s->r.touching = plan.touching;
-        s->r.seconds = now() - t0;
+        s->r.seconds = sim__now() - t0;
         *out = s->r;
     }
     run_free(s);

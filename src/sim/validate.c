@@ -1,16 +1,15 @@
 /* Grasp validation (validate.h): the object's mass properties, every link's contact and
  * penetration (and from them the contacts when asked to measure them), the six-direction hold
  * test and the quality of the contacts. */
-#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "core/error.h"
 #include "core/vecmath.h"
 #include "hands/body.h"
 #include "hands/validate.h"
+#include "sim/mjcf.h"
 
 hands_validate_options hands_validate_options_defaults(void)
 {
@@ -21,13 +20,6 @@ hands_validate_options hands_validate_options_defaults(void)
     o.contact_tolerance = 0.0005;
     o.simulate = true;
     return o;
-}
-
-static double seconds_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 /* The hand's links and palm at the grasp, each measured against the object: into v->links, and
@@ -58,7 +50,7 @@ static hands_status measure_links(const hands_validate_input *in, const hands_bv
 hands_status hands_grasp_validate(const hands_validate_input *in, const hands_validate_options *opts,
                                   hands_validation *out, hands_error *err)
 {
-    double t0 = seconds_now();
+    double t0 = sim__now();
     hands_validate_options o = opts ? *opts : hands_validate_options_defaults();
     if (!in || !out || !in->hand || !in->state || !in->object)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "validate: NULL argument");
@@ -158,7 +150,7 @@ hands_status hands_grasp_validate(const hands_validate_input *in, const hands_va
     v.contacts = count;
     v.mass = mp.mass;
     v.centre_of_mass = mp.center_of_mass;
-    v.seconds = seconds_now() - t0;
+    v.seconds = sim__now() - t0;
     *out = v;
     return HANDS_OK;
 }
