@@ -20,8 +20,35 @@ static const char *const NOTES =
 typedef struct args {
     cli_task task;
     const char *report;
+    cJSON *doc;           /* the report, parsed (NULL: it did not read, `why` says so) */
+    char why[512];
     bool json;
 } args;
+
+/* The JSON of path into *root; 0, or -1 with the reason in why (empty, unreadable, not JSON:
+ * where it stops). */
+static int load_json(const char *path, cJSON **root, char *why, size_t cap)
+{
+    char *text = NULL;
+    size_t size = 0;
+    hands_error err;
+    *root = NULL;
+    if (hands_file_read(path, (size_t)1 << 30, &text, &size, &err) != HANDS_OK) {
+        snprintf(why, cap, "%s", err.message);
+        return -1;
+    }
+    if (size == 0)
+        snprintf(why, cap, "%s: the report is empty", path);
+    else if (!(*root = cJSON_ParseWithLength(text, size))) {
+        const char *at = cJSON_GetErrorPtr();
+        long off = at && at >= text && at <= text + size ? (long)(at - text) : -1;
+        int k = snprintf(why, cap, "%s: not valid JSON (truncated or corrupt?)", path);
+        if (off >= 0 && k >= 0 && (size_t)k < cap)
+            snprintf(why + k, cap - (size_t)k, " at byte %ld of %zu", off, size);
+    }
+    free(text);
+    return *root ? 0 : -1;
+}
 
 static int parse_args(int argc, char **argv, args *a)
 {
@@ -44,18 +71,14 @@ static int parse_args(int argc, char **argv, args *a)
         return rc;
     cli_task *t = &a->task;
     if (t->file && !t->scene && cli_ends_with(t->file, ".json")) {
-        /* a report, unless the file is a scene */
-        char *text = NULL;
-        size_t size = 0;
-        bool scene = false;
-        if (hands_file_read(t->file, (size_t)1 << 20, &text, &size, NULL) == HANDS_OK) {
-            cJSON *j = cJSON_ParseWithLength(text, size);
-            const cJSON *s = cJSON_GetObjectItemCaseSensitive(j, "schema");
-            scene = cJSON_IsString(s) && !strcmp(s->valuestring, "hands.scene");
-            cJSON_Delete(j);
-        }
-        free(text);
-        if (!scene) {
+        /* a report, unless the file is a scene (read once: a report is kept for validate_report) */
+        load_json(t->file, &a->doc, a->why, sizeof a->why);
+        const cJSON *s = cJSON_GetObjectItemCaseSensitive(a->doc, "schema");
+        bool scene = cJSON_IsString(s) && !strcmp(s->valuestring, "hands.scene");
+        if (scene) {
+            cJSON_Delete(a->doc);
+            a->doc = NULL;
+        } else {
             if (task_given)
                 return cli_usage(&cmd, "a report (%s) is validated as it was grasped: the task options are for "
                                         "FILE or --scene", t->file);
@@ -82,45 +105,22 @@ typedef struct report {
     double max_penetration;
 } report;
 
-static int read_report(const char *path, report *rp)
+/* The grasp the report (parsed: root) describes into *rp. */
+static int read_report(const char *path, const cJSON *root, report *rp)
 {
-    char *text = NULL;
-    size_t size = 0;
     hands_error err;
-    if (hands_file_read(path, (size_t)1 << 30, &text, &size, &err) != HANDS_OK)
-        return cli_fail(&err);
-    if (size == 0) {
-        free(text);
-        fprintf(stderr, "hands: %s: the report is empty\n", path);
-        return CLI_EXIT_FAIL;
-    }
-    cJSON *root = cJSON_ParseWithLength(text, size);
-    if (!root) {
-        const char *at = cJSON_GetErrorPtr();
-        long off = at && at >= text && at <= text + size ? (long)(at - text) : -1;
-        fprintf(stderr, "hands: %s: not valid JSON (truncated or corrupt?)", path);
-        if (off >= 0)
-            fprintf(stderr, " at byte %ld of %zu", off, size);
-        fputc('\n', stderr);
-        free(text);
-        return CLI_EXIT_FAIL;
-    }
-    free(text);
     jr_ctx c;
     jr_init(&c, path, &err);
-    int rc = -1;
     if (!cJSON_IsObject(root) || !cJSON_GetObjectItemCaseSensitive(root, "plan")) {
         fprintf(stderr, "hands: %s: not a hands grasp report (no 'plan')\n", path);
-        rc = CLI_EXIT_FAIL;
-        goto done;
+        return CLI_EXIT_FAIL;
     }
     const cJSON *src = NULL, *fin = NULL, *bounds = NULL, *palm = NULL, *cs = NULL;
     jr_object(&c, root, "", "source", true, &src);
     jr_object(&c, root, "", "final", true, &fin);
     if (!jr_ok(&c)) {
         fprintf(stderr, "hands: %s (a report of an older hands grasp? grasp again with --json)\n", err.message);
-        rc = CLI_EXIT_FAIL;
-        goto done;
+        return CLI_EXIT_FAIL;
     }
     /* the source: what to rebuild the world from */
     cli_task *t = &rp->task;
@@ -178,10 +178,8 @@ static int read_report(const char *path, report *rp)
         rp->points[rp->contact_count] = (hands_vec3){pt[0], pt[1], pt[2]};
         rp->normals[rp->contact_count] = (hands_vec3){n[0], n[1], n[2]};
     }
-    if (!jr_ok(&c)) {
-        rc = cli_fail(&err);
-        goto done;
-    }
+    if (!jr_ok(&c))
+        return cli_fail(&err);
     rp->lo = (hands_vec3){lo[0], lo[1], lo[2]}, rp->hi = (hands_vec3){hi[0], hi[1], hi[2]};
     rp->palm = (hands_transform){{q[0], q[1], q[2], q[3]}, {pos[0], pos[1], pos[2]}};
     if (has_scene > 0)
@@ -193,9 +191,7 @@ static int read_report(const char *path, report *rp)
     t->object.scale = scale;
     t->side = side == 1 ? HANDS_LEFT : HANDS_RIGHT;
     t->webxr = hand == 0 ? 1 : hand == 1 ? 0 : -1;
-done:
-    cJSON_Delete(root);
-    return rc;
+    return -1;
 }
 
 /* ---- output ---- */
@@ -228,7 +224,11 @@ static int validate_report(const args *a)
 {
     static report rp;
     memset(&rp, 0, sizeof rp);
-    int rc = read_report(a->report, &rp);
+    if (!a->doc) {
+        fprintf(stderr, "hands: %s\n", a->why);
+        return CLI_EXIT_FAIL;
+    }
+    int rc = read_report(a->report, a->doc, &rp);
     if (rc >= 0)
         return rc;
     hands_error err;
@@ -307,5 +307,7 @@ int cli_cmd_validate(int argc, char **argv)
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;
-    return a.report ? validate_report(&a) : validate_task(&a);
+    rc = a.report ? validate_report(&a) : validate_task(&a);
+    cJSON_Delete(a.doc);
+    return rc;
 }
