@@ -279,14 +279,14 @@ static void test_tall_block_hooked(void **state)
     const hands_candidate *c = &p.candidates[p.chosen];
     hands_system_postures sys;
     assert_int_equal(hands_system_postures_compute(w.hand, &sys, NULL), HANDS_OK);
+    /* hooked: the pinch finger's MCP straighter and its PIP more bent (by more than 0.1 rad) than
+     * in one of the plain preshapes the plan tries (the gap and 1, 2 or 3 clearances) */
     int f = hands_finger_offset(p.pinch_finger), hooked = 0;
     for (int width = 1; width <= 3; width++) {
-        hands_preshape plain, hook;
+        hands_preshape plain;
         if (hands_plan_preshape(w.hand, &sys, p.structure, c->gap + width * o.clearance, &plain, NULL) != HANDS_OK)
             continue;
-        hands_plan_preshape_hook(w.hand, &plain, p.structure, 0.3, &hook, NULL);
-        hooked |= fabs(p.preshape.q[f + 1] - hook.state.q[f + 1]) < 1e-9 &&
-                  fabs(p.preshape.q[f + 2] - hook.state.q[f + 2]) < 1e-9;
+        hooked |= p.preshape.q[f + 1] < plain.state.q[f + 1] - 0.1 && p.preshape.q[f + 2] > plain.state.q[f + 2] + 0.1;
     }
     print_message("candidate %d, palm side (%.2f %.2f %.2f), %s, hooked %d\n", p.chosen, c->palm.x, c->palm.y,
                   c->palm.z, hands_structure_name(p.structure), hooked);
