@@ -209,6 +209,7 @@ static cJSON *json_candidate(const hands_plan_part *parts, const hands_candidate
         cJSON_AddNumberToObject(o, "cost", c->cost);
         cJSON_AddItemToObject(o, "wrist", cli_json_pose(c->wrist));
         cJSON_AddStringToObject(o, "structure", hands_structure_name(c->structure));
+        cJSON_AddNumberToObject(o, "roll", c->roll);
     } else {
         cJSON_AddNullToObject(o, "cost");
         cJSON_AddNullToObject(o, "wrist");

@@ -4,6 +4,7 @@ chosen one feasible and cheapest, out-of-reach and picked-but-rejected cases fai
 test named, a forced structure that does not fit listing the valid ones.
 Run: python3 tests/e2e/test_plan.py PATH/TO/hands"""
 import json
+import math
 import os
 import tempfile
 
@@ -35,6 +36,9 @@ bottom = [c for c in cands if '-z' in (c['surfaces']['thumb'], c['surfaces']['fi
 check(len(bottom) == 8 and all(c['rejected_by'] == 'free' for c in bottom), 'the bottom face pair: rejected as blocked')
 feasible = [c for c in cands if c['status'] == 'feasible']
 check(len(feasible) >= 1 and all(c['rejected_by'] is None and c['cost'] is not None for c in feasible), 'feasible ones have costs')
+# the roll the pose took about the pinch line: one of the planner's 0, +-15, +-30, +-45 degrees
+check(all(any(abs(c.get('roll', 9) - math.radians(d)) < 1e-4 for d in (0, 15, -15, 30, -30, 45, -45)) for c in feasible),
+      f'feasible ones have their roll ({[c.get("roll") for c in feasible]})')
 check(all(c['status'] == 'rejected' and c['cost'] is None for c in cands if c not in feasible), 'rejected ones have none')
 chosen = cands[p['chosen']]
 check(chosen['status'] == 'feasible' and chosen['cost'] == min(c['cost'] for c in feasible), 'the cheapest is chosen')
