@@ -367,8 +367,10 @@ static unsigned closing_target(const build *b, hands_hand_state *to)
         hands_digit_pose dp;
         v3 at;
         memcpy(to->q, b->sched.preshape.q, HANDS_THUMB_DOF * sizeof(double));
-        if (hands__wrap_thumb_point(b->in->hand, &b->in->parts[b->c->part].primitive, &b->grasp, &b->sched.preshape,
-                                    -0.01, &at))
+        const hands_primitive *prim = &b->in->parts[b->c->part].primitive;
+        /* 1 cm into the side where the plan's wrap put the thumb (about a cylinder's axis) */
+        double turn = hands__wrap_thumb_turn(b->in->hand, prim, &b->grasp, &b->in->plan->preshape);
+        if (hands__wrap_thumb_point(b->in->hand, prim, &b->grasp, &b->sched.preshape, -0.01, turn, &at))
             aim(b, HANDS_THUMB, at, to);
         else if (hands_digit_fk(b->in->hand, HANDS_THUMB, b->sched.preshape.q, &b->grasp, &dp, NULL) == HANDS_OK)
             aim(b, HANDS_THUMB, core_point(&b->in->parts[b->c->part].primitive, dp.tip), to);

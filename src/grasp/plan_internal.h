@@ -30,12 +30,18 @@ void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_po
                             const hands_transform *palm_pose, double clearance, hands_hand_state *state);
 
 /* Where a wrapping thumb presses (world, m), opposite the fingers that wrap the far side: on a
- * cylinder or cone its side facing the wrist, level with the index finger's knuckle (hand
- * `state` at palm_pose) but a pad's breadth inside the ends; on a sphere the wrist side of its
- * equator seen from the palm; `off` metres out from the surface (< 0: into the solid). Returns
- * 0 for the other primitives (out untouched). */
+ * cylinder or cone its side facing the wrist turned `turn` rad about the axis toward the palm,
+ * level with the index finger's knuckle (hand `state` at palm_pose) but a pad's breadth inside
+ * the ends; on a sphere the wrist side of its equator seen from the palm (no turn); `off`
+ * metres out from the surface (< 0: into the solid). Returns 0 for the other primitives (out
+ * untouched). */
 int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive *p, const hands_transform *palm_pose,
-                            const hands_hand_state *state, double off, hands_vec3 *out);
+                            const hands_hand_state *state, double off, double turn, hands_vec3 *out);
+
+/* The turn (rad, as hands__wrap_thumb_point's) at which the thumb's tip of `state` lies about a
+ * cylinder's or cone's axis: where the wrap put it. 0 for the other primitives. */
+double hands__wrap_thumb_turn(const hands_hand_model *model, const hands_primitive *p, const hands_transform *palm_pose,
+                              const hands_hand_state *state);
 
 /* The links of digit f alone (q: its dof(f) angles) as hands_body_of_hand makes them, in the
  * same order, at a fifth of the cost: the closing's searches move one digit at a time. */

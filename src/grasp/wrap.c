@@ -99,12 +99,19 @@ static void close_digit(const hands_hand_model *model, const hands_system_postur
     along(model, sys, f, from, lo, st);
 }
 
+/* m: how far beyond the knuckles a wrapped cylinder's or cone's axis lies. The thumb's
+ * metacarpal (the thenar) stands out in front of the palm's proximal half: with the axis over
+ * the knuckles, every side wrap of the generated 8 cm cylinder had it 1.7-2.4 cm inside the
+ * cylinder and was rejected, so only wraps rolled onto the top edge were left, and none held.
+ * Swept on the generated set and the mug: 1.5 cm and 2.5 cm held as many, 2 cm the most. */
+static const double WRAP_DISTAL = 0.02;
+
 /* The palm frame with its back toward palm_side and the fingers along pinch (across palm_side),
- * so that a cylinder's axis lies across the palm, at `center` in front of the distal half of
- * the palm and `away` beyond the palm's surface. */
+ * so that a cylinder's axis lies across the palm, at `center` `distal` beyond the palm's
+ * distal edge and `away` beyond the palm's surface. */
 static hands_transform wrap_frame(const hands_hand_model *model, const hands_hand_state *state,
                                   const hands_body_part *palm_local, hands_vec3 center, hands_vec3 pinch,
-                                  hands_vec3 palm_side, double away, hands_body_part *palm_part)
+                                  hands_vec3 palm_side, double away, double distal, hands_body_part *palm_part)
 {
     v3 z = palm_side, x = v3_normalize_or(v3_madd(pinch, z, -v3_dot(pinch, z)), v3_make(0, 0, 0)), y = v3_cross(z, x);
     m3 r = {{{x.x, y.x, z.x}, {x.y, y.y, z.y}, {x.z, y.z, z.z}}};
@@ -121,7 +128,7 @@ static hands_transform wrap_frame(const hands_hand_model *model, const hands_han
         *palm_part = b.part[hands_body_find(&b, HANDS_BODY_PALM, -1, -1)], have = 1;
     if (have) {
         const hands_shape *palm = &palm_part->shape;
-        at = v3_make(palm->pose.pos.x + palm->half_extents.x, palm->pose.pos.y,
+        at = v3_make(palm->pose.pos.x + palm->half_extents.x + distal, palm->pose.pos.y,
                      palm->pose.pos.z - palm->half_extents.z - away);
     }
     pose.pos = v3_sub(center, quat_rotate(pose.rot, at));
@@ -141,7 +148,8 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
         return st;
     *state = sys->posture[HANDS_POSTURE_REST];
     hands_body_part local, placed;
-    *palm_pose = wrap_frame(model, state, palm_local, center, pinch, palm_side, 0.1, &local);
+    double distal = target->type == HANDS_PRIMITIVE_SPHERE ? 0 : WRAP_DISTAL;
+    *palm_pose = wrap_frame(model, state, palm_local, center, pinch, palm_side, 0.1, distal, &local);
     placed = local;
     /* the palm holds the object: a sphere curves away from it on every side, so the palm comes
      * to half the clearance before the thumb's base (the thenar) meets it; a cylinder's or a
@@ -160,7 +168,7 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
 }
 
 int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive *p, const hands_transform *palm_pose,
-                            const hands_hand_state *state, double off, hands_vec3 *out)
+                            const hands_hand_state *state, double off, double turn, hands_vec3 *out)
 {
     v3 back = v3_neg(quat_rotate(palm_pose->rot, v3_make(1, 0, 0)));
     if (p->type == HANDS_PRIMITIVE_SPHERE) { /* on its equator seen from the palm, wrist side */
@@ -186,31 +194,79 @@ int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive
     if (!(v3_norm(dir) > 1e-6))
         return 0;
     dir = v3_normalize_or(dir, dir);
+    v3 palm = quat_rotate(palm_pose->rot, v3_make(0, 0, 1)); /* from the object toward the palm */
+    v3 toward = v3_madd(palm, a, -v3_dot(palm, a));
+    toward = v3_normalize_or(v3_madd(toward, dir, -v3_dot(toward, dir)), v3_make(0, 0, 0));
+    dir = v3_add(v3_scale(dir, cos(turn)), v3_scale(toward, sin(turn)));
     double r = p->type == HANDS_PRIMITIVE_CONE ? p->dims[0] * (h - z) / (2 * h) : p->dims[0];
     *out = v3_madd(v3_madd(p->pose.pos, a, z), dir, r + off);
     return 1;
 }
 
+double hands__wrap_thumb_turn(const hands_hand_model *model, const hands_primitive *p, const hands_transform *palm_pose,
+                              const hands_hand_state *state)
+{
+    v3 c, side, toward;
+    hands_digit_pose thumb;
+    if (!hands__wrap_thumb_point(model, p, palm_pose, state, 0, 0, &side) ||
+        !hands__wrap_thumb_point(model, p, palm_pose, state, 0, 0.5 * HANDS_PI, &toward) ||
+        p->type == HANDS_PRIMITIVE_SPHERE ||
+        hands_digit_fk(model, HANDS_THUMB, state->q, palm_pose, &thumb, NULL) != HANDS_OK)
+        return 0;
+    v3 a = quat_rotate(p->pose.rot, v3_make(0, 0, 1));
+    c = v3_madd(p->pose.pos, a, v3_dot(v3_sub(side, p->pose.pos), a));
+    v3 t = v3_sub(thumb.tip, c);
+    return atan2(v3_dot(t, v3_normalize_or(v3_sub(toward, c), toward)), v3_dot(t, v3_normalize_or(v3_sub(side, c), side)));
+}
+
+/* Thumb angles with the tip at world point `at` (IK from *state's; within 6 mm: the closing
+ * brings it the rest of the way, so a coarse solve will do). */
+static int thumb_to(const hands_hand_model *model, const hands_transform *palm_pose, v3 at, const hands_hand_state *state,
+                    double *q)
+{
+    hands_ik_result res;
+    hands_thumb_ik_options o = hands_thumb_ik_options_defaults();
+    o.tolerance = 5e-4, o.max_iterations = 12;
+    return hands_thumb_ik(model, xform_apply(xform_inv(*palm_pose), at), state->q, &o, q, &res, NULL) == HANDS_OK &&
+           res.error <= 0.006;
+}
+
+/* rad: the turns about a cylinder's or cone's axis tried for the wrapping thumb, the wrist side
+ * first. The wrist side of a thick cylinder is often beyond the thumb or behind its own
+ * metacarpal (the generated 8 cm cylinder: 2.2 cm short); a fifth of a turn toward the palm
+ * reached it clear. */
+static const double THUMB_TURNS[] = {0, 0.35, -0.35, 0.7, -0.7, 1.05, -1.05};
+
 /* A wrapping thumb opposite the fingers (hands__wrap_thumb_point: a cylinder's, cone's or
- * sphere's side facing the wrist), its tip `keep` beyond its pad, where it reaches; 0 when it
- * does not (or another primitive), the state untouched. */
+ * sphere's side facing the wrist), its tip `keep` beyond its pad, where it reaches; on a
+ * cylinder or a cone the first of THUMB_TURNS about the axis where the whole thumb is clear of
+ * it, else the wrist side where the tip reaches. 0 when none (or another primitive), the state
+ * untouched. */
 static int place_thumb(const hands_hand_model *model, const hands_primitive *target, const hands_transform *palm_pose,
                        double keep, hands_hand_state *state)
 {
     double r = hands_hand_model_spec(model)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
+    double q[HANDS_THUMB_DOF], first[HANDS_THUMB_DOF];
+    int turns = target->type == HANDS_PRIMITIVE_SPHERE ? 1 : (int)(sizeof THUMB_TURNS / sizeof THUMB_TURNS[0]);
+    int reached = 0;
     v3 at;
-    if (!hands__wrap_thumb_point(model, target, palm_pose, state, r + keep, &at))
-        return 0;
-    double q[HANDS_THUMB_DOF];
-    hands_ik_result res;
-    v3 local = xform_apply(xform_inv(*palm_pose), at);
-    /* within 6 mm: the closing brings it the rest of the way (so a coarse solve will do) */
-    hands_thumb_ik_options o = hands_thumb_ik_options_defaults();
-    o.tolerance = 5e-4, o.max_iterations = 12;
-    if (hands_thumb_ik(model, local, state->q, &o, q, &res, NULL) != HANDS_OK || !(res.error <= 0.006))
-        return 0;
-    memcpy(state->q, q, sizeof q);
-    return 1;
+    for (int i = 0; i < turns; i++) {
+        if (!hands__wrap_thumb_point(model, target, palm_pose, state, r + keep, THUMB_TURNS[i], &at))
+            return 0;
+        if (!thumb_to(model, palm_pose, at, state, q))
+            continue;
+        if (i == 0)
+            memcpy(first, q, sizeof q), reached = 1;
+        hands_hand_state s = *state;
+        memcpy(s.q, q, sizeof q);
+        if (turns == 1 || digit_distance(model, &s, palm_pose, target, NULL, HANDS_THUMB) >= 0) {
+            memcpy(state->q, q, sizeof q);
+            return 1;
+        }
+    }
+    if (reached)
+        memcpy(state->q, first, sizeof first);
+    return reached;
 }
 
 void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_postures *sys,

@@ -7,6 +7,7 @@ arm's (`hands arm-fk`); the thumb-finger aperture peaks within 55-80% of the tra
 wider than the contact distance; Blender imports the block's files. An unreachable object exits
 1 and writes nothing. Run: python3 tests/e2e/test_grasp.py PATH/TO/hands"""
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -214,6 +215,19 @@ if rc == 0:
     deepest = max((l.get('penetration', -1) for l in links), default=-1)
     check(abs(deepest - v.get('max_penetration', 1)) < 1e-9 and all(l.get('penetration', -1) >= 0 for l in links),
           f'links: the deepest penetration is max_penetration ({deepest} vs {v.get("max_penetration")})')
+
+# the issue's test: the demo's grasp (the sample mug, goal drink, as scripts/demo runs it) is stable in
+# all six directions, force closure, and cuts no more than half a millimetre into the mug
+rep = os.path.join(tmp, 'demo-mug.json')
+rc, _, err = run('grasp', MUG, '--units', 'cm', '--up', 'y', '--goal', 'drink', '--validate', '--json', rep, '--quiet',
+                 timeout=300)
+check(rc == 0, f'demo mug --validate: exit 0 ({err.strip()[-200:]})')
+if rc == 0:
+    v = json.load(open(rep))['validation']
+    dirs = ', '.join(f"{d['axis']} {1e3 * d['moved']:.1f} mm {math.degrees(d['turned']):.1f} deg" for d in v['directions'])
+    check(v['stable'] and all(d['ok'] for d in v['directions']), f'demo mug: stable in all six directions ({dirs})')
+    check(v['force_closure'] and v['q1'] > 0 and v['max_penetration'] <= 5e-4,
+          f"demo mug: force closure, Q1 {v['q1']:.3f}, penetration {1e3 * v['max_penetration']:.2f} mm")
 
 # unreachable: exit 1, a message naming the tests, no file written
 far = scene('far', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}, pose={'position': [1.6, 0, 0.03]})

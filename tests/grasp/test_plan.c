@@ -366,9 +366,10 @@ static void test_power_by_weight(void **state)
 /* A power wrap of a standing cylinder the size of the sample mug's body (r 4.5 cm, h 7 cm: the
  * hand is broader than it is tall): the hand centred on its height and lifted off the table, so
  * that no part of the hand comes nearer the table than the fifth of the clearance the digits
- * keep (plan.h: 3 mm at the default 1.5 cm), and each finger's last link ends that near the
- * cylinder or the table, within 2 mm more (the closing's bisection); at least three fingers end
- * beside the cylinder's side, within its height. */
+ * keep (plan.h: 3 mm at the default 1.5 cm), and each finger ends with one of its links that
+ * near the cylinder or the table, within 2 mm more (the closing's bisection); at least three
+ * fingers' tips end beside the cylinder's side, within its height (the index may close over
+ * the top edge). */
 static void test_power_wrap_of_a_short_cylinder(void **state)
 {
     (void)state;
@@ -401,19 +402,29 @@ static void test_power_wrap_of_a_short_cylinder(void **state)
     hands_body b;
     assert_int_equal(hands_body_of_hand(w.hand, &p.preshape, &c->wrist, &b, NULL), HANDS_OK);
     const double keep = 0.2 * o.clearance;
-    int beside = 0;
+    double least[HANDS_FINGER_COUNT], tip_z[HANDS_FINGER_COUNT];
+    for (int f = 0; f < HANDS_FINGER_COUNT; f++)
+        least[f] = INFINITY;
     for (int i = 0; i < b.count; i++) {
         double dt, dc;
         assert_int_equal(hands_shape_plane_distance(&b.part[i].shape, v3_make(0, 0, 1), 0, &dt, NULL, NULL), HANDS_OK);
         assert_int_equal(hands_body_part_primitive_distance(&b.part[i], &cyl, &dc, NULL), HANDS_OK);
         assert_true(dt >= keep - 1e-6);
-        if (b.part[i].kind != HANDS_BODY_LINK || b.part[i].digit == HANDS_THUMB || b.part[i].link != HANDS_FINGER_DOF - 1)
+        if (b.part[i].kind != HANDS_BODY_LINK || b.part[i].digit == HANDS_THUMB)
             continue;
-        print_message("finger %d: %.1f mm from the cylinder, %.1f mm from the table\n", b.part[i].digit, 1e3 * dc, 1e3 * dt);
         assert_true(dc >= keep - 1e-6);
-        assert_true(fmin(dc, dt) <= keep + 0.002);
-        double z = 0.5 * (b.part[i].capsule.p0.z + b.part[i].capsule.p1.z);
-        beside += dc <= keep + 0.002 && z > 0 && z < 0.07;
+        least[b.part[i].digit] = fmin(least[b.part[i].digit], fmin(dc, dt));
+        if (b.part[i].link == HANDS_FINGER_DOF - 1)
+            tip_z[b.part[i].digit] = b.part[i].capsule.p1.z;
+    }
+    /* each finger closed until one of its links touches (within 2 mm more), and at least three
+     * with their tips beside the cylinder (the index may lie over its top) */
+    int beside = 0;
+    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
+        print_message("finger %d: %.1f mm from the cylinder or the table, tip at z %.1f mm\n", f, 1e3 * least[f],
+                      1e3 * tip_z[f]);
+        assert_true(least[f] <= keep + 0.002);
+        beside += tip_z[f] > 0 && tip_z[f] < 0.07;
     }
     assert_true(beside >= 3);
     free_world(&w);

@@ -10,6 +10,7 @@
 #include "testutil.h"
 
 #include "core/vecmath.h"
+#include "grasp/plan_internal.h"
 #include "hands/body.h"
 #include "hands/plan.h"
 
@@ -58,6 +59,78 @@ static void test_cylinder_wrap(void **state)
         wrapping += f > 0 && (d <= 0.2 * clearance + 0.002 || fist);
     }
     assert_int_equal(wrapping, 4);
+    hands_hand_model_destroy(m);
+}
+
+/* An 8 cm cylinder: its axis lies 2 cm beyond the palm's distal edge (the knuckles), in the
+ * palm frame; there the whole hand is clear of it, the thumb too (with the axis over the
+ * knuckles its metacarpal was 1.7 cm inside), with the thumb's tip within the closing's 6 mm of
+ * its place, a pad and the clearance off the side. */
+static void test_thick_cylinder_wrap(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    static hands_system_postures sys;
+    assert_int_equal(hands_system_postures_compute(m, &sys, NULL), HANDS_OK);
+    v3 c = v3_make(0.2, 0, 0.06);
+    hands_primitive cyl = {HANDS_PRIMITIVE_CYLINDER, {0.04, 0.12, 0}, xform_make(quat_identity(), c)};
+    hands_hand_state s;
+    hands_transform palm;
+    const double clearance = 0.015;
+    assert_int_equal(hands_plan_wrap(m, &sys, &cyl, c, v3_make(0, 1, 0), v3_make(-1, 0, 0), clearance, &s, &palm, NULL),
+                     HANDS_OK);
+    hands_body rest;
+    hands_hand_state open;
+    hands_hand_state_rest(m, &open);
+    assert_int_equal(hands_body_of_hand(m, &open, NULL, &rest, NULL), HANDS_OK);
+    const hands_shape *box = &rest.part[hands_body_find(&rest, HANDS_BODY_PALM, -1, -1)].shape;
+    v3 axis_local = xform_apply(xform_inv(palm), c);
+    assert_near(axis_local.x, box->pose.pos.x + box->half_extents.x + 0.02, 1e-9);
+    for (int f = 0; f < HANDS_FINGER_COUNT; f++)
+        assert_true(digit_distance(m, &s, &palm, &cyl, f) >= 0);
+    hands_digit_pose thumb;
+    assert_int_equal(hands_digit_fk(m, HANDS_THUMB, s.q, &palm, &thumb, NULL), HANDS_OK);
+    double pad = hands_hand_model_spec(m)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
+    double off = hypot(thumb.tip.x - c.x, thumb.tip.y - c.y) - 0.04;
+    print_message("thumb tip %.1f mm off the side\n", 1e3 * off);
+    assert_true(fabs(off - (pad + clearance)) <= 0.006);
+    hands_hand_model_destroy(m);
+}
+
+/* The thumb's turn about the axis read back from a thumb put there by IK. */
+static void test_thumb_turn(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    static hands_system_postures sys;
+    assert_int_equal(hands_system_postures_compute(m, &sys, NULL), HANDS_OK);
+    v3 c = v3_make(0.2, 0, 0.06);
+    hands_primitive cyl = {HANDS_PRIMITIVE_CYLINDER, {0.04, 0.12, 0}, xform_make(quat_identity(), c)};
+    hands_hand_state s;
+    hands_transform palm;
+    assert_int_equal(hands_plan_wrap(m, &sys, &cyl, c, v3_make(0, 1, 0), v3_make(-1, 0, 0), 0.015, &s, &palm, NULL),
+                     HANDS_OK);
+    int checked = 0;
+    for (double turn = -1; turn <= 1.01; turn += 0.25) {
+        v3 at;
+        assert_int_equal(hands__wrap_thumb_point(m, &cyl, &palm, &s, 0.02, turn, &at), 1);
+        assert_near(hypot(at.x - c.x, at.y - c.y), 0.06, 1e-9); /* the radius and the offset */
+        hands_thumb_ik_options o = hands_thumb_ik_options_defaults();
+        o.tolerance = 1e-6;
+        double q[HANDS_THUMB_DOF];
+        hands_ik_result r;
+        if (hands_thumb_ik(m, xform_apply(xform_inv(palm), at), s.q, &o, q, &r, NULL) != HANDS_OK || r.error > 1e-3)
+            continue;
+        hands_hand_state t = s;
+        memcpy(t.q, q, sizeof q);
+        /* a tip r.error from a point 6 cm from the axis lies less than r.error / 5 cm rad round */
+        assert_near(hands__wrap_thumb_turn(m, &cyl, &palm, &t), turn, r.error / 0.05 + 1e-6);
+        checked++;
+    }
+    print_message("%d turns reached\n", checked);
+    assert_true(checked >= 2);
+    hands_primitive ball = {HANDS_PRIMITIVE_SPHERE, {0.05, 0, 0}, xform_make(quat_identity(), c)};
+    assert_true(hands__wrap_thumb_turn(m, &ball, &palm, &s) == 0);
     hands_hand_model_destroy(m);
 }
 
@@ -115,7 +188,8 @@ static void test_bad_input(void **state)
 
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_cylinder_wrap), cmocka_unit_test(test_sphere_wrap),
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_cylinder_wrap), cmocka_unit_test(test_thick_cylinder_wrap),
+                                       cmocka_unit_test(test_thumb_turn), cmocka_unit_test(test_sphere_wrap),
                                        cmocka_unit_test(test_bad_input)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
