@@ -283,6 +283,11 @@ static hands_status schedule(build *b, hands_error *err)
         b->sched.peak = b->sched.preshape;
         return HANDS_OK;
     }
+    /* a wrap's thumb arrives where the wrap put it, clear of the object: a pinch's widest thumb
+       lies in front of the palm, inside a thick cylinder (the generated 10 cm one: 1.7 cm deep
+       two thirds of the way), and coming along the palm's normal the wrap's does not cut in */
+    if (in->plan->mode == HANDS_GRASP_MODE_POWER)
+        memcpy(wide.state.q, in->plan->preshape.q, HANDS_THUMB_DOF * sizeof(double));
     b->sched.peak = b->wide = wide.state;
     /* a wrap is the closed hand: the hand arrives open, a little closed from its widest, and
      * the closing wraps it */

@@ -12,7 +12,9 @@
 #include "testutil.h"
 
 #include "core/vecmath.h"
+#include "hands/body.h"
 #include "hands/motion.h"
+#include "hands/query.h"
 
 typedef struct world {
     hands_hand_model *hand;
@@ -168,8 +170,59 @@ static void test_lift_and_bad_input(void **state)
     assert_int_equal(hands_motion_make(NULL, NULL, w.ws, &t, NULL, NULL), HANDS_ERR_INVALID_ARGUMENT);
 }
 
+/* A power wrap of a 10 cm standing cylinder: the hand arrives with the wrap's thumb (a pinch's
+ * widest thumb lies in front of the palm, inside so thick a cylinder), so a motion exists, and
+ * no transport frame's hand cuts the cylinder's mesh deeper than the motion allows (0.5 mm). */
+static void test_thick_cylinder_wrap(void **state)
+{
+    (void)state;
+    hands_primitive cyl = {HANDS_PRIMITIVE_CYLINDER, {0.05, 0.12, 0}, xform_make(quat_identity(), v3_make(0.2, -0.05, 0.06))};
+    hands_arm_pose start;
+    double q[HANDS_ARM_JOINTS];
+    hands_arm_default_rest(q);
+    hands_arm_fk(w.arm, q, &start, NULL);
+    static hands_plan_part part;
+    assert_int_equal(hands_plan_part_make("whole", &cyl, 0, cyl.pose.pos, true, &w.table, NULL, 0, start.shoulder, NULL,
+                                          &part, NULL),
+                     HANDS_OK);
+    hands_plan_input pin = {w.hand, w.arm, &part, 1, &w.table, NULL, 0, NULL, &w.sys, NULL};
+    hands_plan_options po = hands_plan_options_defaults();
+    po.mode = HANDS_GRASP_MODE_POWER;
+    static hands_plan plan;
+    assert_int_equal(hands_plan_make(&pin, &po, w.ws, &plan, NULL), HANDS_OK);
+    hands_mesh *mesh = NULL;
+    hands_bvh *bvh = NULL;
+    assert_int_equal(hands_primitive_mesh(&cyl, 48, &mesh, NULL), HANDS_OK);
+    assert_int_equal(hands_bvh_build(mesh, NULL, &bvh, NULL), HANDS_OK);
+    hands_motion_input in = {w.hand, w.arm, &w.sys, &plan, &part, 1, bvh, &w.table, NULL, 0, NULL, NULL};
+    hands_timeline *t = NULL;
+    hands_error e = {0};
+    hands_status st = hands_motion_make(&in, NULL, w.ws, &t, NULL, &e);
+    print_message("%s\n", st == HANDS_OK ? "a motion" : e.message);
+    assert_int_equal(st, HANDS_OK);
+    const hands_timeline_phase *close = hands_timeline_find_phase(t, "close");
+    assert_non_null(close);
+    double least = INFINITY;
+    for (int i = 0; i < t->frame_count && i / t->fps < close->start - 1e-9; i++) {
+        hands_body b;
+        assert_int_equal(hands_body_of_hand(w.hand, &t->frames[i].hand, &t->frames[i].palm, &b, NULL), HANDS_OK);
+        for (int k = 0; k < b.count; k++) {
+            hands_capsule_result r;
+            hands_capsule cap = hands_body_part_query_capsule(&b.part[k]);
+            assert_int_equal(hands_mesh_capsule_query(bvh, &cap, &r, NULL), HANDS_OK);
+            least = fmin(least, r.distance);
+        }
+    }
+    print_message("the transport's hand at least %.1f mm from the cylinder\n", 1e3 * least);
+    assert_true(least >= -5e-4);
+    hands_timeline_destroy(t);
+    hands_bvh_destroy(bvh);
+    hands_mesh_destroy(mesh);
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_frames), cmocka_unit_test(test_lift_and_bad_input)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_frames), cmocka_unit_test(test_lift_and_bad_input),
+                                       cmocka_unit_test(test_thick_cylinder_wrap)};
     return cmocka_run_group_tests(tests, setup, teardown);
 }
