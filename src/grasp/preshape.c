@@ -132,18 +132,32 @@ hands_status hands_plan_preshape(const hands_hand_model *model, const hands_syst
     if (widest < aperture)
         return hands__fail(err, HANDS_ERR_UNREACHABLE,
                            "preshape: %s opens %.3f m at most, not %.3f m", hands_structure_name(s), widest, aperture);
+    /* the aperture falls from lo to hi: regula falsi with the Illinois rule (the stale end's
+       excess halved), a few steps to 1e-6 m where bisection took twenty */
+    along_path(model, sys, pf, hi, &p.state);
+    double f_lo = widest - aperture, f_hi = aperture_of(model, pf, &p.state, &p.thumb_tip, &p.finger_tip) - aperture;
+    int side = 0;
     for (int i = 0; i < 60 && hi - lo > 1e-9; i++) {
-        double mid = 0.5 * (lo + hi);
+        double mid = f_hi < 0 ? lo + (hi - lo) * f_lo / (f_lo - f_hi) : hi; /* f_hi >= 0: the aperture at hi */
+        if (!(mid > lo && mid < hi))
+            mid = 0.5 * (lo + hi);
         along_path(model, sys, pf, mid, &p.state);
-        double a = aperture_of(model, pf, &p.state, &p.thumb_tip, &p.finger_tip);
-        if (fabs(a - aperture) <= 1e-6) {
+        double f = aperture_of(model, pf, &p.state, &p.thumb_tip, &p.finger_tip) - aperture;
+        if (fabs(f) <= 1e-6) {
             lo = hi = mid;
             break;
         }
-        if (a > aperture)
-            lo = mid;
-        else
-            hi = mid;
+        if (f > 0) {
+            lo = mid, f_lo = f;
+            if (side == 1)
+                f_hi *= 0.5;
+            side = 1;
+        } else {
+            hi = mid, f_hi = f;
+            if (side == -1)
+                f_lo *= 0.5;
+            side = -1;
+        }
     }
     p.t = 0.5 * (lo + hi);
     /* the other grasp fingers open as far along their own paths (their thumbs' angles are

@@ -105,6 +105,7 @@ static void close_digit(const hands_hand_model *model, const hands_system_postur
  * cylinder and was rejected, so only wraps rolled onto the top edge were left, and none held.
  * Swept on the generated set and the mug: 1.5 cm and 2.5 cm held as many, 2 cm the most. */
 static const double WRAP_DISTAL = 0.02;
+enum { WRAP_STEPS = 3 };
 
 /* The palm frame with its back toward palm_side and the fingers along pinch (across palm_side),
  * so that a cylinder's axis lies across the palm, at `center` `distal` beyond the palm's
@@ -155,14 +156,22 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
      * to half the clearance before the thumb's base (the thenar) meets it; a cylinder's or a
      * box's side stays near the palm across it, and the thenar would cut in */
     double away = target->type == HANDS_PRIMITIVE_SPHERE ? 0.5 * clearance : clearance;
-    for (int i = 0; i < 4; i++) { /* the palm to `away` from the object, along the palm side */
+    /* the palm to `away` from the object along the palm side: secant steps on the distance
+       (the first a whole step), as near as four whole steps came in three */
+    double moved = 0, last_moved = 0, last_d = NAN;
+    for (int i = 0; i < WRAP_STEPS; i++) {
         double d = -INFINITY; /* the palm's box moves with the palm frame: no body to rebuild */
         placed.shape.pose = xform_mul(*palm_pose, local.shape.pose);
         if (v3_isfinite(placed.shape.pose.pos))
             hands_body_part_primitive_distance(&placed, target, &d, NULL);
         if (!isfinite(d))
             return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "wrap: the hand's pose is not finite");
-        palm_pose->pos = v3_madd(palm_pose->pos, palm_side, away - d);
+        double slope = i > 0 ? (d - last_d) / (moved - last_moved) : 1;
+        if (!(slope > 0.2 && slope < 5)) /* a face or edge swapped for another: a whole step */
+            slope = 1;
+        double step = (away - d) / slope;
+        last_d = d, last_moved = moved, moved += step;
+        palm_pose->pos = v3_madd(palm_pose->pos, palm_side, step);
     }
     return HANDS_OK;
 }
@@ -235,7 +244,7 @@ static int thumb_to(const hands_hand_model *model, const hands_transform *palm_p
  * first. The wrist side of a thick cylinder is often beyond the thumb or behind its own
  * metacarpal (the generated 8 cm cylinder: 2.2 cm short); a fifth of a turn toward the palm
  * reached it clear. */
-static const double THUMB_TURNS[] = {0, 0.35, -0.35, 0.7, -0.7, 1.05, -1.05};
+static const double THUMB_TURNS[] = {0, -0.35, -0.7, 0.35, -1.05, 0.7, 1.05};
 
 /* A wrapping thumb opposite the fingers (hands__wrap_thumb_point: a cylinder's, cone's or
  * sphere's side facing the wrist), its tip `keep` beyond its pad, where it reaches; on a
