@@ -243,7 +243,7 @@ static int thumb_to(const hands_hand_model *model, const hands_transform *palm_p
 /* rad: the turns about a cylinder's or cone's axis tried for the wrapping thumb (< 0: away from
  * the palm), the wrist side first. The wrist side of a thick cylinder is often beyond the thumb
  * or behind its own metacarpal (the generated 8 cm cylinder: 2.2 cm short). In the order they
- * were taken planning the generated set and the mug (of 225 wraps: 103, 69, 34, 4, 9, 6, 2). */
+ * were taken planning the generated set and the mug (of 227 thumbs placed: 103, 69, 34, 4, 9, 6, 2). */
 static const double THUMB_TURNS[] = {0, -0.35, -0.7, 0.35, -1.05, 0.7, 1.05};
 
 /* A wrapping thumb opposite the fingers (hands__wrap_thumb_point: a cylinder's, cone's or
