@@ -62,6 +62,27 @@ static void test_cylinder_wrap(void **state)
     hands_hand_model_destroy(m);
 }
 
+/* The wrap the tests below take: the object at its centre, the fingers along +y, the back of
+ * the hand toward -x, the default clearance; the model is the caller's to destroy. */
+static const double CLEARANCE = 0.015;
+typedef struct wrapped {
+    hands_hand_model *m;
+    hands_system_postures sys;
+    hands_hand_state s;
+    hands_transform palm;
+} wrapped;
+
+static wrapped *wrap_of(const hands_primitive *p)
+{
+    static wrapped w;
+    w.m = test_hand_model(HANDS_RIGHT);
+    assert_int_equal(hands_system_postures_compute(w.m, &w.sys, NULL), HANDS_OK);
+    assert_int_equal(hands_plan_wrap(w.m, &w.sys, p, p->pose.pos, v3_make(0, 1, 0), v3_make(-1, 0, 0), CLEARANCE, &w.s,
+                                     &w.palm, NULL),
+                     HANDS_OK);
+    return &w;
+}
+
 /* An 8 cm cylinder: its axis lies 2 cm beyond the palm's distal edge (the knuckles), in the
  * palm frame; there the whole hand is clear of it, the thumb too (with the axis over the
  * knuckles its metacarpal was 1.7 cm inside), with the thumb's tip within the closing's 6 mm of
@@ -69,69 +90,56 @@ static void test_cylinder_wrap(void **state)
 static void test_thick_cylinder_wrap(void **state)
 {
     (void)state;
-    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
-    static hands_system_postures sys;
-    assert_int_equal(hands_system_postures_compute(m, &sys, NULL), HANDS_OK);
     v3 c = v3_make(0.2, 0, 0.06);
     hands_primitive cyl = {HANDS_PRIMITIVE_CYLINDER, {0.04, 0.12, 0}, xform_make(quat_identity(), c)};
-    hands_hand_state s;
-    hands_transform palm;
-    const double clearance = 0.015;
-    assert_int_equal(hands_plan_wrap(m, &sys, &cyl, c, v3_make(0, 1, 0), v3_make(-1, 0, 0), clearance, &s, &palm, NULL),
-                     HANDS_OK);
+    wrapped *w = wrap_of(&cyl);
     hands_body rest;
     hands_hand_state open;
-    hands_hand_state_rest(m, &open);
-    assert_int_equal(hands_body_of_hand(m, &open, NULL, &rest, NULL), HANDS_OK);
+    hands_hand_state_rest(w->m, &open);
+    assert_int_equal(hands_body_of_hand(w->m, &open, NULL, &rest, NULL), HANDS_OK);
     const hands_shape *box = &rest.part[hands_body_find(&rest, HANDS_BODY_PALM, -1, -1)].shape;
-    v3 axis_local = xform_apply(xform_inv(palm), c);
+    v3 axis_local = xform_apply(xform_inv(w->palm), c);
     assert_near(axis_local.x, box->pose.pos.x + box->half_extents.x + 0.02, 1e-9);
     for (int f = 0; f < HANDS_FINGER_COUNT; f++)
-        assert_true(digit_distance(m, &s, &palm, &cyl, f) >= 0);
+        assert_true(digit_distance(w->m, &w->s, &w->palm, &cyl, f) >= 0);
     hands_digit_pose thumb;
-    assert_int_equal(hands_digit_fk(m, HANDS_THUMB, s.q, &palm, &thumb, NULL), HANDS_OK);
-    double pad = hands_hand_model_spec(m)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
+    assert_int_equal(hands_digit_fk(w->m, HANDS_THUMB, w->s.q, &w->palm, &thumb, NULL), HANDS_OK);
+    double pad = hands_hand_model_spec(w->m)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
     double off = hypot(thumb.tip.x - c.x, thumb.tip.y - c.y) - 0.04;
     print_message("thumb tip %.1f mm off the side\n", 1e3 * off);
-    assert_true(fabs(off - (pad + clearance)) <= 0.006);
-    hands_hand_model_destroy(m);
+    assert_true(fabs(off - (pad + CLEARANCE)) <= 0.006);
+    hands_hand_model_destroy(w->m);
 }
 
 /* The thumb's turn about the axis read back from a thumb put there by IK. */
 static void test_thumb_turn(void **state)
 {
     (void)state;
-    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
-    static hands_system_postures sys;
-    assert_int_equal(hands_system_postures_compute(m, &sys, NULL), HANDS_OK);
     v3 c = v3_make(0.2, 0, 0.06);
     hands_primitive cyl = {HANDS_PRIMITIVE_CYLINDER, {0.04, 0.12, 0}, xform_make(quat_identity(), c)};
-    hands_hand_state s;
-    hands_transform palm;
-    assert_int_equal(hands_plan_wrap(m, &sys, &cyl, c, v3_make(0, 1, 0), v3_make(-1, 0, 0), 0.015, &s, &palm, NULL),
-                     HANDS_OK);
+    wrapped *w = wrap_of(&cyl);
     int checked = 0;
     for (double turn = -1; turn <= 1.01; turn += 0.25) {
         v3 at;
-        assert_int_equal(hands__wrap_thumb_point(m, &cyl, &palm, &s, 0.02, turn, &at), 1);
+        assert_int_equal(hands__wrap_thumb_point(w->m, &cyl, &w->palm, &w->s, 0.02, turn, &at), 1);
         assert_near(hypot(at.x - c.x, at.y - c.y), 0.06, 1e-9); /* the radius and the offset */
         hands_thumb_ik_options o = hands_thumb_ik_options_defaults();
         o.tolerance = 1e-6;
         double q[HANDS_THUMB_DOF];
         hands_ik_result r;
-        if (hands_thumb_ik(m, xform_apply(xform_inv(palm), at), s.q, &o, q, &r, NULL) != HANDS_OK || r.error > 1e-3)
+        if (hands_thumb_ik(w->m, xform_apply(xform_inv(w->palm), at), w->s.q, &o, q, &r, NULL) != HANDS_OK || r.error > 1e-3)
             continue;
-        hands_hand_state t = s;
+        hands_hand_state t = w->s;
         memcpy(t.q, q, sizeof q);
         /* a tip r.error from a point 6 cm from the axis lies less than r.error / 5 cm rad round */
-        assert_near(hands__wrap_thumb_turn(m, &cyl, &palm, &t), turn, r.error / 0.05 + 1e-6);
+        assert_near(hands__wrap_thumb_turn(w->m, &cyl, &w->palm, &t), turn, r.error / 0.05 + 1e-6);
         checked++;
     }
     print_message("%d turns reached\n", checked);
     assert_true(checked >= 2);
     hands_primitive ball = {HANDS_PRIMITIVE_SPHERE, {0.05, 0, 0}, xform_make(quat_identity(), c)};
-    assert_true(hands__wrap_thumb_turn(m, &ball, &palm, &s) == 0);
-    hands_hand_model_destroy(m);
+    assert_true(hands__wrap_thumb_turn(w->m, &ball, &w->palm, &w->s) == 0);
+    hands_hand_model_destroy(w->m);
 }
 
 /* Around a ball the palm comes to half the clearance (its box's distance measured here by GJK
@@ -139,28 +147,21 @@ static void test_thumb_turn(void **state)
 static void test_sphere_wrap(void **state)
 {
     (void)state;
-    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
-    static hands_system_postures sys;
-    assert_int_equal(hands_system_postures_compute(m, &sys, NULL), HANDS_OK);
     hands_vec3 c = v3_make(0.2, 0, 0.05);
     hands_primitive ball = {HANDS_PRIMITIVE_SPHERE, {0.05, 0, 0}, xform_make(quat_identity(), c)};
-    hands_hand_state s;
-    hands_transform palm;
-    const double clearance = 0.015;
-    assert_int_equal(hands_plan_wrap(m, &sys, &ball, c, v3_make(0, 1, 0), v3_make(-1, 0, 0), clearance, &s, &palm, NULL),
-                     HANDS_OK);
+    wrapped *w = wrap_of(&ball);
     hands_body b;
-    assert_int_equal(hands_body_of_hand(m, &s, &palm, &b, NULL), HANDS_OK);
+    assert_int_equal(hands_body_of_hand(w->m, &w->s, &w->palm, &b, NULL), HANDS_OK);
     hands_shape sphere = hands_shape_sphere(0.05, xform_make(quat_identity(), c));
     hands_convex_result r;
     assert_int_equal(hands_convex_query(&b.part[hands_body_find(&b, HANDS_BODY_PALM, -1, -1)].shape, &sphere, NULL, &r,
                                         NULL),
                      HANDS_OK);
     print_message("palm %.2f mm from the ball\n", 1e3 * r.distance);
-    assert_near(r.distance, 0.5 * clearance, 1e-4);
+    assert_near(r.distance, 0.5 * CLEARANCE, 1e-4);
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) /* the fingers; the thumb as for the cylinder */
-        assert_true(digit_distance(m, &s, &palm, &ball, f) >= 0.2 * clearance - 1e-9);
-    hands_hand_model_destroy(m);
+        assert_true(digit_distance(w->m, &w->s, &w->palm, &ball, f) >= 0.2 * CLEARANCE - 1e-9);
+    hands_hand_model_destroy(w->m);
 }
 
 static void test_bad_input(void **state)
