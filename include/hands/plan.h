@@ -145,6 +145,11 @@ typedef struct hands_candidate {
     double roll;                /* rad: the turn about the pinch line (right-handed) that took
                                    `palm` to the palm side of the pose that passed (0 until
                                    tests 5-6 ran) */
+    double thumb_turn;          /* rad: a power wrap's thumb on a cylinder's or cone's side, its
+                                   place turned about the axis from the side facing the wrist
+                                   toward the palm (< 0: away), as the wrap put it; 0 on a
+                                   sphere; NAN when the thumb closed from rest instead, and
+                                   for every grasp that is no wrap or did not pass */
 } hands_candidate;
 
 #define HANDS_CANDIDATE_MAX 192
@@ -382,16 +387,22 @@ hands_status hands_plan_place(const hands_hand_model *model, const hands_preshap
 /* The power grasp's wrap (4.4.3: "the palm in contact and all fingers wrapping"): the hand at
  * rest with its back toward palm_side (unit, world: from the object toward the palm) and its
  * fingers along pinch (made perpendicular to palm_side), `center` (world) in front of the
- * distal half of the palm, so that a cylinder whose axis is across pinch lies across the palm;
- * the hand moved along palm_side until the palm is `clearance` (m) from target (a sphere: half
- * of it, the palm nearer; a sphere curves away from the thumb's base, a cylinder's side does
- * not); then each
- * finger and last the thumb closed from rest toward the fist, by tenths of the path to the
- * first contact, then bisected to 1e-3 of it, to the last posture that keeps clearance / 5 from
- * the target (3 mm at the planner's default: the fingers end at the surface, not over it); a
- * digit that cuts into the target at rest opens toward flat (the thumb: its widest opposition)
- * to the first posture that keeps it. A digit clear nowhere on its path stays at rest. state and palm_pose receive the result. No allocation. HANDS_ERR_INVALID_ARGUMENT for
- * bad input (pinch along palm_side among it). */
+ * palm's distal edge (the knuckles), so that a cylinder whose axis is across pinch lies across
+ * the palm; a cylinder's or a cone's axis across the palm 2 cm beyond the knuckles, in front
+ * of the proximal phalanges, where the thumb's metacarpal clears it; the hand moved along
+ * palm_side until the palm is `clearance` (m) from target (a sphere: half of it, the palm
+ * nearer; a sphere curves away from the thumb's base, a cylinder's side does not). Then each
+ * finger closed from rest toward the fist, by tenths of the path to the first contact, then
+ * bisected to 1e-3 of it, to the last posture that keeps clearance / 5 from the target (3 mm
+ * at the planner's default: the fingers end at the surface, not over it); a finger that cuts
+ * into the target at rest opens toward flat to the first posture that keeps it, and one clear
+ * nowhere on its path stays at rest. Last the thumb: on a sphere's, cylinder's or cone's side
+ * its tip is put by IK (within 6 mm) a pad and the clearance off the side facing the wrist,
+ * on a cylinder or cone turned about the axis (up to 1.05 rad either way) to the first place
+ * where the whole thumb is clear; where it reaches none, or on another primitive, it closes
+ * as the fingers do (opening toward its widest opposition). state and palm_pose receive the
+ * result. No allocation. HANDS_ERR_INVALID_ARGUMENT for bad input (pinch along palm_side among
+ * it). */
 hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
                              hands_vec3 center, hands_vec3 pinch, hands_vec3 palm_side, double clearance,
                              hands_hand_state *state, hands_transform *palm_pose, hands_error *err);

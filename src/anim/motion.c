@@ -373,8 +373,9 @@ static unsigned closing_target(const build *b, hands_hand_state *to)
         v3 at;
         memcpy(to->q, b->sched.preshape.q, HANDS_THUMB_DOF * sizeof(double));
         const hands_primitive *prim = &b->in->parts[b->c->part].primitive;
-        /* 1 cm into the side where the plan's wrap put the thumb (about a cylinder's axis) */
-        double turn = hands__wrap_thumb_turn(b->in->hand, prim, &b->grasp, &b->in->plan->preshape);
+        /* 1 cm into the side where the plan's wrap put the thumb (about a cylinder's axis); the
+           wrist side when it closed from rest */
+        double turn = isnan(b->c->thumb_turn) ? 0 : b->c->thumb_turn;
         if (hands__wrap_thumb_point(b->in->hand, prim, &b->grasp, &b->sched.preshape, -0.01, turn, &at))
             aim(b, HANDS_THUMB, at, to);
         else if (hands_digit_fk(b->in->hand, HANDS_THUMB, b->sched.preshape.q, &b->grasp, &dp, NULL) == HANDS_OK)

@@ -72,6 +72,7 @@ static bool emit(const sink *s, hands_candidate_family fam, v3 tp, v3 tn, v3 fp,
     c->cost = INFINITY;
     c->rank = -1;
     c->wrist = xform_make(quat_identity(), v3_make(0, 0, 0));
+    c->thumb_turn = NAN;
     return true;
 }
 

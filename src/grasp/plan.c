@@ -435,15 +435,16 @@ typedef struct aim_request {
 
 /* One pose of a candidate, placed: the hand's posture for it (a power wrap closes onto the
  * part; a pinch's other fingers settle), then tests 5 and 6. The wrist's pose is tested before
- * the fingers move, which costs the most. Returns 1 when both pass; *reached when test 5 did. */
+ * the fingers move, which costs the most. Returns 1 when both pass; *reached when test 5 did;
+ * *thumb_turn: a wrap's (hands__plan_wrap_close), else NAN. */
 static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, const aim_request *aim,
-                    hands_preshape *placed, hands_transform *palm,
-                    double *q, double *clear, int *reached, double *excess, hands_status *st, hands_error *err)
+                    hands_preshape *placed, hands_transform *palm, double *q, double *clear, int *reached,
+                    double *excess, double *thumb_turn, hands_status *st, hands_error *err)
 {
     const hands_plan_input *in = x->in;
     const hands_primitive *target = &in->parts[c->part].primitive;
     int power = x->mode == HANDS_GRASP_MODE_POWER;
-    *reached = 0;
+    *reached = 0, *thumb_turn = NAN;
     if (power && c->family == HANDS_FAMILY_SIDE && target->type == HANDS_PRIMITIVE_CYLINDER) {
         /* a wrap spans the hand's breadth along the axis: centred on the cylinder's height (a
          * short one's, a mug's, is all the hand gets; the three heights come to one) */
@@ -467,10 +468,15 @@ static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, const 
         return 0;
     if (aim->thumb) /* only now: most poses fail the tests before */
         reaim_thumb(x, c, aim->aperture, aim->hooked, &aim->placed, palm, placed);
-    if (power)
-        hands__plan_wrap_close(in->hand, x->sys, target, in->support, palm, x->o->clearance, &placed->state);
-    else
+    if (!power) {
         settle_fingers(in, x->sys, c->structure, palm, 0.2 * x->o->clearance, placed);
+        return clear_pose(in, &placed->state, palm, q, 0, clear, st, err);
+    }
+    /* a wrap's thumb, whose place costs the most, only for a hand clear without it */
+    hands__plan_wrap_fingers(in->hand, x->sys, target, in->support, palm, x->o->clearance, &placed->state);
+    if (!clear_pose(in, &placed->state, palm, q, HANDS_FINGER_BIT_THUMB, clear, st, err))
+        return 0;
+    *thumb_turn = hands__plan_wrap_thumb(in->hand, x->sys, target, in->support, palm, x->o->clearance, &placed->state);
     return clear_pose(in, &placed->state, palm, q, 0, clear, st, err);
 }
 
@@ -518,7 +524,8 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                 hands_preshape placed = *pre;
                 double e = INFINITY;
                 const aim_request ar = {aim, hooked, aperture, placed_at};
-                int ok = try_pose(x, c, at, side, &ar, &placed, &palm, q, clear, &here, &e, &st, err);
+                double turn;
+                int ok = try_pose(x, c, at, side, &ar, &placed, &palm, q, clear, &here, &e, &turn, &st, err);
                 excess = fmin(excess, e);
                 if (!here && h == 0)
                     ex[r] = e;
@@ -528,6 +535,7 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                     c->numbers[0] = clear[0], c->numbers[1] = clear[1], c->numbers[2] = clear[2];
                     c->cost = pose_cost(x, &palm);
                     c->roll = rolls[r];
+                    c->thumb_turn = turn;
                     return HANDS_OK;
                 }
                 if (st != HANDS_OK)
@@ -706,7 +714,7 @@ static hands_status plan_in_mode(context *x, hands_grasp_mode mode, const unsign
             continue;
         c->status = HANDS_CANDIDATE_FEASIBLE, c->rejected_by = HANDS_TEST_NONE;
         c->numbers[0] = c->numbers[1] = c->numbers[2] = 1;
-        c->cost = INFINITY, c->rank = -1, c->structure = HANDS_STRUCTURE_AUTO, c->roll = 0;
+        c->cost = INFINITY, c->rank = -1, c->structure = HANDS_STRUCTURE_AUTO, c->roll = 0, c->thumb_turn = NAN;
         hands_status st = prepare(x, c, err);
         if (st != HANDS_OK)
             return st;

@@ -149,7 +149,10 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
         return st;
     *state = sys->posture[HANDS_POSTURE_REST];
     hands_body_part local, placed;
-    double distal = target->type == HANDS_PRIMITIVE_SPHERE ? 0 : WRAP_DISTAL;
+    v3 axis = quat_rotate(target->pose.rot, v3_make(0, 0, 1));
+    int side = (target->type == HANDS_PRIMITIVE_CYLINDER || target->type == HANDS_PRIMITIVE_CONE) &&
+               fabs(v3_dot(axis, palm_side)) < 0.9; /* the axis across the palm (rolled up to 45 degrees), not toward it */
+    double distal = side ? WRAP_DISTAL : 0;
     *palm_pose = wrap_frame(model, state, palm_local, center, pinch, palm_side, 0.1, distal, &local);
     placed = local;
     /* the palm holds the object: a sphere curves away from it on every side, so the palm comes
@@ -166,8 +169,10 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
             hands_body_part_primitive_distance(&placed, target, &d, NULL);
         if (!isfinite(d))
             return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "wrap: the hand's pose is not finite");
+        /* the distance grows at most as fast as the palm moves: a slope under a half (a face
+           or edge swapped for another, or the palm sliding past) gets a whole step */
         double slope = i > 0 ? (d - last_d) / (moved - last_moved) : 1;
-        if (!(slope > 0.2 && slope < 5)) /* a face or edge swapped for another: a whole step */
+        if (!(slope >= 0.5 && slope <= 1.05))
             slope = 1;
         double step = (away - d) / slope;
         last_d = d, last_moved = moved, moved += step;
@@ -176,20 +181,19 @@ hands_status hands__plan_wrap_place(const hands_hand_model *model, const hands_s
     return HANDS_OK;
 }
 
-int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive *p, const hands_transform *palm_pose,
-                            const hands_hand_state *state, double off, double turn, hands_vec3 *out)
+/* Where a wrapping thumb goes on a cylinder's or cone's side: the axis point level with the
+ * index finger's knuckle (a pad's breadth inside the ends), the direction from it to the side
+ * facing the wrist, the way round toward the palm (zero when the palm faces along the axis:
+ * over an end no turn is defined), the radius there. 0: no wrist side; 1: the wrist side only;
+ * 2: turns too. */
+typedef struct side_frame {
+    v3 axis_point, wrist, toward;
+    double radius;
+} side_frame;
+
+static int side_frame_of(const hands_hand_model *model, const hands_primitive *p, const hands_transform *palm_pose,
+                         const hands_hand_state *state, side_frame *f)
 {
-    v3 back = v3_neg(quat_rotate(palm_pose->rot, v3_make(1, 0, 0)));
-    if (p->type == HANDS_PRIMITIVE_SPHERE) { /* on its equator seen from the palm, wrist side */
-        v3 n = quat_rotate(palm_pose->rot, v3_make(0, 0, 1));
-        v3 dir = v3_madd(back, n, -v3_dot(back, n));
-        if (!(v3_norm(dir) > 1e-6))
-            return 0;
-        *out = v3_madd(p->pose.pos, v3_normalize_or(dir, dir), p->dims[0] + off);
-        return 1;
-    }
-    if (p->type != HANDS_PRIMITIVE_CYLINDER && p->type != HANDS_PRIMITIVE_CONE)
-        return 0;
     hands_digit_pose index;
     if (hands_digit_fk(model, HANDS_INDEX, state->q + hands_finger_offset(HANDS_INDEX), palm_pose, &index, NULL) !=
         HANDS_OK)
@@ -199,33 +203,42 @@ int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive
     v3 a = quat_rotate(p->pose.rot, v3_make(0, 0, 1));
     double z = v3_dot(v3_sub(index.base.pos, p->pose.pos), a);
     z = h > pad ? fmax(-h + pad, fmin(h - pad, z)) : 0;
+    v3 back = v3_neg(quat_rotate(palm_pose->rot, v3_make(1, 0, 0)));
     v3 dir = v3_madd(back, a, -v3_dot(back, a));
     if (!(v3_norm(dir) > 1e-6))
         return 0;
-    dir = v3_normalize_or(dir, dir);
+    f->wrist = v3_normalize_or(dir, dir);
     v3 palm = quat_rotate(palm_pose->rot, v3_make(0, 0, 1)); /* from the object toward the palm */
     v3 toward = v3_madd(palm, a, -v3_dot(palm, a));
-    toward = v3_normalize_or(v3_madd(toward, dir, -v3_dot(toward, dir)), v3_make(0, 0, 0));
-    dir = v3_add(v3_scale(dir, cos(turn)), v3_scale(toward, sin(turn)));
-    double r = p->type == HANDS_PRIMITIVE_CONE ? p->dims[0] * (h - z) / (2 * h) : p->dims[0];
-    *out = v3_madd(v3_madd(p->pose.pos, a, z), dir, r + off);
-    return 1;
+    toward = v3_madd(toward, f->wrist, -v3_dot(toward, f->wrist));
+    double n = v3_norm(toward);
+    f->toward = n > 1e-6 ? v3_scale(toward, 1 / n) : v3_make(0, 0, 0);
+    f->axis_point = v3_madd(p->pose.pos, a, z);
+    f->radius = p->type == HANDS_PRIMITIVE_CONE ? p->dims[0] * (h - z) / (2 * h) : p->dims[0];
+    return n > 1e-6 ? 2 : 1;
 }
 
-double hands__wrap_thumb_turn(const hands_hand_model *model, const hands_primitive *p, const hands_transform *palm_pose,
-                              const hands_hand_state *state)
+int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive *p, const hands_transform *palm_pose,
+                            const hands_hand_state *state, double off, double turn, hands_vec3 *out)
 {
-    v3 c, side, toward;
-    hands_digit_pose thumb;
-    if (!hands__wrap_thumb_point(model, p, palm_pose, state, 0, 0, &side) ||
-        !hands__wrap_thumb_point(model, p, palm_pose, state, 0, 0.5 * HANDS_PI, &toward) ||
-        p->type == HANDS_PRIMITIVE_SPHERE ||
-        hands_digit_fk(model, HANDS_THUMB, state->q, palm_pose, &thumb, NULL) != HANDS_OK)
+    if (p->type == HANDS_PRIMITIVE_SPHERE) { /* on its equator seen from the palm, wrist side */
+        v3 back = v3_neg(quat_rotate(palm_pose->rot, v3_make(1, 0, 0)));
+        v3 n = quat_rotate(palm_pose->rot, v3_make(0, 0, 1));
+        v3 dir = v3_madd(back, n, -v3_dot(back, n));
+        if (!(v3_norm(dir) > 1e-6))
+            return 0;
+        *out = v3_madd(p->pose.pos, v3_normalize_or(dir, dir), p->dims[0] + off);
+        return 1;
+    }
+    side_frame f;
+    int got = p->type == HANDS_PRIMITIVE_CYLINDER || p->type == HANDS_PRIMITIVE_CONE
+                  ? side_frame_of(model, p, palm_pose, state, &f)
+                  : 0;
+    if (got == 0 || (got == 1 && turn != 0))
         return 0;
-    v3 a = quat_rotate(p->pose.rot, v3_make(0, 0, 1));
-    c = v3_madd(p->pose.pos, a, v3_dot(v3_sub(side, p->pose.pos), a));
-    v3 t = v3_sub(thumb.tip, c);
-    return atan2(v3_dot(t, v3_normalize_or(v3_sub(toward, c), toward)), v3_dot(t, v3_normalize_or(v3_sub(side, c), side)));
+    v3 dir = v3_add(v3_scale(f.wrist, cos(turn)), v3_scale(f.toward, sin(turn)));
+    *out = v3_madd(f.axis_point, dir, f.radius + off);
+    return 1;
 }
 
 /* Thumb angles with the tip at world point `at` (IK from *state's; within 6 mm: the closing
@@ -248,15 +261,17 @@ static const double THUMB_TURNS[] = {0, -0.35, -0.7, 0.35, -1.05, 0.7, 1.05};
 
 /* A wrapping thumb opposite the fingers (hands__wrap_thumb_point: a cylinder's, cone's or
  * sphere's side facing the wrist), its tip `keep` beyond its pad, where it reaches; on a
- * cylinder or a cone the first of THUMB_TURNS about the axis where the whole thumb is clear of
- * it, else the wrist side where the tip reaches. 0 when none (or another primitive), the state
- * untouched. */
+ * cylinder's or a cone's side the first of THUMB_TURNS about the axis where the whole thumb is
+ * clear of it, else the wrist side where the tip reaches (*turn: the turn taken). 0 when none
+ * (or another primitive), the state untouched. */
 static int place_thumb(const hands_hand_model *model, const hands_primitive *target, const hands_transform *palm_pose,
-                       double keep, hands_hand_state *state)
+                       double keep, hands_hand_state *state, double *turn)
 {
     double r = hands_hand_model_spec(model)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
     double q[HANDS_THUMB_DOF], first[HANDS_THUMB_DOF];
-    int turns = target->type == HANDS_PRIMITIVE_SPHERE ? 1 : (int)(sizeof THUMB_TURNS / sizeof THUMB_TURNS[0]);
+    side_frame f;
+    int round = target->type != HANDS_PRIMITIVE_SPHERE && side_frame_of(model, target, palm_pose, state, &f) == 2;
+    int turns = round ? (int)(sizeof THUMB_TURNS / sizeof THUMB_TURNS[0]) : 1;
     int reached = 0;
     v3 at;
     for (int i = 0; i < turns; i++) {
@@ -270,23 +285,32 @@ static int place_thumb(const hands_hand_model *model, const hands_primitive *tar
         memcpy(s.q, q, sizeof q);
         if (turns == 1 || digit_distance(model, &s, palm_pose, target, NULL, HANDS_THUMB) >= 0) {
             memcpy(state->q, q, sizeof q);
+            *turn = THUMB_TURNS[i];
             return 1;
         }
     }
     if (reached)
-        memcpy(state->q, first, sizeof first);
+        memcpy(state->q, first, sizeof first), *turn = 0;
     return reached;
 }
 
-void hands__plan_wrap_close(const hands_hand_model *model, const hands_system_postures *sys,
-                            const hands_primitive *target, const hands_scene_support *support,
-                            const hands_transform *palm_pose, double clearance, hands_hand_state *state)
+void hands__plan_wrap_fingers(const hands_hand_model *model, const hands_system_postures *sys,
+                              const hands_primitive *target, const hands_scene_support *support,
+                              const hands_transform *palm_pose, double clearance, hands_hand_state *state)
 {
     for (int f = HANDS_FINGER_COUNT - 1; f > 0; f--)
         close_digit(model, sys, target, support, palm_pose, f, 0.2 * clearance, state);
+}
+
+double hands__plan_wrap_thumb(const hands_hand_model *model, const hands_system_postures *sys,
+                              const hands_primitive *target, const hands_scene_support *support,
+                              const hands_transform *palm_pose, double clearance, hands_hand_state *state)
+{
     /* the thumb opposite the fingers on a cylinder's, cone's or sphere's side, else over them */
-    if (!place_thumb(model, target, palm_pose, clearance, state))
+    double turn = NAN;
+    if (!place_thumb(model, target, palm_pose, clearance, state, &turn))
         close_digit(model, sys, target, support, palm_pose, HANDS_THUMB, 0.2 * clearance, state);
+    return turn;
 }
 
 hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_postures *sys, const hands_primitive *target,
@@ -295,7 +319,9 @@ hands_status hands_plan_wrap(const hands_hand_model *model, const hands_system_p
 {
     hands_status st =
         hands__plan_wrap_place(model, sys, NULL, target, center, pinch, palm_side, clearance, state, palm_pose, err);
-    if (st == HANDS_OK)
-        hands__plan_wrap_close(model, sys, target, NULL, palm_pose, clearance, state);
+    if (st == HANDS_OK) {
+        hands__plan_wrap_fingers(model, sys, target, NULL, palm_pose, clearance, state);
+        (void)hands__plan_wrap_thumb(model, sys, target, NULL, palm_pose, clearance, state);
+    }
     return st;
 }

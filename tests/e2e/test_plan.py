@@ -40,6 +40,15 @@ check(len(feasible) >= 1 and all(c['rejected_by'] is None and c['cost'] is not N
 check(all(any(abs(c.get('roll', 9) - math.radians(d)) < 1e-4 for d in (0, 15, -15, 30, -30, 45, -45)) for c in feasible),
       f'feasible ones have their roll ({[c.get("roll") for c in feasible]})')
 check(all(c['status'] == 'rejected' and c['cost'] is None for c in cands if c not in feasible), 'rejected ones have none')
+# a power wrap's thumb: turned about a cylinder's axis by one of the wrap's 0.35 rad steps (up to
+# 1.05 either way); a pinch has none
+check(all(c.get('thumb_turn', 0) is None for c in feasible), 'a pinch has no thumb_turn')
+wrap = js('plan', scene('cylinder.json', primitive={'type': 'cylinder', 'attributes': {'r': 0.04, 'h': 0.12}},
+                        pose={'position': [0.35, -0.15, 0.06]}), '--mode', 'power')
+turns = [c.get('thumb_turn') for c in wrap.get('candidates', []) if c['status'] == 'feasible']
+check(turns and all(t is None or (abs(t) <= 1.05 + 1e-9 and abs(t / 0.35 - round(t / 0.35)) < 1e-9) for t in turns) and
+      wrap['candidates'][wrap['chosen']].get('thumb_turn') is not None,
+      f'a wrap\'s thumb_turn: steps of 0.35 rad, the chosen one placed ({turns})')
 chosen = cands[p['chosen']]
 check(chosen['status'] == 'feasible' and chosen['cost'] == min(c['cost'] for c in feasible), 'the cheapest is chosen')
 check(len(p['preshape']) == 21 and len(p['arm']) == 7, 'preshape 21 angles, arm 7')

@@ -111,34 +111,38 @@ static void test_thick_cylinder_wrap(void **state)
     hands_hand_model_destroy(w->m);
 }
 
-/* The thumb's turn about the axis read back from a thumb put there by IK. */
+/* The thumb's place turned about the axis: on the side's circle (the radius and the offset),
+ * a positive turn toward the palm (along the palm frame's z, which points from the object to
+ * the palm); the wrap's own turn is one of the tried ones with the thumb's tip within the IK's
+ * 6 mm of that place. With the palm facing along the axis (over an end) no turn but 0 is
+ * defined. */
 static void test_thumb_turn(void **state)
 {
     (void)state;
     v3 c = v3_make(0.2, 0, 0.06);
     hands_primitive cyl = {HANDS_PRIMITIVE_CYLINDER, {0.04, 0.12, 0}, xform_make(quat_identity(), c)};
     wrapped *w = wrap_of(&cyl);
-    int checked = 0;
+    v3 z = quat_rotate(w->palm.rot, v3_make(0, 0, 1)), at0, at;
+    assert_int_equal(hands__wrap_thumb_point(w->m, &cyl, &w->palm, &w->s, 0.02, 0, &at0), 1);
     for (double turn = -1; turn <= 1.01; turn += 0.25) {
-        v3 at;
         assert_int_equal(hands__wrap_thumb_point(w->m, &cyl, &w->palm, &w->s, 0.02, turn, &at), 1);
-        assert_near(hypot(at.x - c.x, at.y - c.y), 0.06, 1e-9); /* the radius and the offset */
-        hands_thumb_ik_options o = hands_thumb_ik_options_defaults();
-        o.tolerance = 1e-6;
-        double q[HANDS_THUMB_DOF];
-        hands_ik_result r;
-        if (hands_thumb_ik(w->m, xform_apply(xform_inv(w->palm), at), w->s.q, &o, q, &r, NULL) != HANDS_OK || r.error > 1e-3)
-            continue;
-        hands_hand_state t = w->s;
-        memcpy(t.q, q, sizeof q);
-        /* a tip r.error from a point 6 cm from the axis lies less than r.error / 5 cm rad round */
-        assert_near(hands__wrap_thumb_turn(w->m, &cyl, &w->palm, &t), turn, r.error / 0.05 + 1e-6);
-        checked++;
+        assert_near(hypot(at.x - c.x, at.y - c.y), 0.06, 1e-9);
+        assert_near(at.z, at0.z, 1e-12); /* level with the knuckle whatever the turn */
+        if (fabs(turn) > 1e-9)
+            assert_true(turn * v3_dot(v3_sub(at, at0), z) > 0);
     }
-    print_message("%d turns reached\n", checked);
-    assert_true(checked >= 2);
-    hands_primitive ball = {HANDS_PRIMITIVE_SPHERE, {0.05, 0, 0}, xform_make(quat_identity(), c)};
-    assert_true(hands__wrap_thumb_turn(w->m, &ball, &w->palm, &w->s) == 0);
+    double turn = hands__plan_wrap_thumb(w->m, &w->sys, &cyl, NULL, &w->palm, CLEARANCE, &w->s);
+    print_message("the wrap's thumb turned %.2f rad\n", turn);
+    assert_true(fabs(turn) <= 1.05 + 1e-12 && fabs(turn * 20 / 7 - round(turn * 20 / 7)) < 1e-9); /* 0.35 rad steps */
+    double pad = hands_hand_model_spec(w->m)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
+    hands_digit_pose thumb;
+    assert_int_equal(hands__wrap_thumb_point(w->m, &cyl, &w->palm, &w->s, pad + CLEARANCE, turn, &at), 1);
+    assert_int_equal(hands_digit_fk(w->m, HANDS_THUMB, w->s.q, &w->palm, &thumb, NULL), HANDS_OK);
+    assert_true(test_dist(thumb.tip, at) <= 0.006);
+    /* over an end: the palm's back up the axis */
+    hands_transform over = xform_make(quat_identity(), v3_make(0.15, 0, 0.2));
+    assert_int_equal(hands__wrap_thumb_point(w->m, &cyl, &over, &w->s, 0.02, 0.35, &at), 0);
+    assert_int_equal(hands__wrap_thumb_point(w->m, &cyl, &over, &w->s, 0.02, 0, &at), 1);
     hands_hand_model_destroy(w->m);
 }
 
