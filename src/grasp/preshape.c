@@ -137,8 +137,10 @@ hands_status hands_plan_preshape(const hands_hand_model *model, const hands_syst
     along_path(model, sys, pf, hi, &p.state);
     double f_lo = widest - aperture, f_hi = aperture_of(model, pf, &p.state, &p.thumb_tip, &p.finger_tip) - aperture;
     int side = 0;
+    if (f_hi >= 0) /* the relaxed pinch is still as wide: the most closed posture */
+        lo = hi;
     for (int i = 0; i < 60 && hi - lo > 1e-9; i++) {
-        double mid = f_hi < 0 ? lo + (hi - lo) * f_lo / (f_lo - f_hi) : hi; /* f_hi >= 0: the aperture at hi */
+        double mid = lo + (hi - lo) * f_lo / (f_lo - f_hi);
         if (!(mid > lo && mid < hi))
             mid = 0.5 * (lo + hi);
         along_path(model, sys, pf, mid, &p.state);

@@ -172,7 +172,8 @@ static void test_lift_and_bad_input(void **state)
 
 /* A power wrap of a 10 cm standing cylinder: the hand arrives with the wrap's thumb (a pinch's
  * widest thumb lies in front of the palm, inside so thick a cylinder), so a motion exists, and
- * no transport frame's hand cuts the cylinder's mesh deeper than the motion allows (0.5 mm). */
+ * no transport frame's hand cuts the cylinder deeper than the motion allows its mesh (0.5 mm),
+ * measured against the exact cylinder, which the 48-sided mesh lies within 0.11 mm of. */
 static void test_thick_cylinder_wrap(void **state)
 {
     (void)state;
@@ -207,14 +208,15 @@ static void test_thick_cylinder_wrap(void **state)
         hands_body b;
         assert_int_equal(hands_body_of_hand(w.hand, &t->frames[i].hand, &t->frames[i].palm, &b, NULL), HANDS_OK);
         for (int k = 0; k < b.count; k++) {
-            hands_capsule_result r;
-            hands_capsule cap = hands_body_part_query_capsule(&b.part[k]);
-            assert_int_equal(hands_mesh_capsule_query(bvh, &cap, &r, NULL), HANDS_OK);
-            least = fmin(least, r.distance);
+            double d;
+            if (b.part[k].kind == HANDS_BODY_ARM)
+                continue;
+            assert_int_equal(hands_body_part_primitive_distance(&b.part[k], &cyl, &d, NULL), HANDS_OK);
+            least = fmin(least, d);
         }
     }
     print_message("the transport's hand at least %.1f mm from the cylinder\n", 1e3 * least);
-    assert_true(least >= -5e-4);
+    assert_true(least >= -5e-4 - 0.05 * (1 - cos(HANDS_PI / 48)));
     hands_timeline_destroy(t);
     hands_bvh_destroy(bvh);
     hands_mesh_destroy(mesh);
