@@ -4,8 +4,9 @@ three.js loads one clip of the report's duration; three.js reads the BVH back wi
 timeline's frame count; the contacts at the end touch the surface (within 0.5 mm) and no link is
 deeper than 0.5 mm; every hand angle inside the model's limits and every arm posture inside the
 arm's (`hands arm-fk`); the thumb-finger aperture peaks within 55-80% of the transport, 1-4 cm
-wider than the contact distance; Blender imports the block's files. An unreachable object exits
-1 and writes nothing. Run: python3 tests/e2e/test_grasp.py PATH/TO/hands"""
+wider than the contact distance; Blender imports the block's files. With --validate: the demo
+mug and thick cylinders (6-10 cm, power wraps) hold in all six directions, force closure. An
+unreachable object exits 1 and writes nothing. Run: python3 tests/e2e/test_grasp.py PATH/TO/hands"""
 import json
 import math
 import os
@@ -228,6 +229,20 @@ if rc == 0:
     check(v['stable'] and all(d['ok'] for d in v['directions']), f'demo mug: stable in all six directions ({dirs})')
     check(v['force_closure'] and v['q1'] > 0 and v['max_penetration'] <= 5e-4,
           f"demo mug: force closure, Q1 {v['q1']:.3f}, penetration {1e3 * v['max_penetration']:.2f} mm")
+
+# thick cylinders (6, 8 and 10 cm across, 3 radii tall, at the scenes' 1000 kg/m^3: 0.25-1.2 kg) are
+# taken by a power wrap, which holds them in all six directions, force closure
+for r in (0.03, 0.04, 0.05):
+    rep = os.path.join(tmp, f'thick-{r}.json')
+    rc, _, err = run('grasp', scene(f'thick-{r}', 'cylinder', {'r': r, 'h': 3 * r}), '--validate', '--json', rep,
+                     '--quiet', timeout=300)
+    check(rc == 0, f'cylinder r {r}: exit 0 ({err.strip()[-200:]})')
+    if rc == 0:
+        got = json.load(open(rep))
+        v = got['validation']
+        check(got['plan']['mode'] == 'power' and v['stable'] and v['force_closure'] and v['max_penetration'] <= 5e-4,
+              f"cylinder r {r}: a power wrap, stable, force closure ({got['plan']['mode']}, "
+              f"{sum(d['ok'] for d in v['directions'])} of 6, Q1 {v['q1']:.3f})")
 
 # unreachable: exit 1, a message naming the tests, no file written
 far = scene('far', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}, pose={'position': [1.6, 0, 0.03]})
