@@ -211,6 +211,7 @@ static cJSON *json_candidate(const hands_plan_part *parts, const hands_candidate
         cJSON_AddStringToObject(o, "structure", hands_structure_name(c->structure));
         cJSON_AddNumberToObject(o, "roll", c->roll);
         cJSON_AddItemToObject(o, "thumb_turn", isfinite(c->thumb_turn) ? cJSON_CreateNumber(c->thumb_turn) : cJSON_CreateNull());
+        cJSON_AddBoolToObject(o, "tripod", c->tripod);
     } else {
         cJSON_AddNullToObject(o, "cost");
         cJSON_AddNullToObject(o, "wrist");

@@ -145,6 +145,9 @@ typedef struct hands_candidate {
     double roll;                /* rad: the turn about the pinch line (right-handed) that took
                                    `palm` to the palm side of the pose that passed (0 until
                                    tests 5-6 ran) */
+    bool tripod;                /* the small tripod's preshape (hands_plan_preshape_tripod): a
+                                   round object narrower than two breadths, which a pinch
+                                   would hold by two point contacts */
     double thumb_turn;          /* rad: a power wrap's thumb on a cylinder's or cone's side, its
                                    place turned about the axis from the side facing the wrist
                                    toward the palm (< 0: away), as the wrap put it; 0 on a
@@ -326,6 +329,9 @@ typedef struct hands_structure_choice {
     int max_fingers;           /* fingers (besides the thumb) the surface's free length allows */
     unsigned spread_ok;        /* HANDS_FINGER_BIT_* of the fingers whose maximum spread covers
                                   the distance between the contact surfaces */
+    bool small_tripod;         /* the object is narrower than two breadths both across the fingers
+                                  and between the surfaces: three-TIM is valid (forced), as the
+                                  small tripod (hands_plan_preshape_tripod), not chosen here */
 } hands_structure_choice;
 
 /* The hand structure for a grasp whose finger-side surface has `free_length` (m) across the
@@ -353,7 +359,8 @@ typedef struct hands_preshape {
     double aperture;             /* m between the two pads' surfaces (tip distance less both
                                     distal radii) */
     double t;                    /* where on the path: -2 the widest (the maximum spread's
-                                    posture), -1 flat, 0 rest, 1 the relaxed pinch */
+                                    posture), -1 flat, 0 rest, 1 the relaxed pinch; 2 for the
+                                    small tripod's (hands_plan_preshape_tripod) */
 } hands_preshape;
 
 /* The preshape of a structure opened to `aperture` (m: the contact surfaces' distance plus a
@@ -366,6 +373,20 @@ typedef struct hands_preshape {
  * widest posture opens; HANDS_ERR_INVALID_ARGUMENT for bad input. No allocation. */
 hands_status hands_plan_preshape(const hands_hand_model *model, const hands_system_postures *sys, hands_structure s,
                                  double aperture, hands_preshape *out, hands_error *err);
+
+/* The small tripod's preshape (three-TIM on an object narrower than two finger breadths): index
+ * and middle finger each from its relaxed pinch with the thumb toward the posture of their
+ * maximum spread (hands_hand_max_spread_posture) by one fraction s in [0, 1], their abduction
+ * kept at the pinch's so that they stay side by side; the thumb the mean of the two paths'
+ * thumbs, so that it opposes the two together. `aperture` (m) is from the thumb's pad to the
+ * middle of the two fingers' pads (tips' distance less the thumb's and the index's distal
+ * radii), found by bisection on s to 1e-9; out->finger_tip is that middle, out->t is 2 (the
+ * tripod's own path). The one-finger preshape's thumb meets the index from its radial side at
+ * these apertures, so thumb, index and middle lie along one line and the middle never touches a
+ * small object; here they form a triangle about it. HANDS_ERR_UNREACHABLE when even the widest
+ * opens less than aperture; HANDS_ERR_INVALID_ARGUMENT for bad input. No allocation. */
+hands_status hands_plan_preshape_tripod(const hands_hand_model *model, const hands_system_postures *sys,
+                                        double aperture, hands_preshape *out, hands_error *err);
 
 /* A preshape hooked: each finger of structure s with its MCP flexion extended by `hook` (rad, in
  * [0, 1]) and its PIP flexed as much (the DIP following by the hand's coupling), within the

@@ -382,10 +382,12 @@ static unsigned closing_target(const build *b, hands_hand_state *to)
             aim(b, HANDS_THUMB, core_point(&b->in->parts[b->c->part].primitive, dp.tip), to);
         return 0x1f;
     }
+    bool tripod = b->c->tripod;
     aim(b, HANDS_THUMB, b->c->finger_point, to);
-    aim(b, p->pinch_finger, b->c->thumb_point, to);
+    if (!tripod)
+        aim(b, p->pinch_finger, b->c->thumb_point, to);
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
-        if (!(digits & (1u << f)) || f == (int)p->pinch_finger)
+        if (!(digits & (1u << f)) || (f == (int)p->pinch_finger && !tripod))
             continue;
         hands_digit_pose dp;
         int o = hands_finger_offset((hands_finger)f);
@@ -405,7 +407,12 @@ static unsigned closing_target(const build *b, hands_hand_state *to)
         } else {
             in = v3_normalize_or(v3_sub(near, dp.tip), v3_neg(b->c->pinch));
         }
-        aim(b, f, v3_madd(near, in, 0.02), to);
+        if (tripod) { /* the small tripod's pair: each along the pinch line, through to the thumb's side */
+            v3 u = v3_normalize_or(v3_sub(b->c->thumb_point, b->c->finger_point), v3_neg(b->c->pinch));
+            aim(b, f, v3_madd(dp.tip, u, v3_dot(v3_sub(b->c->thumb_point, dp.tip), u)), to);
+        } else {
+            aim(b, f, v3_madd(near, in, 0.02), to);
+        }
     }
     return digits;
 }

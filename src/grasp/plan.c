@@ -126,7 +126,7 @@ static void settle_fingers(const hands_plan_input *in, const hands_system_postur
 {
     unsigned bits = hands_structure_fingers(st) & ~HANDS_FINGER_BIT_THUMB;
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
-        if (!(bits & (1u << f)) || f == (int)pre->pinch_finger)
+        if (!(bits & (1u << f)) || f == (int)pre->pinch_finger || pre->t == 2) /* a tripod's stays by the index */
             continue;
         hands_finger g = (hands_finger)f;
         int o = hands_finger_offset(g);
@@ -245,6 +245,7 @@ typedef struct preshape_cache {
     int count;
     struct {
         hands_structure s;
+        int tripod;                     /* hands_plan_preshape_tripod's, not hands_plan_preshape's */
         double aperture;
         hands_status st;
         hands_preshape pre;
@@ -257,26 +258,29 @@ typedef struct preshape_cache {
 } preshape_cache;
 
 /* The cache entry of a preshape, -1 if none. */
-static int cache_find(const preshape_cache *pc, hands_structure s, double aperture)
+static int cache_find(const preshape_cache *pc, hands_structure s, int tripod, double aperture)
 {
     for (int i = 0; i < pc->count; i++)
-        if (pc->e[i].s == s && pc->e[i].aperture == aperture)
+        if (pc->e[i].s == s && pc->e[i].tripod == tripod && pc->e[i].aperture == aperture)
             return i;
     return -1;
 }
 
+/* The preshape of structure s at aperture, or the small tripod's (tripod: s is three-TIM). */
 static hands_status preshape(preshape_cache *pc, const hands_plan_input *in, const hands_system_postures *sys,
-                             hands_structure s, double aperture, hands_preshape *out)
+                             hands_structure s, int tripod, double aperture, hands_preshape *out)
 {
-    int i = cache_find(pc, s, aperture);
+    int i = cache_find(pc, s, tripod, aperture);
     if (i >= 0) {
         *out = pc->e[i].pre;
         return pc->e[i].st;
     }
-    hands_status st = hands_plan_preshape(in->hand, sys, s, aperture, out, NULL);
+    hands_status st = tripod ? hands_plan_preshape_tripod(in->hand, sys, aperture, out, NULL)
+                             : hands_plan_preshape(in->hand, sys, s, aperture, out, NULL);
     if (pc->count < CACHE) {
         int k = pc->count++;
-        pc->e[k].s = s, pc->e[k].aperture = aperture, pc->e[k].st = st, pc->e[k].pre = *out, pc->e[k].aimed = 0;
+        pc->e[k].s = s, pc->e[k].tripod = tripod, pc->e[k].aperture = aperture, pc->e[k].st = st, pc->e[k].pre = *out;
+        pc->e[k].aimed = 0;
     }
     return st;
 }
@@ -311,8 +315,18 @@ static hands_status prepare(context *x, hands_candidate *c, hands_error *err)
     }
     hands_structure forced = x->o->structure;
     c->structure = forced != HANDS_STRUCTURE_AUTO && (sc.valid & (1u << forced)) ? forced : sc.structure;
+    /* a round object narrower than two breadths: the small tripod, where a one-finger pinch would
+     * hold it by two point contacts, never force closure (a cone's sides wedge it out of three:
+     * the generated 2 and 4 cm cones held by a pinch, not by the tripod) */
+    hands_primitive_type type = x->in->parts[c->part].primitive.type;
+    c->tripod = sc.small_tripod && x->mode != HANDS_GRASP_MODE_POWER &&
+                (type == HANDS_PRIMITIVE_SPHERE || type == HANDS_PRIMITIVE_CYLINDER) &&
+                (forced == HANDS_STRUCTURE_AUTO ? sc.structure == HANDS_STRUCTURE_PINCH_TI
+                                                : c->structure == HANDS_STRUCTURE_THREE_TIM);
+    if (c->tripod)
+        c->structure = HANDS_STRUCTURE_THREE_TIM;
     hands_preshape pre;
-    if (preshape(&x->cache, x->in, x->sys, c->structure, c->gap + x->o->clearance, &pre) != HANDS_OK) {
+    if (preshape(&x->cache, x->in, x->sys, c->structure, c->tripod, c->gap + x->o->clearance, &pre) != HANDS_OK) {
         unsigned bits = hands_structure_fingers(c->structure) & ~HANDS_FINGER_BIT_THUMB;
         hands_finger pf = HANDS_INDEX;
         while (pf < HANDS_LITTLE && !(bits & (1u << pf)))
@@ -371,7 +385,7 @@ static v3 finger_middle(const context *x, const hands_candidate *c, const hands_
 {
     unsigned bits = hands_structure_fingers(c->structure) & ~HANDS_FINGER_BIT_THUMB;
     v3 sum = v3_make(0, 0, 0), pinch = sum;
-    if (x->mode == HANDS_GRASP_MODE_POWER || x->o->oppose_pinch_finger)
+    if (x->mode == HANDS_GRASP_MODE_POWER || x->o->oppose_pinch_finger || c->tripod) /* a tripod's thumb opposes the pair */
         return sum;
     int n = 0;
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
@@ -403,7 +417,7 @@ static void center_fingers(const hands_candidate *c, v3 middle, v3 side, hands_t
 static void reaim_thumb(context *x, const hands_candidate *c, double aperture, int hooked, const hands_transform *before,
                         const hands_transform *after, hands_preshape *pre)
 {
-    int slot = cache_find(&x->cache, c->structure, aperture), key = 1 + (int)x->mode + HANDS_GRASP_MODE_COUNT * hooked;
+    int slot = cache_find(&x->cache, c->structure, c->tripod, aperture), key = 1 + (int)x->mode + HANDS_GRASP_MODE_COUNT * hooked;
     if (slot >= 0 && x->cache.e[slot].aimed == key) {
         memcpy(pre->state.q, x->cache.e[slot].thumb, sizeof x->cache.e[slot].thumb);
         return;
@@ -494,7 +508,7 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
     for (int k = 1; k <= widths + hooks; k++) {
         int hooked = k > widths, width = hooked ? k - widths : k;
         double aperture = c->gap + width * x->o->clearance;
-        if (preshape(&x->cache, in, x->sys, c->structure, aperture, pre) != HANDS_OK ||
+        if (preshape(&x->cache, in, x->sys, c->structure, c->tripod, aperture, pre) != HANDS_OK ||
             (hooked && hands_plan_preshape_hook(in->hand, pre, c->structure, HOOK, pre, NULL) != HANDS_OK))
             break;
         v3 middle = finger_middle(x, c, pre);
@@ -715,6 +729,7 @@ static hands_status plan_in_mode(context *x, hands_grasp_mode mode, const unsign
         c->status = HANDS_CANDIDATE_FEASIBLE, c->rejected_by = HANDS_TEST_NONE;
         c->numbers[0] = c->numbers[1] = c->numbers[2] = 1;
         c->cost = INFINITY, c->rank = -1, c->structure = HANDS_STRUCTURE_AUTO, c->roll = 0, c->thumb_turn = NAN;
+        c->tripod = false;
         hands_status st = prepare(x, c, err);
         if (st != HANDS_OK)
             return st;

@@ -27,7 +27,7 @@ hands_status hands_plan_structure(const hands_hand_model *model, double free_len
                            free_length, gap);
     const hands_hand_spec *sp = hands_hand_model_spec(model);
     double w = 0;
-    hands_structure_choice c = {HANDS_STRUCTURE_AUTO, 0, 0, 0};
+    hands_structure_choice c = {HANDS_STRUCTURE_AUTO, 0, 0, 0, false};
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
         w += 0.5 * sp->digit[f].radius[2]; /* mean of 2 r over four fingers */
         if (hands_hand_max_spread(model, (hands_finger)f) >= gap)
@@ -43,12 +43,18 @@ hands_status hands_plan_structure(const hands_hand_model *model, double free_len
     double pitch = fabs(sp->digit[HANDS_INDEX].base.pos.y - sp->digit[HANDS_LITTLE].base.pos.y) / 3;
     double fanned = floor((free_length - w) / pitch + 1e-9) + 1, tripod = fmin(2, floor(free_length / w + 1e-9));
     c.max_fingers = (int)fmin(4, fmax(1, fmax(fanned, tripod)));
+    c.small_tripod = free_length < 2 * w && gap < 2 * w;
     int best_count = 0, best_sum = 0;
     for (int s = 0; s < HANDS_STRUCTURE_COUNT; s++) {
         unsigned bits = hands_structure_fingers((hands_structure)s) & ~HANDS_FINGER_BIT_THUMB;
         int n, sum = finger_sum(bits, &n);
-        if (n > c.max_fingers || (bits & ~c.spread_ok))
+        if (bits & ~c.spread_ok)
             continue;
+        if (n > c.max_fingers) { /* the small tripod is valid, but a forced choice */
+            if (c.small_tripod && s == HANDS_STRUCTURE_THREE_TIM)
+                c.valid |= 1u << s;
+            continue;
+        }
         c.valid |= 1u << s;
         if (n > best_count || (n == best_count && sum < best_sum))
             best_count = n, best_sum = sum, c.structure = (hands_structure)s;
@@ -169,6 +175,69 @@ hands_status hands_plan_preshape(const hands_hand_model *model, const hands_syst
             along_path(model, sys, (hands_finger)f, p.t, &p.state);
     along_path(model, sys, pf, p.t, &p.state);
     p.aperture = aperture_of(model, pf, &p.state, &p.thumb_tip, &p.finger_tip);
+    *out = p;
+    return HANDS_OK;
+}
+
+/* The small tripod at s in [0, 1] (hands_plan_preshape_tripod). */
+static void tripod_at(const hands_hand_model *m, const hands_system_postures *sys, double s, hands_hand_state *st)
+{
+    double thumb[2][HANDS_THUMB_DOF];
+    for (int k = 0; k < 2; k++) {
+        hands_finger f = k ? HANDS_MIDDLE : HANDS_INDEX;
+        double wide_t[HANDS_THUMB_DOF], wide_f[HANDS_FINGER_DOF];
+        hands_hand_max_spread_posture(m, f, wide_t, wide_f);
+        const double *pinch = sys->posture[hands_pinch_posture(f)].q, *pf = pinch + hands_finger_offset(f);
+        for (int j = 0; j < HANDS_THUMB_DOF; j++)
+            thumb[k][j] = pinch[j] + s * (wide_t[j] - pinch[j]);
+        for (int j = 0; j < HANDS_FINGER_DOF; j++) /* the abduction stays: side by side */
+            st->q[hands_finger_offset(f) + j] = j == 0 ? pf[j] : pf[j] + s * (wide_f[j] - pf[j]);
+    }
+    for (int j = 0; j < HANDS_THUMB_DOF; j++)
+        st->q[j] = 0.5 * (thumb[0][j] + thumb[1][j]);
+}
+
+/* The thumb's pad to the middle of the index's and the middle finger's pads. */
+static double tripod_aperture(const hands_hand_model *m, const hands_hand_state *st, v3 *thumb, v3 *middle)
+{
+    hands_digit_pose a, b, c;
+    hands_digit_fk(m, HANDS_THUMB, st->q, NULL, &a, NULL);
+    hands_digit_fk(m, HANDS_INDEX, st->q + hands_finger_offset(HANDS_INDEX), NULL, &b, NULL);
+    hands_digit_fk(m, HANDS_MIDDLE, st->q + hands_finger_offset(HANDS_MIDDLE), NULL, &c, NULL);
+    const hands_hand_spec *sp = hands_hand_model_spec(m);
+    *thumb = a.tip, *middle = v3_lerp(b.tip, c.tip, 0.5);
+    return v3_dist(*thumb, *middle) - sp->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1] -
+           sp->digit[HANDS_INDEX].radius[HANDS_FINGER_DOF - 1];
+}
+
+hands_status hands_plan_preshape_tripod(const hands_hand_model *model, const hands_system_postures *sys,
+                                        double aperture, hands_preshape *out, hands_error *err)
+{
+    if (!model || !sys || !out || !isfinite(aperture) || aperture < 0)
+        return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "tripod: NULL argument or aperture %g m", aperture);
+    hands_preshape p;
+    memset(&p, 0, sizeof p);
+    p.pinch_finger = HANDS_INDEX;
+    p.state = sys->posture[HANDS_POSTURE_REST];
+    for (int f = HANDS_RING; f < HANDS_FINGER_COUNT; f++) /* out of the way */
+        memcpy(p.state.q + hands_finger_offset((hands_finger)f),
+               sys->posture[HANDS_POSTURE_FIST].q + hands_finger_offset((hands_finger)f), HANDS_FINGER_DOF * sizeof(double));
+    tripod_at(model, sys, 1, &p.state);
+    double widest = tripod_aperture(model, &p.state, &p.thumb_tip, &p.finger_tip);
+    if (widest < aperture)
+        return hands__fail(err, HANDS_ERR_UNREACHABLE, "tripod: it opens %.3f m at most, not %.3f m", widest, aperture);
+    double lo = 0, hi = 1; /* the aperture grows from lo to hi */
+    for (int i = 0; i < 40 && hi - lo > 1e-9; i++) {
+        double mid = 0.5 * (lo + hi);
+        tripod_at(model, sys, mid, &p.state);
+        if (tripod_aperture(model, &p.state, &p.thumb_tip, &p.finger_tip) > aperture)
+            hi = mid;
+        else
+            lo = mid;
+    }
+    tripod_at(model, sys, hi, &p.state);
+    p.aperture = tripod_aperture(model, &p.state, &p.thumb_tip, &p.finger_tip);
+    p.t = 2;
     *out = p;
     return HANDS_OK;
 }

@@ -5,7 +5,8 @@ timeline's frame count; the contacts at the end touch the surface (within 0.5 mm
 deeper than 0.5 mm; every hand angle inside the model's limits and every arm posture inside the
 arm's (`hands arm-fk`); the thumb-finger aperture peaks within 55-80% of the transport, 1-4 cm
 wider than the contact distance; Blender imports the block's files. With --validate: the demo
-mug and thick cylinders (6-10 cm, power wraps) hold in all six directions, force closure. An
+mug, a 2 cm ball (the small tripod) and thick cylinders (6-10 cm, power wraps) hold in all six
+directions, force closure. An
 unreachable object exits 1 and writes nothing. Run: python3 tests/e2e/test_grasp.py PATH/TO/hands"""
 import json
 import math
@@ -229,6 +230,19 @@ if rc == 0:
     check(v['stable'] and all(d['ok'] for d in v['directions']), f'demo mug: stable in all six directions ({dirs})')
     check(v['force_closure'] and v['q1'] > 0 and v['max_penetration'] <= 5e-4,
           f"demo mug: force closure, Q1 {v['q1']:.3f}, penetration {1e3 * v['max_penetration']:.2f} mm")
+
+# a 2 cm ball: the small tripod (thumb, index and middle around it), force closure where a
+# pinch's two point contacts never are
+rep = os.path.join(tmp, 'marble.json')
+rc, _, err = run('grasp', scene('marble', 'sphere', {'r': 0.01}), '--validate', '--json', rep, '--quiet', timeout=300)
+check(rc == 0, f'2 cm ball: exit 0 ({err.strip()[-200:]})')
+if rc == 0:
+    got = json.load(open(rep))
+    v, chosen = got['validation'], got['plan']['candidates'][got['plan']['chosen']]
+    digits = sorted({c['digit'] for c in got['contacts']})
+    check(chosen.get('tripod') is True and got['plan']['structure'] == 'three-TIM' and
+          digits == ['index', 'middle', 'thumb'], f'2 cm ball: the small tripod, three digits touching ({digits})')
+    check(v['stable'] and v['force_closure'] and v['q1'] > 0, f"2 cm ball: stable, force closure (Q1 {v['q1']:.3f})")
 
 # thick cylinders (6, 8 and 10 cm across, 3 radii tall, at the scenes' 1000 kg/m^3: 0.25-1.2 kg) are
 # taken by a power wrap, which holds them in all six directions, force closure

@@ -430,6 +430,58 @@ static void test_power_wrap_of_a_short_cylinder(void **state)
     free_world(&w);
 }
 
+/* Small round objects on the table (2 cm across): a ball and a standing cylinder are taken by
+ * the small tripod (three-TIM, the candidate's tripod flag, the preshape's path 2), a cone by the
+ * plain pinch; the tripod's middle finger keeps the preshape's place beside the index (no
+ * settling); a 4 cm ball is no small object. */
+static void test_small_tripod(void **state)
+{
+    (void)state;
+    const struct {
+        hands_primitive p;
+        bool tripod;
+    } cases[] = {
+        {{HANDS_PRIMITIVE_SPHERE, {0.01, 0, 0}, xform_make(quat_identity(), v3_make(0.25, -0.15, 0.01))}, true},
+        {{HANDS_PRIMITIVE_CYLINDER, {0.01, 0.04, 0}, xform_make(quat_identity(), v3_make(0.25, -0.15, 0.02))}, true},
+        {{HANDS_PRIMITIVE_CONE, {0.01, 0.02, 0}, xform_make(quat_identity(), v3_make(0.25, -0.15, 0.01))}, false},
+        {{HANDS_PRIMITIVE_SPHERE, {0.02, 0, 0}, xform_make(quat_identity(), v3_make(0.25, -0.15, 0.02))}, false},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        world w;
+        make_world(&w, cases[k].p.pose.pos, v3_make(0.02, 0.02, 0.02));
+        hands_arm_pose start;
+        double q[HANDS_ARM_JOINTS];
+        hands_arm_default_rest(q);
+        assert_int_equal(hands_arm_fk(w.arm, q, &start, NULL), HANDS_OK);
+        assert_int_equal(hands_plan_part_make("whole", &cases[k].p, 0, cases[k].p.pose.pos, true, &w.table, NULL, 0,
+                                              start.shoulder, NULL, &w.part, NULL),
+                         HANDS_OK);
+        hands_plan_options o = hands_plan_options_defaults();
+        o.mode = HANDS_GRASP_MODE_PALMAR;
+        static hands_plan p;
+        hands_error e = {0};
+        hands_status st = hands_plan_make(&w.in, &o, w.ws, &p, &e);
+        print_message("case %zu: %s %s\n", k, st == HANDS_OK ? hands_structure_name(p.structure) : e.message,
+                      st == HANDS_OK && p.candidates[p.chosen].tripod ? "tripod" : "");
+        assert_int_equal(st, HANDS_OK);
+        const hands_candidate *c = &p.candidates[p.chosen];
+        assert_int_equal(c->tripod, cases[k].tripod);
+        if (cases[k].tripod) {
+            assert_int_equal(p.structure, HANDS_STRUCTURE_THREE_TIM);
+            hands_preshape pre;
+            static hands_system_postures sys;
+            assert_int_equal(hands_system_postures_compute(w.hand, &sys, NULL), HANDS_OK);
+            /* the middle finger as the tripod's preshape has it at some aperture: its pinch's abduction */
+            int o3 = hands_finger_offset(HANDS_MIDDLE);
+            assert_int_equal(hands_plan_preshape_tripod(w.hand, &sys, 0.035, &pre, NULL), HANDS_OK);
+            assert_near(p.preshape.q[o3], pre.state.q[o3], 1e-12);
+        } else if (cases[k].p.type == HANDS_PRIMITIVE_CONE) {
+            assert_int_equal(p.structure, HANDS_STRUCTURE_PINCH_TI);
+        }
+        free_world(&w);
+    }
+}
+
 /* The structure's other fingers (4.4.4) move from rest toward their relaxed pinch until they
  * touch: in the chosen pinch of a block each ends a fifth of the clearance (plan.h: the margin
  * the closing keeps) from the block or the table, within 2 mm more (the bisection), or at its
@@ -498,6 +550,7 @@ int main(void)
         cmocka_unit_test(test_forced_structure),
         cmocka_unit_test(test_power_by_weight),
         cmocka_unit_test(test_power_wrap_of_a_short_cylinder),
+        cmocka_unit_test(test_small_tripod),
         cmocka_unit_test(test_other_fingers_touch),
         cmocka_unit_test(test_no_allocation),
     };

@@ -77,6 +77,78 @@ static void test_structure_tripod(void **state)
     hands_hand_model_destroy(m);
 }
 
+/* The small tripod: an object narrower than two breadths both ways (a 2 cm ball: its free
+ * length a quarter round, pi r / 2) may be taken by three-TIM, forced, while the choice stays
+ * the pinch; a 4 cm gap is no small object. */
+static void test_structure_small_tripod(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    double w = finger_breadth(m);
+    hands_structure_choice c;
+    assert_int_equal(hands_plan_structure(m, HANDS_PI * 0.01 / 2, 0.02, HANDS_STRUCTURE_AUTO, &c, NULL), HANDS_OK);
+    assert_true(HANDS_PI * 0.01 / 2 < 2 * w && 0.02 < 2 * w);
+    assert_true(c.small_tripod);
+    assert_int_equal(c.structure, HANDS_STRUCTURE_PINCH_TI);
+    assert_true(c.valid & (1u << HANDS_STRUCTURE_THREE_TIM));
+    assert_false(c.valid & (1u << HANDS_STRUCTURE_FOUR_TIMR));
+    assert_int_equal(hands_plan_structure(m, HANDS_PI * 0.01 / 2, 0.02, HANDS_STRUCTURE_THREE_TIM, &c, NULL), HANDS_OK);
+    assert_int_equal(c.structure, HANDS_STRUCTURE_THREE_TIM);
+    assert_int_equal(hands_plan_structure(m, HANDS_PI * 0.01 / 2, 2 * w + 0.001, HANDS_STRUCTURE_AUTO, &c, NULL), HANDS_OK);
+    assert_false(c.small_tripod);
+    assert_false(c.valid & (1u << HANDS_STRUCTURE_THREE_TIM));
+    hands_hand_model_destroy(m);
+}
+
+/* The small tripod's preshape, measured here by the digits' forward kinematics: the aperture
+ * from the thumb's pad to the middle of the two fingers' pads is the one asked for; index and
+ * middle keep their pinch postures' abduction; the thumb opposes the pair: the line from its
+ * tip to their middle runs across the row from the index's tip to the middle's, not along it
+ * (the one-finger preshape at the same aperture, for contrast, has it nearer the row); too wide
+ * is unreachable. */
+static void test_preshape_tripod(void **state)
+{
+    (void)state;
+    hands_hand_model *m = test_hand_model(HANDS_RIGHT);
+    static hands_system_postures sys;
+    assert_int_equal(hands_system_postures_compute(m, &sys, NULL), HANDS_OK);
+    const hands_hand_spec *sp = hands_hand_model_spec(m);
+    for (double aperture = 0.035; aperture <= 0.0651; aperture += 0.015) {
+        hands_preshape p, plain;
+        assert_no_allocation(assert_int_equal(hands_plan_preshape_tripod(m, &sys, aperture, &p, NULL), HANDS_OK));
+        hands_digit_pose t, i, mid;
+        assert_int_equal(hands_digit_fk(m, HANDS_THUMB, p.state.q, NULL, &t, NULL), HANDS_OK);
+        assert_int_equal(hands_digit_fk(m, HANDS_INDEX, p.state.q + hands_finger_offset(HANDS_INDEX), NULL, &i, NULL), HANDS_OK);
+        assert_int_equal(hands_digit_fk(m, HANDS_MIDDLE, p.state.q + hands_finger_offset(HANDS_MIDDLE), NULL, &mid, NULL),
+                         HANDS_OK);
+        v3 between = v3_lerp(i.tip, mid.tip, 0.5);
+        double got = v3_dist(t.tip, between) - sp->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1] -
+                     sp->digit[HANDS_INDEX].radius[HANDS_FINGER_DOF - 1];
+        assert_near(got, aperture, 1e-6);
+        assert_true(test_dist(p.finger_tip, between) < 1e-12 && test_dist(p.thumb_tip, t.tip) < 1e-12);
+        assert_true(p.t == 2 && p.pinch_finger == HANDS_INDEX);
+        for (int f = HANDS_INDEX; f <= HANDS_MIDDLE; f++)
+            assert_near(p.state.q[hands_finger_offset((hands_finger)f)],
+                        sys.posture[hands_pinch_posture((hands_finger)f)].q[hands_finger_offset((hands_finger)f)], 1e-12);
+        v3 row = v3_normalize_or(v3_sub(mid.tip, i.tip), v3_make(0, 0, 0));
+        double along = fabs(v3_dot(v3_normalize_or(v3_sub(between, t.tip), row), row));
+        assert_int_equal(hands_plan_preshape(m, &sys, HANDS_STRUCTURE_THREE_TIM, aperture, &plain, NULL), HANDS_OK);
+        hands_digit_pose pt, pi_, pm;
+        hands_digit_fk(m, HANDS_THUMB, plain.state.q, NULL, &pt, NULL);
+        hands_digit_fk(m, HANDS_INDEX, plain.state.q + hands_finger_offset(HANDS_INDEX), NULL, &pi_, NULL);
+        hands_digit_fk(m, HANDS_MIDDLE, plain.state.q + hands_finger_offset(HANDS_MIDDLE), NULL, &pm, NULL);
+        v3 prow = v3_normalize_or(v3_sub(pm.tip, pi_.tip), v3_make(0, 0, 0));
+        double plain_along = fabs(v3_dot(v3_normalize_or(v3_sub(v3_lerp(pi_.tip, pm.tip, 0.5), pt.tip), prow), prow));
+        print_message("aperture %.3f: the pinch line along the row %.2f (tripod) %.2f (plain)\n", aperture, along, plain_along);
+        assert_true(along < 0.5 && along < plain_along);
+    }
+    hands_preshape p;
+    hands_error e;
+    assert_int_equal(hands_plan_preshape_tripod(m, &sys, 0.5, &p, &e), HANDS_ERR_UNREACHABLE);
+    assert_int_equal(hands_plan_preshape_tripod(NULL, &sys, 0.04, &p, &e), HANDS_ERR_INVALID_ARGUMENT);
+    hands_hand_model_destroy(m);
+}
+
 /* A gap only the widest spreads cover: the fingers whose spread falls short drop out. */
 static void test_structure_by_spread(void **state)
 {
@@ -242,6 +314,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_structure_by_face_length),
         cmocka_unit_test(test_structure_tripod),
+        cmocka_unit_test(test_structure_small_tripod),
+        cmocka_unit_test(test_preshape_tripod),
         cmocka_unit_test(test_structure_by_spread),
         cmocka_unit_test(test_preshape_aperture),
         cmocka_unit_test(test_preshape_hook),
