@@ -343,9 +343,13 @@ typedef struct hands_structure_choice {
  * so on a flat face that short their pads overhang its edges a little), at least one and at
  * most four; only fingers whose maximum spread
  * (hands_hand_max_spread) covers gap; the most fingers, then the fingers closest to the thumb
- * (the least sum of finger numbers: TIM before TMR). forced (not HANDS_STRUCTURE_AUTO) is taken
- * when valid. HANDS_ERR_UNREACHABLE when no structure is valid; HANDS_ERR_INVALID_ARGUMENT for a
- * forced structure that is not valid here (the message lists the valid ones) or bad input. */
+ * (the least sum of finger numbers: TIM before TMR). An object narrower than two breadths both
+ * across the fingers and between the surfaces (free_length < 2 w and gap < 2 w) is a small one:
+ * three-TIM is valid too, as the small tripod (small_tripod; the planner takes it for balls and
+ * cylinders, hands_plan_preshape_tripod), but not the choice. forced (not HANDS_STRUCTURE_AUTO)
+ * is taken when valid. HANDS_ERR_UNREACHABLE when no structure is valid;
+ * HANDS_ERR_INVALID_ARGUMENT for a forced structure that is not valid here (the message lists the
+ * valid ones) or bad input. */
 hands_status hands_plan_structure(const hands_hand_model *model, double free_length, double gap, hands_structure forced,
                                   hands_structure_choice *out, hands_error *err);
 
