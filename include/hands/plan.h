@@ -305,7 +305,8 @@ double hands_structure_strength(hands_structure s, hands_grasp_mode mode, double
  * Test 6, on a pose that passed test 5: first the parts that will not move (the palm, the
  * thumb, the pinch finger, the metacarpals, the arm); then the structure's other fingers move
  * from rest toward their relaxed pinch until they come within clearance / 5 of the object or
- * the support (4.4.4; opened toward flat when they cut in at rest) and the whole hand is tested.
+ * the support (4.4.4; opened toward flat when they cut in at rest; a small tripod's middle finger
+ * stays beside the index, as its preshape has it) and the whole hand is tested.
  * Power: the wrap (hands_plan_wrap) at one clearance (it does not use the preshape); a side
  * wrap of a cylinder is centred on its height, every wrap lifted until the open hand keeps
  * clearance / 5 from a support plane, and its digits stop at that plane as at the object; the
