@@ -126,7 +126,7 @@ static void settle_fingers(const hands_plan_input *in, const hands_system_postur
 {
     unsigned bits = hands_structure_fingers(st) & ~HANDS_FINGER_BIT_THUMB;
     for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++) {
-        if (!(bits & (1u << f)) || f == (int)pre->pinch_finger || pre->t == 2) /* a tripod's stays by the index */
+        if (!(bits & (1u << f)) || f == (int)pre->pinch_finger)
             continue;
         hands_finger g = (hands_finger)f;
         int o = hands_finger_offset(g);
@@ -483,7 +483,8 @@ static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, const 
     if (aim->thumb) /* only now: most poses fail the tests before */
         reaim_thumb(x, c, aim->aperture, aim->hooked, &aim->placed, palm, placed);
     if (!power) {
-        settle_fingers(in, x->sys, c->structure, palm, 0.2 * x->o->clearance, placed);
+        if (!c->tripod) /* a small tripod's middle finger stays beside the index */
+            settle_fingers(in, x->sys, c->structure, palm, 0.2 * x->o->clearance, placed);
         return clear_pose(in, &placed->state, palm, q, 0, clear, st, err);
     }
     /* a wrap's thumb, whose place costs the most, only for a hand clear without it */

@@ -179,22 +179,30 @@ hands_status hands_plan_preshape(const hands_hand_model *model, const hands_syst
     return HANDS_OK;
 }
 
-/* The small tripod at s in [0, 1] (hands_plan_preshape_tripod). */
-static void tripod_at(const hands_hand_model *m, const hands_system_postures *sys, double s, hands_hand_state *st)
+/* The small tripod's ends (hands_plan_preshape_tripod) into st: s 0, the pinch postures
+ * (wide 0), or 1, the widest (wide 1); every angle is linear in s between them. */
+static void tripod_end(const hands_hand_model *m, const hands_system_postures *sys, int wide, hands_hand_state *st)
 {
     double thumb[2][HANDS_THUMB_DOF];
     for (int k = 0; k < 2; k++) {
         hands_finger f = k ? HANDS_MIDDLE : HANDS_INDEX;
-        double wide_t[HANDS_THUMB_DOF], wide_f[HANDS_FINGER_DOF];
-        hands_hand_max_spread_posture(m, f, wide_t, wide_f);
-        const double *pinch = sys->posture[hands_pinch_posture(f)].q, *pf = pinch + hands_finger_offset(f);
-        for (int j = 0; j < HANDS_THUMB_DOF; j++)
-            thumb[k][j] = pinch[j] + s * (wide_t[j] - pinch[j]);
-        for (int j = 0; j < HANDS_FINGER_DOF; j++) /* the abduction stays: side by side */
-            st->q[hands_finger_offset(f) + j] = j == 0 ? pf[j] : pf[j] + s * (wide_f[j] - pf[j]);
+        int o = hands_finger_offset(f);
+        const double *pinch = sys->posture[hands_pinch_posture(f)].q;
+        memcpy(thumb[k], pinch, sizeof thumb[k]);
+        memcpy(st->q + o, pinch + o, HANDS_FINGER_DOF * sizeof(double));
+        if (wide)
+            hands_hand_max_spread_posture(m, f, thumb[k], st->q + o);
+        st->q[o] = pinch[o]; /* the abduction stays: side by side */
     }
     for (int j = 0; j < HANDS_THUMB_DOF; j++)
         st->q[j] = 0.5 * (thumb[0][j] + thumb[1][j]);
+}
+
+/* The small tripod at s in [0, 1] between its ends. */
+static void tripod_at(const hands_hand_state *pinch, const hands_hand_state *wide, double s, hands_hand_state *st)
+{
+    for (int j = 0; j < HANDS_HAND_DOF; j++)
+        st->q[j] = pinch->q[j] + s * (wide->q[j] - pinch->q[j]);
 }
 
 /* The thumb's pad to the middle of the index's and the middle finger's pads. */
@@ -222,20 +230,22 @@ hands_status hands_plan_preshape_tripod(const hands_hand_model *model, const han
     for (int f = HANDS_RING; f < HANDS_FINGER_COUNT; f++) /* out of the way */
         memcpy(p.state.q + hands_finger_offset((hands_finger)f),
                sys->posture[HANDS_POSTURE_FIST].q + hands_finger_offset((hands_finger)f), HANDS_FINGER_DOF * sizeof(double));
-    tripod_at(model, sys, 1, &p.state);
-    double widest = tripod_aperture(model, &p.state, &p.thumb_tip, &p.finger_tip);
+    hands_hand_state pinch = p.state, wide = p.state;
+    tripod_end(model, sys, 0, &pinch);
+    tripod_end(model, sys, 1, &wide);
+    double widest = tripod_aperture(model, &wide, &p.thumb_tip, &p.finger_tip);
     if (widest < aperture)
         return hands__fail(err, HANDS_ERR_UNREACHABLE, "tripod: it opens %.3f m at most, not %.3f m", widest, aperture);
     double lo = 0, hi = 1; /* the aperture grows from lo to hi */
     for (int i = 0; i < 40 && hi - lo > 1e-9; i++) {
         double mid = 0.5 * (lo + hi);
-        tripod_at(model, sys, mid, &p.state);
+        tripod_at(&pinch, &wide, mid, &p.state);
         if (tripod_aperture(model, &p.state, &p.thumb_tip, &p.finger_tip) > aperture)
             hi = mid;
         else
             lo = mid;
     }
-    tripod_at(model, sys, hi, &p.state);
+    tripod_at(&pinch, &wide, hi, &p.state);
     p.aperture = tripod_aperture(model, &p.state, &p.thumb_tip, &p.finger_tip);
     p.t = 2;
     *out = p;
