@@ -218,6 +218,13 @@ static int side_frame_of(const hands_hand_model *model, const hands_primitive *p
     return n > 1e-6 ? 2 : 1;
 }
 
+/* The point of a side frame turned `turn` about the axis, `off` out from the surface. */
+static v3 side_point(const side_frame *f, double turn, double off)
+{
+    v3 dir = v3_add(v3_scale(f->wrist, cos(turn)), v3_scale(f->toward, sin(turn)));
+    return v3_madd(f->axis_point, dir, f->radius + off);
+}
+
 int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive *p, const hands_transform *palm_pose,
                             const hands_hand_state *state, double off, double turn, hands_vec3 *out)
 {
@@ -236,8 +243,7 @@ int hands__wrap_thumb_point(const hands_hand_model *model, const hands_primitive
                   : 0;
     if (got == 0 || (got == 1 && turn != 0))
         return 0;
-    v3 dir = v3_add(v3_scale(f.wrist, cos(turn)), v3_scale(f.toward, sin(turn)));
-    *out = v3_madd(f.axis_point, dir, f.radius + off);
+    *out = side_point(&f, turn, off);
     return 1;
 }
 
@@ -269,14 +275,16 @@ static int place_thumb(const hands_hand_model *model, const hands_primitive *tar
 {
     double r = hands_hand_model_spec(model)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
     double q[HANDS_THUMB_DOF], first[HANDS_THUMB_DOF];
-    side_frame f;
-    int round = target->type != HANDS_PRIMITIVE_SPHERE && side_frame_of(model, target, palm_pose, state, &f) == 2;
-    int turns = round ? (int)(sizeof THUMB_TURNS / sizeof THUMB_TURNS[0]) : 1;
+    side_frame f; /* a sphere's one point, else the side's frame once for every turn */
+    int frame = target->type == HANDS_PRIMITIVE_SPHERE ? 0 : side_frame_of(model, target, palm_pose, state, &f);
+    int turns = frame == 2 ? (int)(sizeof THUMB_TURNS / sizeof THUMB_TURNS[0]) : 1;
     int reached = 0;
     v3 at;
+    if (frame == 0 && !hands__wrap_thumb_point(model, target, palm_pose, state, r + keep, 0, &at))
+        return 0;
     for (int i = 0; i < turns; i++) {
-        if (!hands__wrap_thumb_point(model, target, palm_pose, state, r + keep, THUMB_TURNS[i], &at))
-            return 0;
+        if (frame > 0)
+            at = side_point(&f, THUMB_TURNS[i], r + keep);
         if (!thumb_to(model, palm_pose, at, state, q))
             continue;
         if (i == 0)
