@@ -468,13 +468,13 @@ static void test_small_tripod(void **state)
         assert_int_equal(c->tripod, cases[k].tripod);
         if (cases[k].tripod) {
             assert_int_equal(p.structure, HANDS_STRUCTURE_THREE_TIM);
-            hands_preshape pre;
             static hands_system_postures sys;
             assert_int_equal(hands_system_postures_compute(w.hand, &sys, NULL), HANDS_OK);
-            /* the middle finger as the tripod's preshape has it at some aperture: its pinch's abduction */
+            /* the middle finger not settled: its abduction still its pinch posture's (settling
+             * moves it from rest) */
             int o3 = hands_finger_offset(HANDS_MIDDLE);
-            assert_int_equal(hands_plan_preshape_tripod(w.hand, &sys, 0.035, &pre, NULL), HANDS_OK);
-            assert_near(p.preshape.q[o3], pre.state.q[o3], 1e-12);
+            assert_near(p.preshape.q[o3], sys.posture[HANDS_POSTURE_PINCH_TM].q[o3], 1e-12);
+            assert_true(fabs(sys.posture[HANDS_POSTURE_PINCH_TM].q[o3] - sys.posture[HANDS_POSTURE_REST].q[o3]) > 1e-3);
         } else if (cases[k].p.type == HANDS_PRIMITIVE_CONE) {
             assert_int_equal(p.structure, HANDS_STRUCTURE_PINCH_TI);
         }

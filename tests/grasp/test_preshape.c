@@ -100,6 +100,24 @@ static void test_structure_small_tripod(void **state)
     hands_hand_model_destroy(m);
 }
 
+/* The tips of thumb, index and middle finger of a hand state (palm frame). */
+static void three_tips(const hands_hand_model *m, const hands_hand_state *s, v3 *thumb, v3 *index, v3 *middle)
+{
+    hands_digit_pose a, b, c;
+    assert_int_equal(hands_digit_fk(m, HANDS_THUMB, s->q, NULL, &a, NULL), HANDS_OK);
+    assert_int_equal(hands_digit_fk(m, HANDS_INDEX, s->q + hands_finger_offset(HANDS_INDEX), NULL, &b, NULL), HANDS_OK);
+    assert_int_equal(hands_digit_fk(m, HANDS_MIDDLE, s->q + hands_finger_offset(HANDS_MIDDLE), NULL, &c, NULL), HANDS_OK);
+    *thumb = a.tip, *index = b.tip, *middle = c.tip;
+}
+
+/* |cos| of the angle between the line from the thumb's tip to the fingers' middle and the row
+ * from the index's tip to the middle's: 1 along the row, 0 across it. */
+static double row_cosine(v3 thumb, v3 index, v3 middle)
+{
+    v3 row = v3_normalize_or(v3_sub(middle, index), v3_make(0, 0, 0));
+    return fabs(v3_dot(v3_normalize_or(v3_sub(v3_lerp(index, middle, 0.5), thumb), row), row));
+}
+
 /* The small tripod's preshape, measured here by the digits' forward kinematics: the aperture
  * from the thumb's pad to the middle of the two fingers' pads is the one asked for; index and
  * middle keep their pinch postures' abduction; the thumb opposes the pair: the line from its
@@ -116,29 +134,21 @@ static void test_preshape_tripod(void **state)
     for (double aperture = 0.035; aperture <= 0.0651; aperture += 0.015) {
         hands_preshape p, plain;
         assert_no_allocation(assert_int_equal(hands_plan_preshape_tripod(m, &sys, aperture, &p, NULL), HANDS_OK));
-        hands_digit_pose t, i, mid;
-        assert_int_equal(hands_digit_fk(m, HANDS_THUMB, p.state.q, NULL, &t, NULL), HANDS_OK);
-        assert_int_equal(hands_digit_fk(m, HANDS_INDEX, p.state.q + hands_finger_offset(HANDS_INDEX), NULL, &i, NULL), HANDS_OK);
-        assert_int_equal(hands_digit_fk(m, HANDS_MIDDLE, p.state.q + hands_finger_offset(HANDS_MIDDLE), NULL, &mid, NULL),
-                         HANDS_OK);
-        v3 between = v3_lerp(i.tip, mid.tip, 0.5);
-        double got = v3_dist(t.tip, between) - sp->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1] -
+        v3 t, i, mid;
+        three_tips(m, &p.state, &t, &i, &mid);
+        v3 between = v3_lerp(i, mid, 0.5);
+        double got = v3_dist(t, between) - sp->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1] -
                      sp->digit[HANDS_INDEX].radius[HANDS_FINGER_DOF - 1];
         assert_near(got, aperture, 1e-6);
-        assert_true(test_dist(p.finger_tip, between) < 1e-12 && test_dist(p.thumb_tip, t.tip) < 1e-12);
+        assert_true(test_dist(p.finger_tip, between) < 1e-12 && test_dist(p.thumb_tip, t) < 1e-12);
         assert_true(p.t == 2 && p.pinch_finger == HANDS_INDEX);
         for (int f = HANDS_INDEX; f <= HANDS_MIDDLE; f++)
             assert_near(p.state.q[hands_finger_offset((hands_finger)f)],
                         sys.posture[hands_pinch_posture((hands_finger)f)].q[hands_finger_offset((hands_finger)f)], 1e-12);
-        v3 row = v3_normalize_or(v3_sub(mid.tip, i.tip), v3_make(0, 0, 0));
-        double along = fabs(v3_dot(v3_normalize_or(v3_sub(between, t.tip), row), row));
         assert_int_equal(hands_plan_preshape(m, &sys, HANDS_STRUCTURE_THREE_TIM, aperture, &plain, NULL), HANDS_OK);
-        hands_digit_pose pt, pi_, pm;
-        hands_digit_fk(m, HANDS_THUMB, plain.state.q, NULL, &pt, NULL);
-        hands_digit_fk(m, HANDS_INDEX, plain.state.q + hands_finger_offset(HANDS_INDEX), NULL, &pi_, NULL);
-        hands_digit_fk(m, HANDS_MIDDLE, plain.state.q + hands_finger_offset(HANDS_MIDDLE), NULL, &pm, NULL);
-        v3 prow = v3_normalize_or(v3_sub(pm.tip, pi_.tip), v3_make(0, 0, 0));
-        double plain_along = fabs(v3_dot(v3_normalize_or(v3_sub(v3_lerp(pi_.tip, pm.tip, 0.5), pt.tip), prow), prow));
+        v3 pt, pi, pm;
+        three_tips(m, &plain.state, &pt, &pi, &pm);
+        double along = row_cosine(t, i, mid), plain_along = row_cosine(pt, pi, pm);
         print_message("aperture %.3f: the pinch line along the row %.2f (tripod) %.2f (plain)\n", aperture, along, plain_along);
         assert_true(along < 0.5 && along < plain_along);
     }
@@ -212,9 +222,6 @@ static void test_preshape_aperture(void **state)
     hands_hand_model_destroy(m);
 }
 
-/* Placed on a 4 cm block's x faces, the palm on its +y side: the pinch line passes within 1 mm of
- * the centre and within 2 degrees of the face normal, the palm faces the block, and opened
- * 1.5 cm wider than the block no part of the preshaped hand is inside it. */
 /* Hooked: the three-TIM preshape of a 7.5 cm aperture with its index and middle MCP 0.3 rad
  * straighter and PIP 0.3 rad more bent: the thumb and the ring and little fingers untouched;
  * the index's proximal phalanx nearer the palm's plane (its PIP higher, palm frame +Z) and the
@@ -269,6 +276,9 @@ static void test_preshape_hook(void **state)
     hands_hand_model_destroy(m);
 }
 
+/* Placed on a 4 cm block's x faces, the palm on its +y side: the pinch line passes within 1 mm of
+ * the centre and within 2 degrees of the face normal, the palm faces the block, and opened
+ * 1.5 cm wider than the block no part of the preshaped hand is inside it. */
 static void test_place_on_block(void **state)
 {
     (void)state;
