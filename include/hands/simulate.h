@@ -45,7 +45,8 @@ typedef struct hands_sim_input {
     double mass;                   /* kg, > 0 */
     double friction;               /* Coulomb coefficient skin-object, > 0 (scenes default 0.5) */
     const hands_bvh *object_tree;  /* the object's query tree (hands_bvh_build), or NULL: built for
-                                      the call (it finds the digits that touch) */
+                                      the call (it finds the digits that touch and tells a
+                                      concave object's inside while cutting it into pieces) */
 } hands_sim_input;
 
 /* Options; get them from hands_sim_options_defaults(), then change fields. */

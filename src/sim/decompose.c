@@ -243,15 +243,15 @@ static int split(source *src, piece *all, int at, int *n)
 }
 
 /* Greedy halving into pieces[max] (see decompose.h); *count receives how many. */
-static hands_status decompose_concave(const hands_mesh *m, int max, double concavity, piece *pieces, int *count,
-                                      hands_error *err)
+static hands_status decompose_concave(const hands_mesh *m, const hands_bvh *tree, int max, double concavity,
+                                      piece *pieces, int *count, hands_error *err)
 {
     source src;
     memset(&src, 0, sizeof src);
     src.m = m;
     hands_bvh *bvh = NULL;
-    hands_status st = hands_bvh_build(m, NULL, &bvh, err);
-    src.bvh = bvh;
+    hands_status st = tree ? HANDS_OK : hands_bvh_build(m, NULL, &bvh, err);
+    src.bvh = tree ? tree : bvh;
     if (st == HANDS_OK)
         st = hands__voxelize(m, 0, m->triangle_count, VOXEL_CELLS, &src.vox, err);
     if (st == HANDS_OK && !(src.seen = calloc((size_t)m->vertex_count, sizeof(int))))
@@ -293,7 +293,8 @@ static bool near_convex(const hands_mesh *m, const sim_hull *h, double concavity
     return h->volume <= (1 + concavity) * mp.volume;
 }
 
-hands_status sim__decompose(const hands_mesh *mesh, int max_hulls, double concavity, sim_hulls *out, hands_error *err)
+hands_status sim__decompose(const hands_mesh *mesh, const hands_bvh *tree, int max_hulls, double concavity, sim_hulls *out,
+                            hands_error *err)
 {
     memset(out, 0, sizeof *out);
     v3 *pts = malloc(sizeof(v3) * (size_t)(mesh->vertex_count > 0 ? mesh->vertex_count : 1));
@@ -320,7 +321,7 @@ hands_status sim__decompose(const hands_mesh *mesh, int max_hulls, double concav
     piece *pieces = malloc(sizeof(piece) * (size_t)max_hulls);
     out->hull = malloc(sizeof(sim_hull) * (size_t)max_hulls);
     int n = 0;
-    hands_status st = pieces && out->hull ? decompose_concave(mesh, max_hulls, concavity, pieces, &n, err)
+    hands_status st = pieces && out->hull ? decompose_concave(mesh, tree, max_hulls, concavity, pieces, &n, err)
                                           : hands__fail(err, HANDS_ERR_NO_MEMORY, "object: out of memory");
     for (int i = 0; i < n; i++)
         out->hull[i] = pieces[i].hull;

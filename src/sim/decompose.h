@@ -16,6 +16,7 @@
 #define HANDS_SRC_SIM_DECOMPOSE_H
 
 #include "hands/mesh.h"
+#include "hands/query.h"
 
 /* One convex piece: its hull, outward triangles. */
 typedef struct sim_hull {
@@ -31,10 +32,11 @@ typedef struct sim_hulls {
     sim_hull *hull; /* [count] */
 } sim_hulls;
 
-/* The pieces of mesh (above). HANDS_ERR_BAD_MESH when the mesh spans no volume,
+/* The pieces of mesh (above); tree: the mesh's query tree (hands_bvh_build), or NULL: built for
+ * a concave mesh's inside tests. HANDS_ERR_BAD_MESH when the mesh spans no volume,
  * HANDS_ERR_NO_MEMORY. *out is zeroed first and freed on failure. */
-hands_status sim__decompose(const hands_mesh *mesh, int max_hulls, double concavity, sim_hulls *out,
-                            hands_error *err);
+hands_status sim__decompose(const hands_mesh *mesh, const hands_bvh *tree, int max_hulls, double concavity,
+                            sim_hulls *out, hands_error *err);
 
 /* Frees the pieces and zeroes *h; NULL is a no-op. */
 void sim__hulls_free(sim_hulls *h);

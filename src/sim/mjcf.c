@@ -332,16 +332,13 @@ static void put_actuators(sbuf *b, const sim_plan *plan)
 }
 
 static hands_status write_model(sbuf *b, const hands_sim_input *in, const hands_sim_options *o,
-                                const hands_mass_properties *mp, const sim_hulls *h, sim_plan *plan, hands_error *err)
+                                const hands_mass_properties *mp, const sim_hulls *h, const hands_bvh *bvh, sim_plan *plan,
+                                hands_error *err)
 {
     hands_body body;
-    hands_bvh *own = NULL;
-    const hands_bvh *bvh = in->object_tree;
     hands_status st = hands_body_of_hand(in->hand, in->state, &in->palm_pose, &body, err);
     if (st == HANDS_OK && in->arm)
         st = hands_body_add_arm(&body, in->arm, NULL, err);
-    if (st == HANDS_OK && !bvh && (st = hands_bvh_build(in->object, NULL, &own, err)) == HANDS_OK)
-        bvh = own;
     if (st != HANDS_OK)
         return st;
     put_header(b, in, o, plan->kp);
@@ -351,7 +348,6 @@ static hands_status write_model(sbuf *b, const hands_sim_input *in, const hands_
     put_fixed(b, &body);
     for (int f = 0; f < HANDS_FINGER_COUNT && st == HANDS_OK; f++)
         st = put_digit(b, in, o, &body, bvh, (hands_finger)f, plan, err);
-    hands_bvh_destroy(own);
     put_object(b, h, mp);
     put(b, "</worldbody>\n");
     put_actuators(b, plan);
@@ -374,17 +370,26 @@ hands_status sim__mjcf(const hands_sim_input *in, const hands_sim_options *o, ch
     st = hands_mesh_mass_properties(in->object, &mo, &mp, err);
     if (st != HANDS_OK)
         return st;
-    sim_hulls h;
-    st = sim__decompose(in->object, o->max_hulls, o->concavity, &h, err);
-    if (st != HANDS_OK)
+    /* one query tree for the decomposition's inside tests and the touching digits: the caller's */
+    hands_bvh *own = NULL;
+    const hands_bvh *bvh = in->object_tree;
+    if (!bvh && (st = hands_bvh_build(in->object, NULL, &own, err)) != HANDS_OK)
         return st;
+    bvh = bvh ? bvh : own;
+    sim_hulls h;
+    st = sim__decompose(in->object, bvh, o->max_hulls, o->concavity, &h, err);
+    if (st != HANDS_OK) {
+        hands_bvh_destroy(own);
+        return st;
+    }
     memset(plan, 0, sizeof *plan);
     plan->hulls = h.count;
     plan->com = mp.center_of_mass;
     plan->kp = o->stiffness * fmax(1, o->load_scale * in->mass * o->gravity);
     sbuf b = {NULL, 0, 0, 0};
-    st = write_model(&b, in, o, &mp, &h, plan, err);
+    st = write_model(&b, in, o, &mp, &h, bvh, plan, err);
     sim__hulls_free(&h);
+    hands_bvh_destroy(own);
     if (st == HANDS_OK && b.failed)
         st = hands__fail(err, HANDS_ERR_NO_MEMORY, "simulation: out of memory writing the model");
     if (st != HANDS_OK) {

@@ -159,7 +159,7 @@ static void test_pieces(void **state)
 {
     fixture *fx = *state;
     sim_hulls h;
-    assert_int_equal(sim__decompose(fx->block, 16, 0.15, &h, NULL), HANDS_OK);
+    assert_int_equal(sim__decompose(fx->block, NULL, 16, 0.15, &h, NULL), HANDS_OK);
     assert_int_equal(h.count, 1);
     assert_near(h.hull[0].volume, 8 * HALF * HALF * HALF, 1e-9);
     sim__hulls_free(&h);
@@ -169,9 +169,9 @@ static void test_pieces(void **state)
     hands_mesh *mug = NULL;
     assert_int_equal(hands_mesh_import("/usr/share/mujoco/model/mug/mug.obj", &io, &mug, NULL, NULL), HANDS_OK);
     sim_hulls one;
-    assert_int_equal(sim__decompose(mug, 1, 0.15, &one, NULL), HANDS_OK);
+    assert_int_equal(sim__decompose(mug, NULL, 1, 0.15, &one, NULL), HANDS_OK);
     assert_int_equal(one.count, 1);
-    assert_int_equal(sim__decompose(mug, 16, 0.15, &h, NULL), HANDS_OK);
+    assert_int_equal(sim__decompose(mug, NULL, 16, 0.15, &h, NULL), HANDS_OK);
     print_message("mug: %d pieces\n", h.count);
     assert_true(h.count > 1 && h.count <= 16);
     double total = 0;
