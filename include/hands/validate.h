@@ -116,8 +116,7 @@ typedef struct hands_validation {
  * arrays, a contact count below HANDS_VALIDATE_MEASURE, a bad tolerance, and the checks of the
  * calls (a non-unit palm rotation, mass or friction <= 0, non-finite values, bad options: the
  * message names the value); HANDS_ERR_BAD_MESH for an object that spans no volume; HANDS_ERR_LIMIT
- * for more than HANDS_QUALITY_MAX_CONTACTS contacts or a hand with more than
- * HANDS_VALIDATE_MAX_LINKS links; HANDS_ERR_NO_MEMORY; HANDS_ERR_INTERNAL when
+ * for more than HANDS_QUALITY_MAX_CONTACTS contacts; HANDS_ERR_NO_MEMORY; HANDS_ERR_INTERNAL when
  * MuJoCo or qhull fail (their message quoted). out is written only on success. */
 hands_status hands_grasp_validate(const hands_validate_input *in, const hands_validate_options *opts,
                                   hands_validation *out, hands_error *err);

@@ -22,6 +22,9 @@ hands_validate_options hands_validate_options_defaults(void)
     return o;
 }
 
+/* a body has at most one link per joint, and one palm */
+_Static_assert(HANDS_HAND_DOF + 1 <= HANDS_VALIDATE_MAX_LINKS, "room for every link and the palm");
+
 /* The hand's links and palm at the grasp, each measured against the object: into v->links, and
  * each one's query result into res. */
 static hands_status measure_links(const hands_validate_input *in, const hands_bvh *tree, double tolerance,
@@ -35,8 +38,6 @@ static hands_status measure_links(const hands_validate_input *in, const hands_bv
         int palm = p->kind == HANDS_BODY_PALM;
         if (p->kind != HANDS_BODY_LINK && !palm)
             continue;
-        if (v->link_count >= HANDS_VALIDATE_MAX_LINKS)
-            return hands__fail(err, HANDS_ERR_LIMIT, "validate: the hand has more than %d links", HANDS_VALIDATE_MAX_LINKS);
         int i = v->link_count++;
         hands_capsule cap = hands_body_part_query_capsule(p);
         if ((st = hands_mesh_capsule_query(tree, &cap, &res[i], err)) != HANDS_OK)
