@@ -160,11 +160,11 @@ static void failure_keys(cJSON *row, const char *stage, const char *message)
     cJSON_AddFalseToObject(row, "force_closure");
 }
 
+/* The plan's keys of a row whose object imported (p->world made). */
 static void plan_keys(cJSON *row, const cli_planned *p)
 {
-    if (p->world)
-        cJSON_AddStringToObject(row, "primitive", hands_primitive_type_name(p->cls.primitive.type));
-    if (p->world && p->status == HANDS_OK) {
+    cJSON_AddStringToObject(row, "primitive", hands_primitive_type_name(p->cls.primitive.type));
+    if (p->status == HANDS_OK) {
         const hands_plan *pl = &p->plan;
         cJSON_AddStringToObject(row, "part", p->parts[pl->candidates[pl->chosen].part].name);
         cJSON_AddNumberToObject(row, "candidate", pl->chosen);

@@ -35,7 +35,6 @@ int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const c
 
 void cli_grasp_free(cli_grasp *g);
 
-
 /* Validates a grasp in world w (its hand, arm and target; the target's mass, density and
  * friction from the scene object; tree: the target's query tree, or NULL to build one): the
  * hand at `hand` with the palm at `palm` (world), the arm at arm_q (7 angles, rad), the contacts
@@ -64,6 +63,5 @@ void cli_validation_measures(cJSON *o, const hands_validation *v);
  * digits so that they read back exactly. */
 cJSON *cli_grasp_source_json(const cli_grasp *g);
 cJSON *cli_grasp_final_json(const cli_grasp *g);
-
 
 #endif

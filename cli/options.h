@@ -116,5 +116,4 @@ int cli_usage(const cli_command *cmd, const char *fmt, ...)
 /* The help: usage, description, subcommands, options, notes. */
 void cli_help(const cli_command *cmd, FILE *f);
 
-
 #endif

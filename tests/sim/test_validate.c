@@ -3,15 +3,14 @@
  * With the contacts given, the result is exactly the hold test's and the quality's of the same
  * input; measured, the contacts are one per touching link and the penetration is the deepest
  * link's; either way every link's contact and penetration; the fingers alone are not force closure; the mass from the density; bad input. */
-#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
 #include <string.h>
-#include <time.h>
 
 #include "testutil.h"
 #include "block_grasp.h"
 
 #include "core/vecmath.h"
+#include "sim/mjcf.h" /* sim__now, the library's monotonic clock */
 
 #include "hands/body.h"
 #include "hands/pose.h"
@@ -21,13 +20,6 @@
 #define HALF TEST_BLOCK_HALF
 
 typedef test_block_grasp fixture;
-
-static double seconds_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* 100 g, friction 0.5, contacts and penetration measured by the call. */
 static hands_validate_input input(const fixture *fx, const hands_hand_state *st)
@@ -111,9 +103,9 @@ static void test_measured_block_grasp(void **state)
     hands_validate_input in = input(fx, &fx->grasp);
     hands_validation v;
     hands_error err;
-    double t0 = seconds_now();
+    double t0 = sim__now();
     assert_int_equal(hands_grasp_validate(&in, NULL, &v, &err), HANDS_OK);
-    double wall = seconds_now() - t0; /* the call's wall time, measured here */
+    double wall = sim__now() - t0; /* the call's wall time, measured here */
     int touching;
     double depth = links_depth(fx, &fx->grasp, &touching);
     print_message("contacts %d (links touching %d), penetration %.3f mm (%.3f), q1 %.4f, stable %d, %.0f ms\n",
