@@ -66,7 +66,7 @@ hands_mesh *test_block_at(hands_transform palm, hands_vec3 c)
     return m;
 }
 
-void test_block_grasp_make(test_block_grasp *g)
+static void block_grasp_make(test_block_grasp *g)
 {
     memset(g, 0, sizeof *g);
     g->hand = test_hand_model(HANDS_RIGHT);
@@ -85,7 +85,7 @@ void test_block_grasp_make(test_block_grasp *g)
     assert_int_equal(hands_bvh_build(g->block, NULL, &g->tree, NULL), HANDS_OK);
 }
 
-void test_block_grasp_free(test_block_grasp *g)
+static void block_grasp_free(test_block_grasp *g)
 {
     hands_bvh_destroy(g->tree);
     hands_mesh_destroy(g->block);
@@ -96,14 +96,14 @@ int test_block_grasp_setup(void **state)
 {
     test_block_grasp *g = calloc(1, sizeof *g);
     assert_non_null(g);
-    test_block_grasp_make(g);
+    block_grasp_make(g);
     *state = g;
     return 0;
 }
 
 int test_block_grasp_teardown(void **state)
 {
-    test_block_grasp_free(*state);
+    block_grasp_free(*state);
     free(*state);
     return 0;
 }

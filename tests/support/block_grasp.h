@@ -24,11 +24,8 @@ typedef struct test_block_grasp {
     hands_shape box;           /* the same block as a shape, world */
 } test_block_grasp;
 
-/* Builds it (fails the test if anything does not); test_block_grasp_free releases it. */
-void test_block_grasp_make(test_block_grasp *g);
-void test_block_grasp_free(test_block_grasp *g);
-
-/* cmocka group setup and teardown: *state a test_block_grasp made on the heap, then freed. */
+/* cmocka group setup and teardown: *state a test_block_grasp made on the heap (the test fails
+ * if anything does not build), then freed. */
 int test_block_grasp_setup(void **state);
 int test_block_grasp_teardown(void **state);
 
