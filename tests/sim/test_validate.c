@@ -139,6 +139,18 @@ static void test_measured_block_grasp(void **state)
     assert_true(w.max_penetration == v.max_penetration && w.quality.q1 == v.quality.q1);
     assert_false(w.sim.stable);
     assert_int_equal(w.sim.directions_ok, 0);
+    /* and is the one measured: given the tree of the block half a metre off, no link touches */
+    hands_mesh *away = test_block_at(fx->palm, v3_add(test_block_centre, v3_make(0.5, 0, 0)));
+    hands_bvh *tree = NULL;
+    assert_int_equal(hands_bvh_build(away, NULL, &tree, NULL), HANDS_OK);
+    in.object_tree = tree;
+    assert_int_equal(hands_grasp_validate(&in, &o, &w, &err), HANDS_OK);
+    int touched = 0;
+    for (int i = 0; i < w.link_count; i++)
+        touched += w.links[i].contacts;
+    assert_int_equal(touched, 0);
+    hands_bvh_destroy(tree);
+    hands_mesh_destroy(away);
 }
 
 /* Given contacts and penetration: reported as given, the hold test's and the quality's results
