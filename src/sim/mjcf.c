@@ -206,7 +206,6 @@ static hands_status put_digit(sbuf *b, const hands_sim_input *in, const hands_si
     double delta[HANDS_MAX_DOF];
     int touching = touches(body, bvh, f, o->touch_distance);
     squeeze_delta(in, touching ? o->squeeze : 0, plan->com, f, delta);
-    plan->touching += touching;
     plan->touching_bits |= touching ? 1u << f : 0u;
     const char *name = hands_finger_name(f);
     v3 parent = v3_make(0, 0, 0);

@@ -11,8 +11,7 @@ typedef struct sim_plan {
     int state_index[HANDS_HAND_DOF];
     double ctrl[HANDS_HAND_DOF];
     int hulls;             /* the object's convex pieces */
-    int touching;          /* digits squeezed */
-    unsigned touching_bits; /* which: HANDS_FINGER_BIT_* */
+    unsigned touching_bits; /* the digits squeezed: HANDS_FINGER_BIT_* */
     double kp;             /* N m/rad, the position gain used */
     hands_vec3 com;        /* the object's centre of mass, world */
 } sim_plan;

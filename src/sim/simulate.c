@@ -318,7 +318,8 @@ hands_status hands_sim_hold_test(const hands_sim_input *in, const hands_sim_opti
     inside_call = 0;
     if (st == HANDS_OK) {
         s->r.hulls = plan.hulls;
-        s->r.touching = plan.touching;
+        for (int f = 0; f < HANDS_FINGER_COUNT; f++)
+            s->r.touching += (plan.touching_bits >> f) & 1u;
         s->r.seconds = sim__now() - t0;
         *out = s->r;
     }
