@@ -275,12 +275,13 @@ static int place_thumb(const hands_hand_model *model, const hands_primitive *tar
 {
     double r = hands_hand_model_spec(model)->digit[HANDS_THUMB].radius[HANDS_THUMB_DOF - 1];
     double q[HANDS_THUMB_DOF], first[HANDS_THUMB_DOF];
-    side_frame f; /* a sphere's one point, else the side's frame once for every turn */
-    int frame = target->type == HANDS_PRIMITIVE_SPHERE ? 0 : side_frame_of(model, target, palm_pose, state, &f);
+    side_frame f; /* a sphere's one point, a cylinder's or cone's side frame once for every turn */
+    int round = target->type == HANDS_PRIMITIVE_CYLINDER || target->type == HANDS_PRIMITIVE_CONE;
+    int frame = round ? side_frame_of(model, target, palm_pose, state, &f) : 0;
     int turns = frame == 2 ? (int)(sizeof THUMB_TURNS / sizeof THUMB_TURNS[0]) : 1;
     int reached = 0;
     v3 at;
-    if (frame == 0 && !hands__wrap_thumb_point(model, target, palm_pose, state, r + keep, 0, &at))
+    if (round ? frame == 0 : !hands__wrap_thumb_point(model, target, palm_pose, state, r + keep, 0, &at))
         return 0;
     for (int i = 0; i < turns; i++) {
         if (frame > 0)

@@ -139,6 +139,11 @@ static void test_thumb_turn(void **state)
     assert_int_equal(hands__wrap_thumb_point(w->m, &cyl, &w->palm, &w->s, pad + CLEARANCE, turn, &at), 1);
     assert_int_equal(hands_digit_fk(w->m, HANDS_THUMB, w->s.q, &w->palm, &thumb, NULL), HANDS_OK);
     assert_true(test_dist(thumb.tip, at) <= 0.006);
+    /* a box has no side to turn about: its thumb closes from rest (NAN), no place is given */
+    hands_primitive box = {HANDS_PRIMITIVE_BLOCK, {0.06, 0.06, 0.12}, xform_make(quat_identity(), c)};
+    hands_hand_state s = w->s;
+    assert_true(isnan(hands__plan_wrap_thumb(w->m, &w->sys, &box, NULL, &w->palm, CLEARANCE, &s)));
+    assert_int_equal(hands__wrap_thumb_point(w->m, &box, &w->palm, &w->s, 0.02, 0, &at), 0);
     /* over an end: the palm's back up the axis */
     hands_transform over = xform_make(quat_identity(), v3_make(0.15, 0, 0.2));
     assert_int_equal(hands__wrap_thumb_point(w->m, &cyl, &over, &w->s, 0.02, 0.35, &at), 0);
