@@ -179,30 +179,36 @@ hands_status hands_plan_preshape(const hands_hand_model *model, const hands_syst
     return HANDS_OK;
 }
 
-/* The small tripod's ends (hands_plan_preshape_tripod) into st: s 0, the pinch postures
- * (wide 0), or 1, the widest (wide 1); every angle is linear in s between them. */
-static void tripod_end(const hands_hand_model *m, const hands_system_postures *sys, int wide, hands_hand_state *st)
+/* The small tripod's two paths (hands_plan_preshape_tripod): for index (0) and middle finger (1)
+ * their pinch posture and the posture of their widest spread, each with its thumb. */
+typedef struct tripod_path {
+    const double *pinch[2];
+    double wide_t[2][HANDS_THUMB_DOF], wide_f[2][HANDS_FINGER_DOF];
+} tripod_path;
+
+static void tripod_path_make(const hands_hand_model *m, const hands_system_postures *sys, tripod_path *tp)
+{
+    for (int k = 0; k < 2; k++) {
+        hands_finger f = k ? HANDS_MIDDLE : HANDS_INDEX;
+        tp->pinch[k] = sys->posture[hands_pinch_posture(f)].q;
+        hands_hand_max_spread_posture(m, f, tp->wide_t[k], tp->wide_f[k]);
+    }
+}
+
+/* The small tripod at s in [0, 1]. */
+static void tripod_at(const tripod_path *tp, double s, hands_hand_state *st)
 {
     double thumb[2][HANDS_THUMB_DOF];
     for (int k = 0; k < 2; k++) {
-        hands_finger f = k ? HANDS_MIDDLE : HANDS_INDEX;
-        int o = hands_finger_offset(f);
-        const double *pinch = sys->posture[hands_pinch_posture(f)].q;
-        memcpy(thumb[k], pinch, sizeof thumb[k]);
-        memcpy(st->q + o, pinch + o, HANDS_FINGER_DOF * sizeof(double));
-        if (wide)
-            hands_hand_max_spread_posture(m, f, thumb[k], st->q + o);
-        st->q[o] = pinch[o]; /* the abduction stays: side by side */
+        int o = hands_finger_offset(k ? HANDS_MIDDLE : HANDS_INDEX);
+        const double *pinch = tp->pinch[k], *pf = pinch + o;
+        for (int j = 0; j < HANDS_THUMB_DOF; j++)
+            thumb[k][j] = pinch[j] + s * (tp->wide_t[k][j] - pinch[j]);
+        for (int j = 0; j < HANDS_FINGER_DOF; j++) /* the abduction stays: side by side */
+            st->q[o + j] = j == 0 ? pf[j] : pf[j] + s * (tp->wide_f[k][j] - pf[j]);
     }
     for (int j = 0; j < HANDS_THUMB_DOF; j++)
         st->q[j] = 0.5 * (thumb[0][j] + thumb[1][j]);
-}
-
-/* The small tripod at s in [0, 1] between its ends. */
-static void tripod_at(const hands_hand_state *pinch, const hands_hand_state *wide, double s, hands_hand_state *st)
-{
-    for (int j = 0; j < HANDS_HAND_DOF; j++)
-        st->q[j] = pinch->q[j] + s * (wide->q[j] - pinch->q[j]);
 }
 
 /* The thumb's pad to the middle of the index's and the middle finger's pads. */
@@ -230,22 +236,22 @@ hands_status hands_plan_preshape_tripod(const hands_hand_model *model, const han
     for (int f = HANDS_RING; f < HANDS_FINGER_COUNT; f++) /* out of the way */
         memcpy(p.state.q + hands_finger_offset((hands_finger)f),
                sys->posture[HANDS_POSTURE_FIST].q + hands_finger_offset((hands_finger)f), HANDS_FINGER_DOF * sizeof(double));
-    hands_hand_state pinch = p.state, wide = p.state;
-    tripod_end(model, sys, 0, &pinch);
-    tripod_end(model, sys, 1, &wide);
-    double widest = tripod_aperture(model, &wide, &p.thumb_tip, &p.finger_tip);
+    tripod_path tp;
+    tripod_path_make(model, sys, &tp);
+    tripod_at(&tp, 1, &p.state);
+    double widest = tripod_aperture(model, &p.state, &p.thumb_tip, &p.finger_tip);
     if (widest < aperture)
         return hands__fail(err, HANDS_ERR_UNREACHABLE, "tripod: it opens %.3f m at most, not %.3f m", widest, aperture);
     double lo = 0, hi = 1; /* the aperture grows from lo to hi */
     for (int i = 0; i < 40 && hi - lo > 1e-9; i++) {
         double mid = 0.5 * (lo + hi);
-        tripod_at(&pinch, &wide, mid, &p.state);
+        tripod_at(&tp, mid, &p.state);
         if (tripod_aperture(model, &p.state, &p.thumb_tip, &p.finger_tip) > aperture)
             hi = mid;
         else
             lo = mid;
     }
-    tripod_at(&pinch, &wide, hi, &p.state);
+    tripod_at(&tp, hi, &p.state);
     p.aperture = tripod_aperture(model, &p.state, &p.thumb_tip, &p.finger_tip);
     p.t = 2;
     *out = p;
