@@ -52,9 +52,15 @@ typedef struct hands_sim_input {
 /* Options; get them from hands_sim_options_defaults(), then change fields. */
 typedef struct hands_sim_options {
     /* the hold */
-    double squeeze;         /* m: each touching digit's position targets put its tip this much
-                               further toward the object's centre than the grasp (IK); default
-                               0.006 */
+    double grip;            /* the squeeze: each touching digit's targets are offset by the
+                               joint torques (J^T f over the gain) that press its links' contacts
+                               with forces that balance on the object (least net force and torque,
+                               docs/simulation.md), the digits' normal forces summing to
+                               grip x m g / friction; default 6 */
+    double grip_min;        /* N: ... and to at least this (a light object is still gripped);
+                               default 3 */
+    double grip_friction;   /* the balance keeps each force within a cone of friction x this
+                               (a margin for the pulls); default 0.6 */
     double touch_distance;  /* m: a digit touches when one of its links is this close to the
                                object's mesh; the others hold their angles without squeezing;
                                default 0.002 */

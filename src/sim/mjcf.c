@@ -11,6 +11,7 @@
 #include "hands/body.h"
 #include "hands/pose.h"
 #include "hands/query.h"
+#include "sim/balance.h"
 #include "sim/decompose.h"
 #include "sim/mjcf.h"
 
@@ -69,14 +70,15 @@ static hands_status check_options(const hands_sim_options *o, hands_error *err)
         const char *name;
         double v;
         int may_be_zero;
-    } f[] = {{"squeeze", o->squeeze, 1},         {"stiffness", o->stiffness, 0},
+    } f[] = {{"stiffness", o->stiffness, 0},
              {"load_scale", o->load_scale, 1},   {"damping", o->damping, 1},
              {"armature", o->armature, 1},       {"torsional_friction", o->torsional_friction, 1},
              {"settle_time", o->settle_time, 1}, {"pull_time", o->pull_time, 0},
              {"gravity", o->gravity, 0},         {"pull_factor", o->pull_factor, 1},
              {"max_move", o->max_move, 0},       {"max_turn", o->max_turn, 0},
              {"timestep", o->timestep, 0},       {"impratio", o->impratio, 0},
-             {"concavity", o->concavity, 1}};
+             {"concavity", o->concavity, 1},     {"grip", o->grip, 1},
+             {"grip_min", o->grip_min, 1},       {"grip_friction", o->grip_friction, 0}};
     for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
         if (!(isfinite(f[i].v) && (f[i].v > 0 || (f[i].may_be_zero && f[i].v == 0))))
             return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation options: %s = %g must be %s", f[i].name,
@@ -149,42 +151,76 @@ static hands_status joint_axes(const hands_sim_input *in, hands_finger f, v3 *po
     return st;
 }
 
-/* Whether a link of digit f is within d of the object's mesh. */
-static int touches(const hands_body *body, const hands_bvh *bvh, hands_finger f, double d)
+/* The hand's parts that touch the object, and which digit link each driven one is on. */
+typedef struct grip {
+    int count;
+    sim_contact contact[SIM_BALANCE_MAX_CONTACTS];
+    int digit[SIM_BALANCE_MAX_CONTACTS], link[SIM_BALANCE_MAX_CONTACTS];
+    v3 force[SIM_BALANCE_MAX_CONTACTS]; /* N on the object */
+} grip;
+
+static void find_contacts(const hands_body *body, const hands_bvh *bvh, double d, grip *g)
 {
-    for (int i = 0; i < body->count; i++) {
+    g->count = 0;
+    for (int i = 0; i < body->count && g->count < SIM_BALANCE_MAX_CONTACTS; i++) {
+        const hands_body_part *p = &body->part[i];
+        int driven = p->kind == HANDS_BODY_LINK;
+        if (!driven && p->kind != HANDS_BODY_METACARPAL && p->kind != HANDS_BODY_PALM &&
+            !(p->kind == HANDS_BODY_ARM && p->link == 1))
+            continue;
+        hands_capsule cap = hands_body_part_query_capsule(p);
         hands_capsule_result r;
-        if (body->part[i].kind == HANDS_BODY_LINK && body->part[i].digit == (int)f &&
-            hands_mesh_capsule_query(bvh, &body->part[i].capsule, &r, NULL) == HANDS_OK && r.distance <= d)
-            return 1;
+        if (hands_mesh_capsule_query(bvh, &cap, &r, NULL) != HANDS_OK || r.distance > d)
+            continue;
+        int k = g->count++;
+        g->contact[k] = (sim_contact){r.mesh_point, r.normal, driven};
+        g->digit[k] = driven ? p->digit : -1, g->link[k] = driven ? p->link : -1;
     }
-    return 0;
 }
 
-/* The squeeze: digit f's angles with its tip moved `squeeze` toward the object's centre (IK
- * from the grasp's angles), as changes from the grasp's. */
-static void squeeze_delta(const hands_sim_input *in, double squeeze, v3 com, hands_finger f, double *delta)
+static double largest_radius(const hands_mesh *m, v3 com)
 {
-    int off = hands_finger_offset(f), dof = hands_finger_dof(f);
-    memset(delta, 0, sizeof(double) * (size_t)dof);
-    hands_digit_pose p;
-    if (squeeze <= 0 || hands_digit_fk(in->hand, f, &in->state->q[off], &in->palm_pose, &p, NULL) != HANDS_OK)
-        return;
-    v3 u = v3_normalize_or(v3_sub(com, p.tip), v3_make(0, 0, 0));
-    v3 target = xform_apply(xform_inv(in->palm_pose), v3_madd(p.tip, u, squeeze));
-    hands_hand_state s = *in->state;
-    if (hands_pose_place_digit(in->hand, f, target, &s, NULL, NULL) != HANDS_OK)
-        return;
-    double largest = 0;
-    for (int j = 0; j < dof; j++) {
-        delta[j] = s.q[off + j] - in->state->q[off + j];
-        largest = fmax(largest, fabs(delta[j]));
+    double r = 0;
+    for (int i = 0; i < m->vertex_count; i++)
+        r = fmax(r, v3_dist(v3_make(m->vertices[3 * i], m->vertices[3 * i + 1], m->vertices[3 * i + 2]), com));
+    return r;
+}
+
+/* The balanced grip: forces on the object whose net wrench is least, the driven ones' normal
+ * parts summing to the grip force. */
+static void balance_grip(const hands_sim_input *in, const hands_sim_options *o, v3 com, grip *g)
+{
+    double scale = largest_radius(in->object, com);
+    sim__balance(g->contact, g->count, com, in->friction * o->grip_friction, scale > 0 ? scale : 1, g->force);
+    double total = fmax(o->grip_min, o->grip * in->mass * o->gravity / in->friction);
+    for (int i = 0; i < g->count; i++)
+        g->force[i] = v3_scale(g->force[i], total);
+}
+
+/* Digit f's joint offsets that press its links' contacts with their balanced forces: each joint's
+ * torque from the forces beyond it (tau = axis . (p - joint) x f), over its gain. */
+static void grip_delta(const grip *g, hands_finger f, const v3 *point, const v3 *axis, const double *kp,
+                       double *delta)
+{
+    for (int j = 0; j < hands_finger_dof(f); j++) {
+        double tau = 0;
+        for (int c = 0; c < g->count; c++)
+            if (g->digit[c] == (int)f && g->link[c] >= j)
+                tau += v3_dot(axis[j], v3_cross(v3_sub(g->contact[c].point, point[j]), g->force[c]));
+        delta[j] = tau / kp[j];
     }
-    /* a redundant thumb's IK may answer a small move with another posture: keep the squeeze a
-       small move, in the same joint-space direction */
-    if (largest > SQUEEZE_MAX_ANGLE)
-        for (int j = 0; j < dof; j++)
-            delta[j] *= SQUEEZE_MAX_ANGLE / largest;
+}
+
+/* A joint's position gain: the thumb's, when it touches, is the touching fingers' together (it
+ * presses against all of them). */
+static double actuator_gain(const sim_plan *plan, hands_finger f)
+{
+    int fingers = 0;
+    for (int k = HANDS_INDEX; k < HANDS_FINGER_COUNT; k++)
+        fingers += (plan->touching_bits >> k) & 1u;
+    if (f == HANDS_THUMB && (plan->touching_bits & HANDS_FINGER_BIT_THUMB))
+        return plan->kp * fmax(1, fingers);
+    return plan->kp;
 }
 
 static void put_capsule(sbuf *b, const char *name, const hands_capsule *c, v3 origin)
@@ -195,18 +231,18 @@ static void put_capsule(sbuf *b, const char *name, const hands_capsule *c, v3 or
 }
 
 /* Digit f as nested bodies, one per joint, each holding the capsule of its link. */
-static hands_status put_digit(sbuf *b, const hands_sim_input *in, const hands_sim_options *o, const hands_body *body,
-                              const hands_bvh *bvh, hands_finger f, sim_plan *plan, hands_error *err)
+static hands_status put_digit(sbuf *b, const hands_sim_input *in, const hands_body *body,
+                              const grip *g, hands_finger f, sim_plan *plan, hands_error *err)
 {
     v3 point[HANDS_MAX_DOF], axis[HANDS_MAX_DOF];
     hands_status st = joint_axes(in, f, point, axis, err);
     if (st != HANDS_OK)
         return st;
     int dof = hands_finger_dof(f), off = hands_finger_offset(f);
-    double delta[HANDS_MAX_DOF];
-    int touching = touches(body, bvh, f, o->touch_distance);
-    squeeze_delta(in, touching ? o->squeeze : 0, plan->com, f, delta);
-    plan->touching_bits |= touching ? 1u << f : 0u;
+    double delta[HANDS_MAX_DOF], kp[HANDS_MAX_DOF];
+    for (int j = 0; j < dof; j++)
+        kp[j] = actuator_gain(plan, f);
+    grip_delta(g, f, point, axis, kp, delta);
     const char *name = hands_finger_name(f);
     v3 parent = v3_make(0, 0, 0);
     for (int j = 0; j < dof; j++) {
@@ -229,6 +265,17 @@ static hands_status put_digit(sbuf *b, const hands_sim_input *in, const hands_si
     for (int j = 0; j < dof; j++)
         put(b, "</body>\n");
     return HANDS_OK;
+}
+
+/* Every offset scaled by one factor so that none exceeds SQUEEZE_MAX_ANGLE: the balance kept. */
+static void limit_offsets(sim_plan *plan)
+{
+    double largest = 0;
+    for (int i = 0; i < plan->actuators; i++)
+        largest = fmax(largest, fabs(plan->ctrl[i]));
+    if (largest > SQUEEZE_MAX_ANGLE)
+        for (int i = 0; i < plan->actuators; i++)
+            plan->ctrl[i] *= SQUEEZE_MAX_ANGLE / largest;
 }
 
 /* The parts fixed to the world: metacarpals, the palm box and the forearm. */
@@ -304,22 +351,18 @@ static void put_header(sbuf *b, const hands_sim_input *in, const hands_sim_optio
     put(b, "<default class='object'><geom contype='0' conaffinity='1'/></default>\n</default>\n");
 }
 
-/* The thumb's gain is the touching fingers' together: it presses against all of them, so that
- * their squeezes balance instead of pushing the object out past it. */
+/* The actuators, their gains (actuator_gain) and the squeeze. */
 static void put_actuators(sbuf *b, const sim_plan *plan)
 {
-    int fingers = 0;
-    for (int f = HANDS_INDEX; f < HANDS_FINGER_COUNT; f++)
-        fingers += (plan->touching_bits >> f) & 1u;
     put(b, "<actuator>\n");
     for (int i = 0; i < plan->actuators; i++) {
         int s = plan->state_index[i];
         hands_finger f = HANDS_THUMB;
         while (f + 1 < HANDS_FINGER_COUNT && hands_finger_offset((hands_finger)(f + 1)) <= s)
             f = (hands_finger)(f + 1);
-        if (f == HANDS_THUMB && (plan->touching_bits & HANDS_FINGER_BIT_THUMB))
+        if (actuator_gain(plan, f) != plan->kp)
             put(b, "<position joint='%s%d' kp='%.9g'/>\n", hands_finger_name(f), s - hands_finger_offset(f),
-                plan->kp * fmax(1, fingers));
+                actuator_gain(plan, f));
         else
             put(b, "<position joint='%s%d'/>\n", hands_finger_name(f), s - hands_finger_offset(f));
     }
@@ -345,8 +388,14 @@ static hands_status write_model(sbuf *b, const hands_sim_input *in, const hands_
     put_meshes(b, h, mp->center_of_mass);
     put(b, "</asset>\n<worldbody>\n");
     put_fixed(b, &body);
+    grip g;
+    find_contacts(&body, bvh, o->touch_distance, &g);
+    for (int c = 0; c < g.count; c++)
+        plan->touching_bits |= g.digit[c] >= 0 ? 1u << g.digit[c] : 0u;
+    balance_grip(in, o, plan->com, &g);
     for (int f = 0; f < HANDS_FINGER_COUNT && st == HANDS_OK; f++)
-        st = put_digit(b, in, o, &body, bvh, (hands_finger)f, plan, err);
+        st = put_digit(b, in, &body, &g, (hands_finger)f, plan, err);
+    limit_offsets(plan);
     put_object(b, h, mp);
     put(b, "</worldbody>\n");
     put_actuators(b, plan);

@@ -19,7 +19,9 @@ hands_sim_options hands_sim_options_defaults(void)
 {
     hands_sim_options o;
     memset(&o, 0, sizeof o);
-    o.squeeze = 0.006;
+    o.grip = 6;
+    o.grip_min = 3;
+    o.grip_friction = 0.6;
     o.touch_distance = 0.002;
     o.stiffness = 2.5;
     o.load_scale = 1;

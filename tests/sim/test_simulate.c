@@ -72,7 +72,11 @@ static void test_block_grasp_holds(void **state)
     for (int k = 0; k < HANDS_SIM_DIRECTIONS; k++) {
         assert_string_equal(r.direction[k].axis, names[k]);
         assert_true(r.direction[k].ok && r.direction[k].moved < 0.02 && r.direction[k].turned < 15 * 3.14159 / 180);
+        /* the squeeze's forces balance on the block: settling leaves it where the grasp put it
+           (a squeeze of each tip toward the centre turned it 3.5 deg and moved it 0.9 mm) */
+        assert_true(r.direction[k].turned < 1 * 3.14159 / 180);
     }
+    assert_true(r.settle_moved < 0.0005);
 }
 
 /* The fingers alone push the block away: it fails at least one direction. */

@@ -1,0 +1,153 @@
+/* Balanced contact forces (balance.h): the least net wrench over the friction cones' edges, by
+ * accelerated projected gradient (FISTA) on the set where the driven contacts' normal forces sum
+ * to 1 and every edge's weight is >= 0. */
+#include <math.h>
+#include <string.h>
+
+#include "sim/balance.h"
+
+#define VARS (SIM_BALANCE_MAX_CONTACTS * SIM_BALANCE_EDGES)
+#define ITERATIONS 400
+#define SPREAD 1e-2 /* the driven forces' own weight in the objective: the load spreads over the digits
+                     (and the answer is unique) at a net wrench of a few thousandths */
+
+typedef struct problem {
+    int n;             /* variables: contacts x edges */
+    double a[VARS][6]; /* each edge's wrench per newton of normal force */
+    unsigned char driven[VARS];
+    int driven_count;
+} problem;
+
+static void tangents(v3 n, v3 *t1, v3 *t2)
+{
+    v3 h = fabs(n.x) < 0.9 ? v3_make(1, 0, 0) : v3_make(0, 1, 0);
+    *t1 = v3_normalize_or(v3_cross(n, h), v3_make(0, 0, 1));
+    *t2 = v3_cross(n, *t1);
+}
+
+/* Edge e of contact c: the force into the object with unit normal part. */
+static v3 edge(const sim_contact *c, int e, double friction)
+{
+    v3 t1, t2;
+    tangents(c->normal, &t1, &t2);
+    double th = 2 * HANDS_PI * e / SIM_BALANCE_EDGES;
+    return v3_madd(v3_madd(v3_neg(c->normal), t1, friction * cos(th)), t2, friction * sin(th));
+}
+
+static void build(problem *p, const sim_contact *c, int n, v3 com, double friction, double scale)
+{
+    p->n = n * SIM_BALANCE_EDGES, p->driven_count = 0;
+    for (int i = 0; i < n; i++)
+        for (int e = 0; e < SIM_BALANCE_EDGES; e++) {
+            int k = i * SIM_BALANCE_EDGES + e;
+            v3 d = edge(&c[i], e, friction), t = v3_scale(v3_cross(v3_sub(c[i].point, com), d), 1 / scale);
+            double w[6] = {d.x, d.y, d.z, t.x, t.y, t.z};
+            memcpy(p->a[k], w, sizeof w);
+            p->driven[k] = (unsigned char)(c[i].driven != 0);
+            p->driven_count += c[i].driven != 0;
+        }
+}
+
+/* The largest eigenvalue of A A^T (6 x 6), by power iteration: the gradient's Lipschitz constant. */
+static double largest_eigenvalue(const problem *p)
+{
+    double m[6][6] = {{0}};
+    for (int k = 0; k < p->n; k++)
+        for (int r = 0; r < 6; r++)
+            for (int s = 0; s < 6; s++)
+                m[r][s] += p->a[k][r] * p->a[k][s];
+    double v[6] = {1, 1, 1, 1, 1, 1}, lambda = 0;
+    for (int it = 0; it < 60; it++) {
+        double w[6] = {0}, norm = 0;
+        for (int r = 0; r < 6; r++) {
+            for (int s = 0; s < 6; s++)
+                w[r] += m[r][s] * v[s];
+            norm += w[r] * w[r];
+        }
+        norm = sqrt(norm);
+        if (!(norm > 0))
+            return 0;
+        for (int r = 0; r < 6; r++)
+            v[r] = w[r] / norm;
+        lambda = norm;
+    }
+    return lambda;
+}
+
+/* Projection onto the feasible set: the driven weights onto the simplex (Michelot's method), the
+ * fixed ones onto >= 0. */
+static void project(const problem *p, double *x)
+{
+    unsigned char active[VARS];
+    for (int k = 0; k < p->n; k++)
+        active[k] = p->driven[k];
+    double tau = 0;
+    for (int changed = 1; changed;) {
+        double sum = 0;
+        int count = 0;
+        for (int k = 0; k < p->n; k++)
+            if (active[k])
+                sum += x[k], count++;
+        tau = count ? (sum - 1) / count : 0;
+        changed = 0;
+        for (int k = 0; k < p->n; k++)
+            if (active[k] && x[k] <= tau)
+                active[k] = 0, changed = 1;
+    }
+    for (int k = 0; k < p->n; k++)
+        x[k] = p->driven[k] ? (active[k] ? x[k] - tau : 0) : fmax(0, x[k]);
+}
+
+static void wrench(const problem *p, const double *x, double *w)
+{
+    memset(w, 0, 6 * sizeof *w);
+    for (int k = 0; k < p->n; k++)
+        for (int r = 0; r < 6; r++)
+            w[r] += p->a[k][r] * x[k];
+}
+
+static void solve(const problem *p, double *x)
+{
+    double y[VARS], prev[VARS], w[6], t = 1;
+    double step = 1 / (largest_eigenvalue(p) + SPREAD);
+    for (int k = 0; k < p->n; k++)
+        x[k] = p->driven[k] ? 1.0 / p->driven_count : 0;
+    memcpy(y, x, sizeof(double) * (size_t)p->n);
+    for (int it = 0; it < ITERATIONS; it++) {
+        wrench(p, y, w);
+        memcpy(prev, x, sizeof(double) * (size_t)p->n);
+        for (int k = 0; k < p->n; k++) {
+            double g = p->driven[k] ? SPREAD * y[k] : 0;
+            for (int r = 0; r < 6; r++)
+                g += p->a[k][r] * w[r];
+            x[k] = y[k] - step * g;
+        }
+        project(p, x);
+        double t2 = (1 + sqrt(1 + 4 * t * t)) / 2;
+        for (int k = 0; k < p->n; k++)
+            y[k] = x[k] + (t - 1) / t2 * (x[k] - prev[k]);
+        t = t2;
+    }
+}
+
+double sim__balance(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 *force)
+{
+    for (int i = 0; i < n; i++)
+        force[i] = v3_make(0, 0, 0);
+    problem p;
+    build(&p, c, n, com, friction, torque_scale);
+    if (p.driven_count == 0)
+        return 0;
+    double x[VARS], w[6];
+    solve(&p, x);
+    for (int i = 0; i < n; i++)
+        for (int e = 0; e < SIM_BALANCE_EDGES; e++) {
+            int k = i * SIM_BALANCE_EDGES + e;
+            force[i] = v3_madd(force[i], v3_make(p.a[k][0], p.a[k][1], p.a[k][2]), x[k]);
+        }
+    wrench(&p, x, w);
+    double r = 0;
+    for (int s = 0; s < 6; s++)
+        r += w[s] * w[s];
+    return sqrt(r);
+}
