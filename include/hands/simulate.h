@@ -56,11 +56,17 @@ typedef struct hands_sim_options {
                                joint torques (J^T f over the gain) that press its links' contacts
                                with forces that balance on the object (least net force and torque,
                                docs/simulation.md), the digits' normal forces summing to
-                               grip x m g / friction; default 6 */
+                               grip x m g / friction (or more, grip_safety); default 6 */
     double grip_min;        /* N: ... and to at least this (a light object is still gripped);
                                default 3 */
     double grip_friction;   /* the balance keeps each force within a cone of friction x this
-                               (a margin for the pulls); default 0.6 */
+                               (a margin for the pulls), or of 0.8 or 0.95 x friction when that
+                               leaves more than 1% unbalanced (a wedge); default 0.6 */
+    double grip_safety;     /* ... and the grip is at least this many times what holds the
+                               weight along the weakest of the six pulls (the contacts' capacity
+                               at the full friction: a wedge needs a harder grip); 0: off;
+                               default 2 */
+    double grip_max;        /* ... and at most this x m g (N); default 60 */
     double touch_distance;  /* m: a digit touches when one of its links is this close to the
                                object's mesh; the others hold their angles without squeezing;
                                default 0.002 */

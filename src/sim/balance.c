@@ -8,6 +8,8 @@
 
 #define VARS (SIM_BALANCE_MAX_CONTACTS * SIM_BALANCE_EDGES)
 #define ITERATIONS 400
+#define CAPACITY_STEPS 10 /* bisection: to 1/1024 of the unit */
+#define CAPACITY_ITERATIONS 150 /* each from the last step's answer */
 #define SPREAD 1e-2 /* the driven forces' own weight in the objective: the load spreads over the digits
                      (and the answer is unique) at a net wrench of a few thousandths */
 
@@ -16,6 +18,8 @@ typedef struct problem {
     double a[VARS][6]; /* each edge's wrench per newton of normal force */
     unsigned char driven[VARS];
     int driven_count;
+    double external[6]; /* a wrench on the object the forces must also balance */
+    double spread;      /* SPREAD, or 0 for a plain test of feasibility */
 } problem;
 
 static void tangents(v3 n, v3 *t1, v3 *t2)
@@ -100,24 +104,25 @@ static void project(const problem *p, double *x)
 
 static void wrench(const problem *p, const double *x, double *w)
 {
-    memset(w, 0, 6 * sizeof *w);
+    memcpy(w, p->external, 6 * sizeof *w);
     for (int k = 0; k < p->n; k++)
         for (int r = 0; r < 6; r++)
             w[r] += p->a[k][r] * x[k];
 }
 
-static void solve(const problem *p, double *x)
+/* From x (warm) or from the driven contacts' even share; `iterations` steps. */
+static void solve(const problem *p, double *x, int warm, int iterations)
 {
     double y[VARS], prev[VARS], w[6], t = 1;
-    double step = 1 / (largest_eigenvalue(p) + SPREAD);
-    for (int k = 0; k < p->n; k++)
+    double step = 1 / (largest_eigenvalue(p) + p->spread);
+    for (int k = 0; k < p->n && !warm; k++)
         x[k] = p->driven[k] ? 1.0 / p->driven_count : 0;
     memcpy(y, x, sizeof(double) * (size_t)p->n);
-    for (int it = 0; it < ITERATIONS; it++) {
+    for (int it = 0; it < iterations; it++) {
         wrench(p, y, w);
         memcpy(prev, x, sizeof(double) * (size_t)p->n);
         for (int k = 0; k < p->n; k++) {
-            double g = p->driven[k] ? SPREAD * y[k] : 0;
+            double g = p->driven[k] ? p->spread * y[k] : 0;
             for (int r = 0; r < 6; r++)
                 g += p->a[k][r] * w[r];
             x[k] = y[k] - step * g;
@@ -130,24 +135,56 @@ static void solve(const problem *p, double *x)
     }
 }
 
-double sim__balance(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 *force)
+static double finish(const problem *p, const double *x, int n, v3 *force)
 {
-    for (int i = 0; i < n; i++)
+    for (int i = 0; i < n; i++) {
         force[i] = v3_make(0, 0, 0);
-    problem p;
-    build(&p, c, n, com, friction, torque_scale);
-    if (p.driven_count == 0)
-        return 0;
-    double x[VARS], w[6];
-    solve(&p, x);
-    for (int i = 0; i < n; i++)
         for (int e = 0; e < SIM_BALANCE_EDGES; e++) {
             int k = i * SIM_BALANCE_EDGES + e;
-            force[i] = v3_madd(force[i], v3_make(p.a[k][0], p.a[k][1], p.a[k][2]), x[k]);
+            force[i] = v3_madd(force[i], v3_make(p->a[k][0], p->a[k][1], p->a[k][2]), x[k]);
         }
-    wrench(&p, x, w);
-    double r = 0;
+    }
+    double w[6], r = 0;
+    wrench(p, x, w);
     for (int s = 0; s < 6; s++)
         r += w[s] * w[s];
     return sqrt(r);
+}
+
+double sim__balance(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 *force)
+{
+    problem p;
+    build(&p, c, n, com, friction, torque_scale);
+    memset(p.external, 0, sizeof p.external);
+    p.spread = SPREAD;
+    double x[VARS] = {0};
+    if (p.driven_count > 0)
+        solve(&p, x, 0, ITERATIONS);
+    return finish(&p, x, n, force); /* none driven: no force, and nothing to balance */
+}
+
+double sim__capacity(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 direction,
+                     double tolerance)
+{
+    problem p;
+    build(&p, c, n, com, friction, torque_scale);
+    p.spread = 0;
+    if (p.driven_count == 0)
+        return 0;
+    double x[VARS], lo = 0, hi = 1;
+    v3 f[SIM_BALANCE_MAX_CONTACTS];
+    memset(p.external, 0, sizeof p.external);
+    solve(&p, x, 0, ITERATIONS);
+    tolerance += finish(&p, x, n, f); /* what the contacts leave unbalanced without a pull */
+    for (int it = 0; it < CAPACITY_STEPS; it++) {
+        double t = 0.5 * (lo + hi);
+        double e[6] = {t * direction.x, t * direction.y, t * direction.z, 0, 0, 0};
+        memcpy(p.external, e, sizeof e);
+        solve(&p, x, 1, CAPACITY_ITERATIONS);
+        if (finish(&p, x, n, f) <= tolerance)
+            lo = t;
+        else
+            hi = t;
+    }
+    return lo;
 }

@@ -25,4 +25,11 @@ typedef struct sim_contact {
  * 0 contacts or none driven: forces 0, returns 0. n <= SIM_BALANCE_MAX_CONTACTS. No allocation. */
 double sim__balance(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 *force);
 
+/* The largest force along unit `direction` (N per newton of the driven contacts' normal forces,
+ * in [0, 1), to 1/1024) that the contacts can resist at the centre of mass, within the same
+ * cones: the pull the grip holds, relative to the grip. A resisting set counts when its net
+ * wrench with the pull is at most `tolerance`. No allocation. */
+double sim__capacity(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 direction,
+                     double tolerance);
+
 #endif

@@ -78,7 +78,8 @@ static hands_status check_options(const hands_sim_options *o, hands_error *err)
              {"max_move", o->max_move, 0},       {"max_turn", o->max_turn, 0},
              {"timestep", o->timestep, 0},       {"impratio", o->impratio, 0},
              {"concavity", o->concavity, 1},     {"grip", o->grip, 1},
-             {"grip_min", o->grip_min, 1},       {"grip_friction", o->grip_friction, 0}};
+             {"grip_min", o->grip_min, 1},       {"grip_friction", o->grip_friction, 0},
+             {"grip_safety", o->grip_safety, 1}, {"grip_max", o->grip_max, 0}};
     for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
         if (!(isfinite(f[i].v) && (f[i].v > 0 || (f[i].may_be_zero && f[i].v == 0))))
             return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "simulation options: %s = %g must be %s", f[i].name,
@@ -186,13 +187,29 @@ static double largest_radius(const hands_mesh *m, v3 com)
     return r;
 }
 
-/* The balanced grip: forces on the object whose net wrench is least, the driven ones' normal
- * parts summing to the grip force. */
+/* The balanced grip: forces on the object whose net wrench is least, at the least friction of
+ * BALANCE_MARGINS (after the option's) that leaves at most BALANCE_LEFT of the unit unbalanced;
+ * the driven ones' normal parts summing to the grip force: grip x m g / friction, or what holds
+ * the weight along the weakest of the six pulls grip_safety times, within [grip_min, grip_max x
+ * m g]. */
+#define BALANCE_LEFT 0.01
+#define CAPACITY_LEFT 1e-3
+
 static void balance_grip(const hands_sim_input *in, const hands_sim_options *o, v3 com, grip *g)
 {
+    static const double margins[] = {0.8, 0.95};
+    static const v3 pulls[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     double scale = largest_radius(in->object, com);
-    sim__balance(g->contact, g->count, com, in->friction * o->grip_friction, scale > 0 ? scale : 1, g->force);
-    double total = fmax(o->grip_min, o->grip * in->mass * o->gravity / in->friction);
+    scale = scale > 0 ? scale : 1;
+    double left = sim__balance(g->contact, g->count, com, in->friction * o->grip_friction, scale, g->force);
+    for (int k = 0; k < 2 && left > BALANCE_LEFT; k++)
+        if (margins[k] > o->grip_friction)
+            left = sim__balance(g->contact, g->count, com, in->friction * margins[k], scale, g->force);
+    double weight = in->mass * o->gravity, capacity = INFINITY;
+    for (int k = 0; k < 6 && o->grip_safety > 0; k++)
+        capacity = fmin(capacity, sim__capacity(g->contact, g->count, com, in->friction, scale, pulls[k], CAPACITY_LEFT));
+    double total = fmax(o->grip * weight / in->friction, capacity > 0 ? o->grip_safety * weight / capacity : 0);
+    total = fmax(o->grip_min, fmin(total, o->grip_max * weight));
     for (int i = 0; i < g->count; i++)
         g->force[i] = v3_scale(g->force[i], total);
 }

@@ -22,6 +22,8 @@ hands_sim_options hands_sim_options_defaults(void)
     o.grip = 6;
     o.grip_min = 3;
     o.grip_friction = 0.6;
+    o.grip_safety = 2;
+    o.grip_max = 60;
     o.touch_distance = 0.002;
     o.stiffness = 2.5;
     o.load_scale = 1;

@@ -1,6 +1,6 @@
 /* Balanced contact forces (balance.c): answers worked out by hand for an antipodal pair, a thumb
  * off the fingers' middle, a finger against the fixed palm, a wedge inside and outside its
- * friction cones, a lone contact; no allocation. */
+ * friction cones, a lone contact; the pulls an antipodal pair and a wedge resist; no allocation. */
 #include <math.h>
 
 #include "testutil.h"
@@ -118,6 +118,32 @@ static void test_scale(void **state)
         assert_true(v3_dist(f[i], g[i]) < 1e-9);
 }
 
+/* The pull an antipodal pair resists per newton of grip: across the pinch line friction's
+ * worth, mu (both contacts' tangents, torques cancelling); along it the unit itself (the bound of
+ * the search: 1023/1024). */
+static void test_capacity_pair(void **state)
+{
+    (void)state;
+    sim_contact c[2] = {contact(1, 0, 0, 1, 0, 0, 1), contact(-1, 0, 0, -1, 0, 0, 1)};
+    double across = sim__capacity(c, 2, v3_make(0, 0, 0), 0.3, 1, v3_make(0, 1, 0), 1e-4);
+    assert_true(fabs(across - 0.3) < 2.0 / 1024);
+    assert_true(sim__capacity(c, 2, v3_make(0, 0, 0), 0.3, 1, v3_make(1, 0, 0), 1e-4) > 1 - 2.0 / 1024);
+}
+
+/* The wedge of test_wedge at friction 0.5: toward its base (a pull along -z, the contacts
+ * pushing up the slope) each newton of normal force holds mu cos a - sin a = 0.0773; toward the
+ * apex sin a + mu cos a = 0.846. */
+static void test_capacity_wedge(void **state)
+{
+    (void)state;
+    double a = 22.6 * 3.14159265358979 / 180, mu = 0.5;
+    sim_contact c[2] = {contact(1, 0, 0, cos(a), 0, sin(a), 1), contact(-1, 0, 0, -cos(a), 0, sin(a), 1)};
+    double down = sim__capacity(c, 2, v3_make(0, 0, 0), mu, 1, v3_make(0, 0, -1), 1e-4);
+    double up = sim__capacity(c, 2, v3_make(0, 0, 0), mu, 1, v3_make(0, 0, 1), 1e-4);
+    assert_true(fabs(down - (mu * cos(a) - sin(a))) < 2.0 / 1024);
+    assert_true(fabs(up - (mu * cos(a) + sin(a))) < 2.0 / 1024);
+}
+
 static void test_no_allocation(void **state)
 {
     (void)state;
@@ -130,6 +156,8 @@ static void test_no_allocation(void **state)
     double r = 1;
     assert_no_allocation(r = sim__balance(c, SIM_BALANCE_MAX_CONTACTS, v3_make(0, 0, 0), 0.5, 1, f));
     assert_true(r < 1e-2);
+    assert_no_allocation(r = sim__capacity(c, SIM_BALANCE_MAX_CONTACTS, v3_make(0, 0, 0), 0.5, 1, v3_make(0, 0, 1), 1e-3));
+    assert_true(r >= 0 && r < 1);
 }
 
 int main(void)
@@ -138,6 +166,7 @@ int main(void)
         cmocka_unit_test(test_antipodal_pair), cmocka_unit_test(test_thumb_off_middle),
         cmocka_unit_test(test_against_palm),   cmocka_unit_test(test_wedge),
         cmocka_unit_test(test_unbalanced),     cmocka_unit_test(test_scale),
+        cmocka_unit_test(test_capacity_pair),  cmocka_unit_test(test_capacity_wedge),
         cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
