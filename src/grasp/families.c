@@ -83,7 +83,12 @@ static double face_length(const hands_surface *f, v3 pinch, v3 palm)
     return 2 * (fabs(v3_dot(row, f->tangent)) >= fabs(v3_dot(row, bin)) ? f->half_length : f->half_width);
 }
 
-/* A block: each face with its opposite, four palm sides (paper fig. 12). */
+/* A block: each face with its opposite, four palm sides (paper fig. 12). The contacts lie on
+ * the faces' centre line across the palm side, at most FACE_REACH in from the edge the palm is
+ * at: a hand over a tall box grips it near its top, where the thumb reaches (at the centre of
+ * the generated 8 cm block's side, 4.8 cm down, the thumb landed on the top edge). */
+#define FACE_REACH 0.025 /* m; 2 and 2.5 cm held the most of the generated blocks, 3 cm fewer */
+
 static bool faces(const sink *s)
 {
     const hands_environment *env = &s->part->env;
@@ -93,9 +98,11 @@ static bool faces(const sink *s)
             continue;
         v3 tan = t->tangent, bin = v3_cross(t->normal, t->tangent);
         v3 sides[4] = {tan, bin, v3_neg(tan), v3_neg(bin)};
+        double half[4] = {t->half_length, t->half_width, t->half_length, t->half_width};
         for (int k = 0; k < 4; k++) {
             v3 pinch = v3_neg(t->normal);
-            if (!emit(s, HANDS_FAMILY_FACES, t->center, t->normal, f->center, f->normal, sides[k], k,
+            v3 shift = v3_scale(sides[k], fmax(0, half[k] - FACE_REACH));
+            if (!emit(s, HANDS_FAMILY_FACES, v3_add(t->center, shift), t->normal, v3_add(f->center, shift), f->normal, sides[k], k,
                       face_length(f, pinch, sides[k]), s->part->center))
                 return false;
             s->out[*s->count - 1].pinch = pinch;

@@ -202,11 +202,36 @@ static void test_along_axis(void **state)
     assert_int_equal(count(make_for(disc, 0, &g), HANDS_FAMILY_SIDE), 48);
 }
 
+/* A tall block (4 x 6 x 12 cm at (0.2, 0, 0.05)): each contact sits on its face's centre line
+ * along the palm side, max(0, half the block's size that way - 2.5 cm) from the face's centre,
+ * toward the palm: 3.5 cm up with the palm over the top, 0.5 cm toward it beside the 6 cm side,
+ * none beside the 4 cm one. */
+static void test_block_near_palm(void **state)
+{
+    (void)state;
+    double dims[3] = {0.04, 0.06, 0.12};
+    v3 at = v3_make(0.2, 0, 0.05);
+    int n = make((hands_primitive){HANDS_PRIMITIVE_BLOCK, {dims[0], dims[1], dims[2]}, xform_make(quat_identity(), at)}, 0);
+    assert_int_equal(n, 24);
+    for (int i = 0; i < n; i++) {
+        const hands_candidate *k = &c[i];
+        int along = fabs(k->palm.x) > 0.5 ? 0 : fabs(k->palm.y) > 0.5 ? 1 : 2;
+        double shift = fmax(0, dims[along] / 2 - 0.025);
+        for (int j = 0; j < 2; j++) {
+            v3 p = j ? k->finger_point : k->thumb_point, n_ = j ? k->finger_normal : k->thumb_normal;
+            int face = fabs(n_.x) > 0.5 ? 0 : fabs(n_.y) > 0.5 ? 1 : 2;
+            v3 centre = v3_madd(at, n_, dims[face] / 2);
+            assert_near(test_dist(p, v3_madd(centre, k->palm, shift)), 0, 1e-12);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_cylinder), cmocka_unit_test(test_cone),     cmocka_unit_test(test_sphere),
         cmocka_unit_test(test_torus),    cmocka_unit_test(test_capacity), cmocka_unit_test(test_along_axis),
+        cmocka_unit_test(test_block_near_palm),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
