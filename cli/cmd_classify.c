@@ -288,7 +288,7 @@ static int run_file(const args *a, hands_error *err)
     }
     strcpy(obj.mesh_path, a->file);
     hands_mesh *m = NULL;
-    if (hands_scene_object_load_mesh(&obj, false, 0, &m, err) != HANDS_OK)
+    if (hands_scene_object_load_mesh(&obj, false, 0, &m, NULL, err) != HANDS_OK)
         return fail_named(a->file, err);
     hands_classify_options o = a->opts;
     merge_force(a, &o);

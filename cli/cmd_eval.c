@@ -191,28 +191,11 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
     snprintf(path, len, "%s%s%s", dir, dl && dir[dl - 1] == '/' ? "" : "/", name);
     hands_error err;
     hands_error_clear(&err);
-    /* --fit-size: the object imported first to measure it, for the scale that fits it */
-    double scale = a->object.scale;
-    if (a->fit_size > 0) {
-        hands_import_options io = hands_import_options_defaults();
-        io.units = a->object.units, io.scale = a->object.scale, io.up = a->object.y_up ? HANDS_UP_Y : HANDS_UP_Z;
-        hands_mesh *m = NULL;
-        static hands_import_report ir;
-        if (hands_mesh_import(path, &io, &m, &ir, &err) != HANDS_OK) {
-            failure_keys(row, "import", err.message);
-            free(path);
-            return row;
-        }
-        hands_mesh_destroy(m);
-        if (ir.size > 0)
-            scale *= a->fit_size / ir.size;
-    }
-
     cli_task task;
     cli_task_defaults(&task);
     task.file = path;
     task.object = a->object;
-    task.object.scale = scale;
+    task.object.fit_size = a->fit_size; /* applied on the one import, after the scale */
     task.goal = a->goal;
     task.side = a->side;
     task.webxr = a->webxr;
@@ -228,7 +211,7 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
     }
     hands_vec3 lo, hi; /* the object as the grasp imported it (scaled): its size */
     hands_mesh_bounds(target, &lo, &hi);
-    cJSON_AddNumberToObject(row, "scale", scale);
+    cJSON_AddNumberToObject(row, "scale", a->object.scale * g.p.world->target_fit);
     cJSON_AddNumberToObject(row, "size", fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z)));
     cJSON_AddNumberToObject(row, "triangles", target->triangle_count);
     plan_keys(row, &g.p);

@@ -102,12 +102,13 @@ bool hands_goal_allows_surface(const hands_goal *goal, unsigned tags);
 /* Sets touch_allowed of every surface of env from the goal. */
 void hands_environment_apply_goal(hands_environment *env, const hands_goal *goal);
 
-/* Imports a scene object's mesh (units, scale, up axis of the object) and places it in the
- * world: by its pose when it has one, else (when default_placement) resting on the plane
- * z = ground with its bounding box centred on x = y = 0, else as the file has it. The mesh is
- * the caller's (hands_mesh_destroy). Fails for an object that is a primitive. */
+/* Imports a scene object's mesh (units, scale, up axis of the object, then its fit_size) and
+ * places it in the world: by its pose when it has one, else (when default_placement) resting on
+ * the plane z = ground with its bounding box centred on x = y = 0, else as the file has it. The
+ * mesh is the caller's (hands_mesh_destroy); *fit (may be NULL) the factor fit_size applied (1
+ * without). Fails for an object that is a primitive, or a fit_size for a mesh of no extent. */
 hands_status hands_scene_object_load_mesh(const hands_scene_object *obj, bool default_placement, double ground,
-                                          hands_mesh **out, hands_error *err);
+                                          hands_mesh **out, double *fit, hands_error *err);
 
 #ifdef __cplusplus
 }

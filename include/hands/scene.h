@@ -49,6 +49,9 @@ typedef struct hands_scene_object {
     char mesh_path[HANDS_SCENE_PATH_MAX]; /* resolved against the scene file's folder */
     hands_length_unit units;             /* of the mesh file (hands/mesh.h) */
     double scale;                         /* applied after units */
+    double fit_size;                      /* m, > 0: then scaled again, about the file's origin,
+                                           * so that its largest extent is this; 0 (default):
+                                           * as imported. Mesh files only */
     bool y_up;                            /* the file is Y up: convert to Z up */
     hands_primitive primitive;            /* when !is_mesh: shape and, when has_pose, pose (local ->
                                            * world); without a pose it rests on the support: use
@@ -208,6 +211,7 @@ typedef struct hands_scene_world {
     hands_mesh *target;              /* its mesh in the world: the file placed by its pose or
                                       * resting on the support (hands_scene_object_load_mesh), or
                                       * its primitive triangulated */
+    double target_fit;               /* the factor its fit_size applied (1 without) */
     bool target_is_primitive;        /* the scene gave a primitive ... */
     hands_primitive target_primitive; /* ... placed in the world (hands_scene_object_primitive) */
     hands_scene_classify classify;   /* the override to classify `target` with (hands/classify.h):

@@ -341,9 +341,25 @@ void hands_environment_apply_goal(hands_environment *env, const hands_goal *goal
 
 /* ---- scene objects ---- */
 
-hands_status hands_scene_object_load_mesh(const hands_scene_object *obj, bool default_placement, double ground,
-                                          hands_mesh **out, hands_error *err)
+/* Scales m about the origin so that its largest extent is size: the factor, 0 for no extent. */
+static double fit_mesh(hands_mesh *m, double size)
 {
+    hands_vec3 lo, hi;
+    hands_mesh_bounds(m, &lo, &hi);
+    double extent = fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z));
+    if (!(extent > 0))
+        return 0;
+    double k = size / extent;
+    for (int i = 0; i < 3 * m->vertex_count; i++)
+        m->vertices[i] *= k;
+    return k;
+}
+
+hands_status hands_scene_object_load_mesh(const hands_scene_object *obj, bool default_placement, double ground,
+                                          hands_mesh **out, double *fit, hands_error *err)
+{
+    if (fit)
+        *fit = 1;
     if (!out)
         return hands__fail(err, HANDS_ERR_INVALID_ARGUMENT, "scene object: out is NULL");
     *out = NULL;
@@ -357,6 +373,15 @@ hands_status hands_scene_object_load_mesh(const hands_scene_object *obj, bool de
     hands_status st = hands_mesh_import(obj->mesh_path, &io, &m, NULL, err);
     if (st != HANDS_OK)
         return st;
+    if (obj->fit_size > 0) {
+        double k = fit_mesh(m, obj->fit_size);
+        if (!(k > 0)) {
+            hands_mesh_destroy(m);
+            return hands__fail(err, HANDS_ERR_BAD_MESH, "%s: fit_size: the mesh has no extent to scale", obj->mesh_path);
+        }
+        if (fit)
+            *fit = k;
+    }
     xform place = obj->has_pose ? obj->pose : hands_transform_identity();
     if (!obj->has_pose && default_placement) {
         hands_vec3 lo, hi;

@@ -124,10 +124,10 @@ static int read_primitive(jr_ctx *c, const cJSON *obj, const char *path, hands_p
 static int read_object(jr_ctx *c, const cJSON *o, const char *path, const char *base_dir,
                        bool is_target, hands_scene_object *obj)
 {
-    static const char *const keys[] = {"name", "mesh", "primitive", "units", "up", "scale", "pose",
+    static const char *const keys[] = {"name", "mesh", "primitive", "units", "up", "scale", "fit_size", "pose",
                                        "mass", "density", "friction", NULL};
-    static const char *const target_keys[] = {"name", "mesh", "primitive", "units", "up", "scale", "pose",
-                                              "mass", "density", "friction", "classify", NULL};
+    static const char *const target_keys[] = {"name", "mesh", "primitive", "units", "up", "scale", "fit_size",
+                                              "pose", "mass", "density", "friction", "classify", NULL};
     static const char *const ups[] = {"z", "y", NULL};
     if (!cJSON_IsObject(o))
         return jr_fail(c, HANDS_ERR_SCHEMA, path, NULL, "expected an object");
@@ -155,6 +155,8 @@ static int read_object(jr_ctx *c, const cJSON *o, const char *path, const char *
     obj->units = (hands_length_unit)units;
     obj->y_up = up == 1;
     jr_number_in(c, o, path, "scale", false, 1e-9, 1e9, &obj->scale);
+    if (jr_number_in(c, o, path, "fit_size", false, 1e-6, 1e3, &obj->fit_size) > 0 && !obj->is_mesh)
+        return jr_fail(c, HANDS_ERR_SCHEMA, path, "fit_size", "fits a mesh file; a primitive has its size");
     int has_pose = scene__read_pose(c, o, path, "pose", &obj->pose);
     obj->has_pose = has_pose > 0;
     if (has_pose > 0 && !obj->is_mesh)

@@ -141,8 +141,9 @@ static hands_status place_target(hands_scene_world *w, const hands_scene *s, con
     hands_error why;
     hands_error_clear(&why);
     w->classify = s->classify;
+    w->target_fit = 1;
     if (t->is_mesh) {
-        hands_status st = hands_scene_object_load_mesh(t, true, w->support_top, &w->target, &why);
+        hands_status st = hands_scene_object_load_mesh(t, true, w->support_top, &w->target, &w->target_fit, &why);
         return st == HANDS_OK ? st : hands__fail(err, st, "%s", why.message); /* names the file */
     }
     hands_status st = hands_scene_object_primitive(&s->support, t, &w->target_primitive, &why);
@@ -186,7 +187,7 @@ static hands_status place_obstacles(hands_scene_world *w, const hands_scene *s, 
         hands_classification *c = malloc(sizeof *c);
         if (!c)
             return hands__fail(err, HANDS_ERR_NO_MEMORY, "%s: out of memory", what);
-        st = hands_scene_object_load_mesh(ob, true, w->support_top, &m, &why);
+        st = hands_scene_object_load_mesh(ob, true, w->support_top, &m, NULL, &why);
         if (st == HANDS_OK)
             st = hands_classify(m, &co, c, &why);
         if (st == HANDS_OK)

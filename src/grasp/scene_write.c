@@ -55,6 +55,8 @@ static cJSON *object_json(const hands_scene_object *obj)
         cJSON_AddStringToObject(o, "units", hands_length_unit_name(obj->units));
         cJSON_AddStringToObject(o, "up", obj->y_up ? "y" : "z");
         cJSON_AddNumberToObject(o, "scale", obj->scale);
+        if (obj->fit_size > 0)
+            cJSON_AddNumberToObject(o, "fit_size", obj->fit_size);
     } else {
         cJSON *p = cJSON_AddObjectToObject(o, "primitive");
         cJSON_AddStringToObject(p, "type", hands_primitive_type_name(obj->primitive.type));

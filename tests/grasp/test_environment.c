@@ -1,5 +1,6 @@
 #include "testutil.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "core/vecmath.h"
@@ -174,7 +175,7 @@ static void test_bad_arguments(void **state)
     hands_scene_object prim;
     hands_scene_object_defaults(&prim);
     hands_mesh *m = NULL;
-    assert_int_equal(hands_scene_object_load_mesh(&prim, true, 0, &m, &err), HANDS_ERR_INVALID_ARGUMENT);
+    assert_int_equal(hands_scene_object_load_mesh(&prim, true, 0, &m, NULL, &err), HANDS_ERR_INVALID_ARGUMENT);
     assert_null(m);
 }
 
@@ -190,16 +191,29 @@ static void test_load_mug_default_placement(void **state)
     o.y_up = true;
     hands_mesh *m = NULL;
     hands_error err;
-    if (hands_scene_object_load_mesh(&o, true, 0.0, &m, &err) != HANDS_OK) {
+    double fit = 0;
+    if (hands_scene_object_load_mesh(&o, true, 0.0, &m, &fit, &err) != HANDS_OK) {
         print_message("skipped: %s\n", err.message);
         skip();
     }
+    assert_true(fit == 1);
     hands_vec3 lo, hi;
     hands_mesh_bounds(m, &lo, &hi);
     assert_near(lo.z, 0, 1e-12);
     assert_near(hi.z, 0.07192, 1e-4); /* the mug is 7.19 cm tall */
     assert_near(lo.x + hi.x, 0, 1e-12);
     assert_near(lo.y + hi.y, 0, 1e-12);
+    double extent = fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z));
+    hands_mesh_destroy(m);
+    /* fit to 20 cm: every extent times 0.2 / the largest, still resting on the table */
+    o.fit_size = 0.2;
+    assert_int_equal(hands_scene_object_load_mesh(&o, true, 0.0, &m, &fit, &err), HANDS_OK);
+    assert_near(fit, 0.2 / extent, 1e-12);
+    hands_vec3 lo2, hi2;
+    hands_mesh_bounds(m, &lo2, &hi2);
+    assert_near(fmax(hi2.x - lo2.x, fmax(hi2.y - lo2.y, hi2.z - lo2.z)), 0.2, 1e-12);
+    assert_near(hi2.z - lo2.z, (hi.z - lo.z) * 0.2 / extent, 1e-12);
+    assert_near(lo2.z, 0, 1e-12);
     hands_mesh_destroy(m);
 }
 

@@ -27,6 +27,7 @@ static void test_minimal_scene_gets_defaults(void **state)
     assert_near(hands_length_unit_metres(s.target.units), 0.01, 0);
     assert_true(s.target.y_up);
     assert_false(s.target.has_pose);
+    assert_true(s.target.fit_size == 0);
     /* the default table: its top at z = 0, its near edge 18 cm before the default shoulder */
     assert_int_equal(s.support.kind, HANDS_SUPPORT_BOX);
     assert_near(hands_scene_support_top(&s.support), 0, 1e-15);
@@ -96,6 +97,9 @@ static void test_bad_scenes(void **state)
         {HEAD "\"target\": {}}", "target: give exactly one of", HANDS_ERR_SCHEMA},
         {HEAD "\"target\": {\"mesh\": \"m.obj\", \"units\": \"furlong\"}}", "target.units: 'furlong' is not one of: m, cm, mm, in",
          HANDS_ERR_SCHEMA},
+        {HEAD "\"target\": {\"mesh\": \"m.obj\", \"fit_size\": 0}}", "target.fit_size", HANDS_ERR_SCHEMA},
+        {HEAD "\"target\": {\"primitive\": {\"type\": \"sphere\", \"attributes\": {\"r\": 0.1}}, \"fit_size\": 0.1}}",
+         "target.fit_size: fits a mesh file", HANDS_ERR_SCHEMA},
         {HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"hand\": {\"length\": 2}}", "scene.json: hand.length: 2 m is outside",
          HANDS_ERR_SCHEMA},
         {HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"hand\": {\"length\": \"long\"}}", "hand.length: expected a number",
@@ -291,6 +295,7 @@ static void test_save_load_round_trip(void **state)
     strcpy(s.target.mesh_path, "/objects/mug.obj");
     s.target.units = HANDS_UNIT_CM;
     s.target.y_up = true;
+    s.target.fit_size = 0.12;
     s.target.has_pose = true;
     s.target.pose.pos.x = 0.25;
     s.classify.force_type = true;
@@ -317,6 +322,7 @@ static void test_save_load_round_trip(void **state)
     assert_string_equal(back.target.mesh_path, "/objects/mug.obj");
     assert_int_equal(back.target.units, HANDS_UNIT_CM);
     assert_true(back.target.y_up);
+    assert_near(back.target.fit_size, 0.12, 0);
     assert_near(back.target.pose.pos.x, 0.25, 0);
     assert_int_equal(back.classify.type, HANDS_PRIMITIVE_TORUS);
     assert_near(back.classify.dims[1], 0.01, 0);
