@@ -49,12 +49,14 @@ int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const c
     }
     hands_status st = HANDS_ERR_UNREACHABLE;
     hands_error why;
-    for (int k = 0; k < n && k < 8 && st != HANDS_OK; k++) {
+    /* at most 8 motions tried; a candidate the plan's tests reject costs no motion */
+    for (int k = 0, tries = 0; k < n && tries < 8 && st != HANDS_OK; k++) {
         if (k > 0) {
             cli_plan_pick(task, order[k], p, &why);
             if (p->status != HANDS_OK)
                 continue;
         }
+        tries++;
         hands_motion_input in = {w->hand, w->arm, &p->postures, &p->plan, p->parts, p->part_count, g->bvh,
                                  &w->support, w->obstacles, w->obstacle_count, w->arm_start.q, &w->hand_start};
         st = hands_motion_make(&in, mo, p->ws, &g->t, &g->rep, k == 0 ? err : &why);

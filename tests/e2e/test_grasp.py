@@ -258,6 +258,17 @@ for r in (0.03, 0.04, 0.05):
               f"cylinder r {r}: a power wrap, stable, force closure ({got['plan']['mode']}, "
               f"{sum(d['ok'] for d in v['directions'])} of 6, Q1 {v['q1']:.3f})")
 
+# the 8 cm cone (1.2 diameters tall): the motions of the two cheapest candidates run into the arm's
+# limits; the grasp goes on past the candidates the plan's tests reject (they cost no motion) to
+# one whose motion works, and that one holds
+rep = os.path.join(tmp, 'cone8.json')
+rc, _, err = run('grasp', scene('cone8', 'cone', {'r': 0.04, 'h': 0.096}), '--validate', '--json', rep, timeout=300)
+check(rc == 0 and err.count('motion: no approach') >= 1, f'8 cm cone: exit 0 after motions that fail ({err.strip()[-300:]})')
+if rc == 0:
+    v = json.load(open(rep))['validation']
+    check(v['stable'] and v['max_penetration'] <= 5e-4,
+          f"8 cm cone: stable ({sum(d['ok'] for d in v['directions'])} of 6)")
+
 # unreachable: exit 1, a message naming the tests, no file written
 far = scene('far', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}, pose={'position': [1.6, 0, 0.03]})
 out = os.path.join(tmp, 'far.glb')
