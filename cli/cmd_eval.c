@@ -36,7 +36,7 @@ typedef struct args {
     const char *dir, *json, *goal;
     hands_scene_object object; /* units, up, scale */
     double fit_size;           /* m; 0: none */
-    int side, webxr, jobs;
+    int side, webxr, jobs, attempts;
     double timeout;
     bool quiet, scale_given;
 } args;
@@ -54,7 +54,7 @@ static int parse_args(int argc, char **argv, args *a)
 {
     memset(a, 0, sizeof *a);
     hands_scene_object_defaults(&a->object);
-    a->side = -1, a->webxr = 1, a->jobs = 1, a->timeout = 120;
+    a->side = -1, a->webxr = 1, a->jobs = 1, a->timeout = 120, a->attempts = CLI_GRASP_ATTEMPTS;
     cli_group object = cli_object_options(&a->object);
     cli_group_seen(&object, "--scale", &a->scale_given);
     const cli_option options[] = {
@@ -71,6 +71,9 @@ static int parse_args(int argc, char **argv, args *a)
          .max = MAX_JOBS},
         {"--timeout S", CLI_DOUBLE, CLI_DEST(a->timeout), "seconds for each object (default 120)", .min = 0,
          .max = 86400, .exclusive = true},
+        {"--attempts N", CLI_INT, CLI_DEST(a->attempts),
+         "grasps made and tested per object until one holds (default 4; 1: the chosen one only)", .min = 1,
+         .max = CLI_GRASP_MAX_ATTEMPTS},
         {"--quiet", CLI_FLAG, CLI_DEST(a->quiet), "no progress bar"},
         {NULL}};
     const cli_command cmd = {"eval", "DIR", cli_about("eval"), NOTES, options, .words = &a->dir, .max_words = 1};
@@ -201,7 +204,7 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
     task.webxr = a->webxr;
     static cli_grasp g;
     hands_motion_options mo = hands_motion_options_defaults();
-    int rc = cli_grasp_make(&task, &mo, NULL, &g, &err);
+    int rc = cli_grasp_make(&task, &mo, NULL, a->attempts, &g, &err);
     const hands_mesh *target = g.p.world ? g.p.world->target : NULL;
     if (!target) { /* no world: the file did not import */
         failure_keys(row, "import", err.message);
@@ -217,10 +220,9 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
     plan_keys(row, &g.p);
     if (rc >= 0) {
         failure_keys(row, g.stage ? g.stage : "plan", err.message);
-    } else if (cli_grasp_validate(&g, &err) != HANDS_OK) {
-        failure_keys(row, "validate", err.message);
     } else {
-        const hands_validation *v = &g.v;
+        const hands_validation *v = &g.v; /* validated while it was made */
+        cJSON_AddNumberToObject(row, "attempts", g.attempts);
         bool deep = v->max_penetration > PENETRATION_LIMIT;
         bool ok = v->sim.stable && v->quality.force_closure && !deep;
         cJSON_AddBoolToObject(row, "ok", ok);
@@ -423,7 +425,7 @@ static cJSON *finish(const args *a, char **names, slot *s, int status, bool time
     static const char *const keys[] = {"file", "ok", "stage", "error", "reason", "stable", "directions_ok",
                                        "failed_directions", "force_closure", "q1", "gws_volume", "max_penetration",
                                        "contacts", "mass", "primitive", "part", "candidate", "structure", "mode",
-                                       "scale", "size", "triangles"};
+                                       "scale", "size", "triangles", "attempts"};
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) /* every row has every key */
         if (!cJSON_GetObjectItemCaseSensitive(row, keys[k]))
             cJSON_AddNullToObject(row, keys[k]);

@@ -20,6 +20,7 @@ typedef struct args {
     const char *glb, *bvh, *json, *png, *video, *frames;
     double place[3];
     hands_motion_options motion;
+    int attempts;
     bool quiet, validate;
 } args;
 
@@ -29,6 +30,7 @@ static int parse_args(int argc, char **argv, args *a)
     cli_task_defaults(&a->task);
     a->task.webxr = 1; /* the hand the glTF's skin is: the contacts it shows are the closing's */
     a->motion = hands_motion_options_defaults();
+    a->attempts = CLI_GRASP_ATTEMPTS;
     cli_group task = cli_task_options(&a->task), object = cli_object_options(&a->task.object);
     const cli_option options[] = {
         {"--output OUT.glb", CLI_STRING, CLI_DEST(a->glb), "the motion as glTF 2.0", .alias = "-o"},
@@ -46,6 +48,9 @@ static int parse_args(int argc, char **argv, args *a)
         {"--frames DIR", CLI_STRING, CLI_DEST(a->frames), "a PNG per frame"},
         {"--validate", CLI_FLAG, CLI_DEST(a->validate),
          "the MuJoCo hold test and the Ferrari-Canny Q1 into the report"},
+        {"--attempts N", CLI_INT, CLI_DEST(a->attempts),
+         "with --validate: grasps made and tested until one holds (default 4; 1: the chosen one only)", .min = 1,
+         .max = CLI_GRASP_MAX_ATTEMPTS},
         {"--quiet", CLI_FLAG, CLI_DEST(a->quiet), "no progress on stderr"},
         {NULL}};
     const cli_command cmd = {"grasp", "FILE|--scene SCENE", cli_about("grasp"), NOTES, options,
@@ -174,8 +179,10 @@ static int write_outputs(job *j, hands_error *err)
         cJSON *o = json_report(&j->g.p, j->g.t, &j->g.rep, j->g.ms, 6);
         cJSON_AddItemToObject(o, "source", cli_grasp_source_json(&j->g));
         cJSON_AddItemToObject(o, "final", cli_grasp_final_json(&j->g));
-        if (j->g.validated)
+        if (j->g.validated) {
             cJSON_AddItemToObject(o, "validation", cli_validation_json(&j->g.v));
+            cJSON_AddItemToObject(o, "attempts", cli_attempts_json(&j->g));
+        }
         char *text = cJSON_PrintUnformatted(o);
         cJSON_Delete(o);
         hands_status st = text ? hands_file_write_atomic(a->json, text, strlen(text), err) : HANDS_ERR_NO_MEMORY;
@@ -262,20 +269,17 @@ static void summary(const job *j)
 static int run(job *j, hands_error *err)
 {
     const args *a = j->a;
-    int rc = cli_grasp_make(&a->task, &a->motion, a->quiet ? NULL : "hands grasp", &j->g, err);
+    int rc = cli_grasp_make(&a->task, &a->motion, a->quiet ? NULL : "hands grasp", a->validate ? a->attempts : 0,
+                            &j->g, err);
     if (rc >= 0)
         return rc;
     if (a->validate) {
-        double tv = cli_now_ms();
-        if (cli_grasp_validate(&j->g, err) != HANDS_OK) {
-            fprintf(stderr, "hands: %s: --validate: %s\n", j->g.p.name, err->message);
-            return CLI_EXIT_FAIL;
-        }
-        progress(a, "validate", cli_now_ms() - tv);
+        progress(a, "validate", j->g.validate_ms);
         if (!a->quiet)
-            fprintf(stderr, "hands grasp: %s in all six directions (%d of 6), Q1 %.3f, %s\n",
+            fprintf(stderr, "hands grasp: %s in all six directions (%d of 6), Q1 %.3f, %s%s\n",
                     j->g.v.sim.stable ? "stable" : "not stable", j->g.v.sim.directions_ok, j->g.v.quality.q1,
-                    j->g.v.quality.force_closure ? "force closure" : "not force closure");
+                    j->g.v.quality.force_closure ? "force closure" : "not force closure",
+                    j->g.attempts > 1 ? " (the grasps before it did not hold)" : "");
     }
     rc = write_outputs(j, err);
     if (rc == CLI_EXIT_OK)

@@ -21,6 +21,7 @@ typedef struct args {
     const char *report;
     cJSON *doc;           /* the report, parsed (NULL: it did not read, `why` says so) */
     char why[512];
+    int attempts; /* a scene or mesh file: grasps made and tested until one holds */
     bool json;
 } args;
 
@@ -54,12 +55,16 @@ static int parse_args(int argc, char **argv, args *a)
     memset(a, 0, sizeof *a);
     cli_task_defaults(&a->task);
     a->task.webxr = 1; /* as hands grasp */
+    a->attempts = CLI_GRASP_ATTEMPTS;
     cli_group task = cli_task_options(&a->task), object = cli_object_options(&a->task.object);
     bool task_given = false; /* any option of the task's or the object's */
     cli_group_seen(&task, NULL, &task_given);
     cli_group_seen(&object, NULL, &task_given);
     const cli_option options[] = {
         CLI_JSON_OPTION(a->json),
+        {"--attempts N", CLI_INT, CLI_DEST(a->attempts),
+         "a scene or mesh: grasps made and tested until one holds (default 4; 1: the chosen one only)", .min = 1,
+         .max = CLI_GRASP_MAX_ATTEMPTS},
         {.kind = CLI_GROUP, .group = object.options},
         {.kind = CLI_GROUP, .group = task.options},
         {NULL}};
@@ -286,16 +291,9 @@ static int validate_task(const args *a)
     hands_error err;
     hands_error_clear(&err);
     hands_motion_options mo = hands_motion_options_defaults();
-    int rc = cli_grasp_make(&a->task, &mo, NULL, &g, &err);
-    if (rc < 0) {
-        double t0 = cli_now_ms();
-        if (cli_grasp_validate(&g, &err) != HANDS_OK) {
-            fprintf(stderr, "hands: %s: %s\n", g.p.name, err.message);
-            rc = CLI_EXIT_FAIL;
-        } else {
-            rc = output(a, g.p.name, &g.v, cli_now_ms() - t0);
-        }
-    }
+    int rc = cli_grasp_make(&a->task, &mo, NULL, a->attempts, &g, &err);
+    if (rc < 0)
+        rc = output(a, g.p.name, &g.v, g.validate_ms);
     cli_grasp_free(&g);
     return rc;
 }

@@ -15,8 +15,53 @@ static int fail(cli_grasp *g, const char *stage, const hands_error *err)
     return CLI_EXIT_FAIL;
 }
 
-int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const char *who, cli_grasp *g,
-                   hands_error *err)
+/* The plan's chosen candidate, then the untested ones by cost: into order, how many. */
+static int candidate_order(const hands_plan *first, int *order)
+{
+    int n = 0;
+    order[n++] = first->chosen;
+    for (int i = 0; i < first->count; i++) {
+        if (first->candidates[i].status != HANDS_CANDIDATE_UNTESTED)
+            continue;
+        int k = n++;
+        while (k > 1 && first->candidates[order[k - 1]].cost > first->candidates[i].cost)
+            order[k] = order[k - 1], k--;
+        order[k] = i;
+    }
+    return n;
+}
+
+/* The motion of the candidate p holds now, in place of the last one. */
+static hands_status make_motion(cli_grasp *g, const hands_motion_options *mo, hands_error *err)
+{
+    cli_planned *p = &g->p;
+    hands_scene_world *w = p->world;
+    hands_timeline_destroy(g->t);
+    g->t = NULL;
+    hands_motion_input in = {w->hand, w->arm, &p->postures, &p->plan, p->parts, p->part_count, g->bvh,
+                             &w->support, w->obstacles, w->obstacle_count, w->arm_start.q, &w->hand_start};
+    return hands_motion_make(&in, mo, p->ws, &g->t, &g->rep, err);
+}
+
+/* Whether validation a holds better than b: more directions, then the larger Q1. */
+static bool better(const cli_grasp_attempt *a, const cli_grasp_attempt *b)
+{
+    return a->directions_ok != b->directions_ok ? a->directions_ok > b->directions_ok : a->q1 > b->q1;
+}
+
+/* Validates the motion just made and records it; 1 when it holds in all six directions. */
+static int attempt(cli_grasp *g, int pick, hands_status *st, hands_error *err)
+{
+    if ((*st = cli_grasp_validate(g, err)) != HANDS_OK)
+        return 0;
+    cli_grasp_attempt *r = &g->attempt[g->attempts++];
+    r->pick = pick, r->candidate = g->p.plan.chosen, r->directions_ok = g->v.sim.directions_ok, r->q1 = g->v.quality.q1;
+    r->stable = g->v.sim.stable;
+    return r->stable;
+}
+
+int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const char *who, int attempts,
+                   cli_grasp *g, hands_error *err)
 {
     memset(g, 0, sizeof *g);
     g->task = task;
@@ -31,40 +76,58 @@ int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const c
     cli_planned *p = &g->p;
     if (p->status != HANDS_OK)
         return fail(g, "plan", err);
-    hands_scene_world *w = p->world;
-    if (hands_bvh_build(w->target, NULL, &g->bvh, err) != HANDS_OK)
+    if (hands_bvh_build(p->world->target, NULL, &g->bvh, err) != HANDS_OK)
         return fail(g, "motion", err);
-    /* the chosen grasp; when its motion cannot be made, the next ones by their costs */
-    int order[HANDS_CANDIDATE_MAX], n = 0;
+    attempts = attempts < CLI_GRASP_MAX_ATTEMPTS ? attempts : CLI_GRASP_MAX_ATTEMPTS;
+    /* the chosen grasp; when its motion cannot be made, or (attempts > 0) it does not hold, the
+       next ones by their costs */
+    int order[HANDS_CANDIDATE_MAX];
     static hands_plan first;
     first = p->plan;
-    order[n++] = first.chosen;
-    for (int i = 0; i < first.count; i++) {
-        if (first.candidates[i].status != HANDS_CANDIDATE_UNTESTED)
-            continue;
-        int k = n++;
-        while (k > 1 && first.candidates[order[k - 1]].cost > first.candidates[i].cost)
-            order[k] = order[k - 1], k--;
-        order[k] = i;
-    }
+    int n = candidate_order(&first, order), made = -1, current = -1, best = -1;
     hands_status st = HANDS_ERR_UNREACHABLE;
     hands_error why;
     /* at most 8 motions tried; a candidate the plan's tests reject costs no motion */
-    for (int k = 0, tries = 0; k < n && tries < 8 && st != HANDS_OK; k++) {
+    for (int k = 0, tries = 0; k < n && tries < 8 && g->attempts < (attempts > 0 ? attempts : 1); k++) {
         if (k > 0) {
             cli_plan_pick(task, order[k], p, &why);
             if (p->status != HANDS_OK)
                 continue;
         }
         tries++;
-        hands_motion_input in = {w->hand, w->arm, &p->postures, &p->plan, p->parts, p->part_count, g->bvh,
-                                 &w->support, w->obstacles, w->obstacle_count, w->arm_start.q, &w->hand_start};
-        st = hands_motion_make(&in, mo, p->ws, &g->t, &g->rep, k == 0 ? err : &why);
-        if (st != HANDS_OK && who)
-            fprintf(stderr, "%s: candidate %d: %s\n", who, order[k], (k == 0 ? err : &why)->message);
+        st = make_motion(g, mo, made < 0 ? err : &why);
+        current = st == HANDS_OK ? k : -1;
+        if (st != HANDS_OK) {
+            if (who)
+                fprintf(stderr, "%s: candidate %d: %s\n", who, order[k], (made < 0 ? err : &why)->message);
+            continue;
+        }
+        made = k;
+        if (attempts <= 0)
+            break;
+        hands_status vs;
+        int holds = attempt(g, order[k], &vs, err);
+        if (vs != HANDS_OK)
+            return fail(g, "validate", err);
+        if (best < 0 || better(&g->attempt[g->attempts - 1], &g->attempt[best]))
+            best = g->attempts - 1;
+        if (holds)
+            break;
+        if (who && g->attempts < attempts)
+            fprintf(stderr, "%s: candidate %d holds in %d of 6 directions: the next\n", who, g->p.plan.chosen,
+                    g->v.sim.directions_ok);
     }
-    if (st != HANDS_OK)
+    if (made < 0)
         return fail(g, "motion", err);
+    /* none held: the one that held best, made again (the last tried may be another, or none) */
+    if (best >= 0 && (current < 0 || g->attempt[best].pick != order[current])) {
+        int c = g->attempt[best].pick;
+        cli_plan_pick(task, c, p, err);
+        if (p->status != HANDS_OK || (st = make_motion(g, mo, err)) != HANDS_OK)
+            return fail(g, "motion", err);
+        if ((st = cli_grasp_validate(g, err)) != HANDS_OK)
+            return fail(g, "validate", err);
+    }
     for (int i = 0; i < 4; i++) {
         g->ms[1 + i] = g->rep.timings_ms[i];
         cli_progress(who, hands_motion_phase_name((hands_motion_phase)i), g->ms[1 + i]);
@@ -109,6 +172,7 @@ hands_status cli_validate_state(const hands_scene_world *w, const hands_scene_ob
 
 hands_status cli_grasp_validate(cli_grasp *g, hands_error *err)
 {
+    double t0 = cli_now_ms();
     const hands_timeline *t = g->t;
     const hands_timeline_frame *f = &t->frames[cli_grasp_frame(t)];
     hands_vec3 points[HANDS_TIMELINE_MAX_CONTACTS], normals[HANDS_TIMELINE_MAX_CONTACTS];
@@ -117,6 +181,7 @@ hands_status cli_grasp_validate(cli_grasp *g, hands_error *err)
     hands_status st = cli_validate_state(g->p.world, &g->p.scene.target, g->bvh, &f->hand, f->palm, f->arm,
                                          t->contact_count, points, normals, g->rep.max_penetration, &g->v, err);
     g->validated = st == HANDS_OK;
+    g->validate_ms += cli_now_ms() - t0;
     return st;
 }
 
@@ -268,4 +333,18 @@ cJSON *cli_grasp_final_json(const cli_grasp *g)
     cJSON_AddItemToObject(o, "contacts", cs);
     cJSON_AddItemToObject(o, "max_penetration", cli_json_exact(g->rep.max_penetration));
     return o;
+}
+
+cJSON *cli_attempts_json(const cli_grasp *g)
+{
+    cJSON *a = cJSON_CreateArray();
+    for (int i = 0; i < g->attempts; i++) {
+        cJSON *o = cJSON_CreateObject();
+        cJSON_AddNumberToObject(o, "candidate", g->attempt[i].candidate);
+        cJSON_AddNumberToObject(o, "directions_ok", g->attempt[i].directions_ok);
+        cJSON_AddNumberToObject(o, "q1", g->attempt[i].q1);
+        cJSON_AddBoolToObject(o, "stable", g->attempt[i].stable);
+        cJSON_AddItemToArray(a, o);
+    }
+    return a;
 }

@@ -11,6 +11,18 @@
 #include "hands/validate.h"
 #include "plan_cli.h"
 
+#define CLI_GRASP_MAX_ATTEMPTS 8
+#define CLI_GRASP_ATTEMPTS 4 /* the commands' default */
+
+/* One grasp validated on the way (cli_grasp_make with attempts > 0). */
+typedef struct cli_grasp_attempt {
+    int pick;          /* the candidate asked for (hands plan --pick) */
+    int candidate;     /* the plan's chosen one then */
+    int directions_ok; /* of the six-direction test */
+    double q1;
+    bool stable;
+} cli_grasp_attempt;
+
 /* A grasp made by cli_grasp_make. */
 typedef struct cli_grasp {
     const cli_task *task;     /* what it was made from */
@@ -22,16 +34,23 @@ typedef struct cli_grasp {
     const char *stage;        /* where it failed: "plan", "motion" (NULL when it did not) */
     hands_validation v;       /* when validated */
     bool validated;
+    double validate_ms;       /* the validations' time */
+    int attempts;             /* grasps validated while it was made, in order; the last made */
+    cli_grasp_attempt attempt[CLI_GRASP_MAX_ATTEMPTS]; /* is the one kept, unless none held */
 } cli_grasp;
 
 /* Plans the task (cli_plan_make) and makes the motion of the chosen candidate; when its motion
- * cannot be made, of the next untested ones by their costs (up to 8 in all). who: the command's
- * name for the progress lines on stderr ("hands grasp: plan ... ms"), NULL for none. Errors are
- * printed ("hands: NAME: message") and left in err. Returns -1 when the motion was made, else an
- * exit status (g->stage says which step failed). g is zeroed first; free it with
- * cli_grasp_free. */
-int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const char *who, cli_grasp *g,
-                   hands_error *err);
+ * cannot be made, of the next untested ones by their costs (up to 8 motions; candidates the
+ * plan's tests reject cost none). attempts > 0: each grasp made is validated too (g->v), and
+ * one that does not hold in all six directions is followed by the next, until one holds or
+ * `attempts` (at most CLI_GRASP_MAX_ATTEMPTS) were validated; if none held, the one that held
+ * in the most directions (then by Q1) is made again and kept. who: the command's name for the
+ * progress lines on stderr ("hands grasp: plan ... ms"), NULL for none. Errors are printed
+ * ("hands: NAME: message") and left in err. Returns -1 when the motion was made, else an exit
+ * status (g->stage says which step failed: "plan", "motion", "validate"). g is zeroed first;
+ * free it with cli_grasp_free. */
+int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const char *who, int attempts,
+                   cli_grasp *g, hands_error *err);
 
 void cli_grasp_free(cli_grasp *g);
 
@@ -51,6 +70,10 @@ hands_status cli_grasp_validate(cli_grasp *g, hands_error *err);
  * max_penetration, contacts, links [{digit, link, contacts, penetration}]}: the report's
  * "validation" and `hands validate --json`. */
 cJSON *cli_validation_json(const hands_validation *v);
+
+/* [{candidate, directions_ok, q1, stable}]: the grasps validated while g was made, in order
+ * (the report's "attempts"). */
+cJSON *cli_attempts_json(const cli_grasp *g);
 
 /* The validation's scalar measures into object o: q1, gws_volume, force_closure,
  * max_penetration, contacts (the report's keys, and an eval row's). */

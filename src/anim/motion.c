@@ -74,17 +74,29 @@ static int frames_of(double seconds, double fps)
  * blend of the start and the plan's arm, so that the arm ends in the plan's posture), else from
  * the previous frame's angles: continuous; a jump beyond the joint speed is refused. Fills the
  * frame's arm angles and palm (the pose reached). */
-/* One IK solve from start (closed-form seeds when `analytic`); 1 when reached. */
-static int solve(build *b, const hands_transform *target, const double *start, int analytic, hands_arm_ik_result *r,
-                 hands_error *err, hands_status *st)
+/* One IK solve from start (closed-form seeds when `analytic`; `still`: no pull toward the
+ * plan's posture in the null space); 1 when reached. */
+static int solve(build *b, const hands_transform *target, const double *start, int analytic, int still,
+                 hands_arm_ik_result *r, hands_error *err, hands_status *st)
 {
     hands_arm_ik_options io = hands_arm_ik_options_defaults();
     io.analytic_seed = analytic;
     io.start = start;
+    if (still)
+        io.nullspace_gain = 0;
     if (!analytic)
         io.extra_starts = 0;
     *st = hands_arm_ik_solve(b->reaching, b->ws, target, &io, r, err);
     return *st == HANDS_OK && r->status == HANDS_ARM_IK_REACHED;
+}
+
+/* The largest change of a joint between two arm postures (rad). */
+static double joint_step(const double *q, const double *prev)
+{
+    double step = 0;
+    for (int j = 0; j < HANDS_ARM_JOINTS; j++)
+        step = fmax(step, fabs(q[j] - prev[j]));
+    return step;
 }
 
 /* The elbow's height over a table top (m; +infinity without one). */
@@ -107,26 +119,29 @@ static int follow(build *b, const hands_transform *target, const double *seed, c
                   hands_timeline_frame *f, hands_error *err, hands_status *st)
 {
     hands_arm_ik_result r;
-    int ok = solve(b, target, seed, 0, &r, err, st);
+    int ok = solve(b, target, seed, 0, 0, &r, err, st);
     if (!ok && *st == HANDS_OK && seed != prev)
-        ok = solve(b, target, prev, 0, &r, err, st);
+        ok = solve(b, target, prev, 0, 0, &r, err, st);
     if (!ok && *st == HANDS_OK)
-        ok = solve(b, target, prev, 1, &r, err, st);
+        ok = solve(b, target, prev, 1, 0, &r, err, st);
     double floor = fmin(0.02, b->start_core - 0.005);
     for (int k = 1; ok && k <= 4 && elbow_height(b, r.q) < floor; k++) {
         double up[HANDS_ARM_JOINTS];
         hands_arm_ik_result raised;
         memcpy(up, seed, sizeof up);
         up[HANDS_ARM_SHOULDER_ABDUCTION] += 0.12 * k;
-        if (solve(b, target, up, 0, &raised, err, st) && elbow_height(b, raised.q) > elbow_height(b, r.q))
+        if (solve(b, target, up, 0, 0, &raised, err, st) && elbow_height(b, raised.q) > elbow_height(b, r.q))
             r = raised;
     }
     if (!ok)
         return 0;
-    double step = 0;
-    for (int j = 0; j < HANDS_ARM_JOINTS; j++)
-        step = fmax(step, fabs(r.q[j] - prev[j]));
-    if (step > b->o.joint_speed / b->o.fps)
+    double step = joint_step(r.q, prev), limit = b->o.joint_speed / b->o.fps;
+    hands_arm_ik_result near;
+    /* the null space's pull toward the plan's posture can swing the elbow in a few iterations:
+       from the last frame without it the arm moves least */
+    if (step > limit && solve(b, target, prev, 0, 1, &near, err, st) && joint_step(near.q, prev) < step)
+        r = near, step = joint_step(near.q, prev);
+    if (*st != HANDS_OK || step > limit)
         return 0;
     b->rep.max_joint_step = fmax(b->rep.max_joint_step, step);
     memcpy(f->arm, r.q, sizeof r.q);

@@ -261,13 +261,35 @@ for r in (0.03, 0.04, 0.05):
 # the 8 cm cone (1.2 diameters tall): the motions of the two cheapest candidates run into the arm's
 # limits; the grasp goes on past the candidates the plan's tests reject (they cost no motion) to
 # one whose motion works, and that one holds
-rep = os.path.join(tmp, 'cone8.json')
+rep = os.path.join(tmp, 'cone8.report.json')
 rc, _, err = run('grasp', scene('cone8', 'cone', {'r': 0.04, 'h': 0.096}), '--validate', '--json', rep, timeout=300)
 check(rc == 0 and err.count('motion: no approach') >= 1, f'8 cm cone: exit 0 after motions that fail ({err.strip()[-300:]})')
 if rc == 0:
     v = json.load(open(rep))['validation']
     check(v['stable'] and v['max_penetration'] <= 5e-4,
           f"8 cm cone: stable ({sum(d['ok'] for d in v['directions'])} of 6)")
+
+# --validate tests each grasp made: the 6 cm cylinder's cheapest (a palmar side grasp) does not hold,
+# so the next ones by cost are made and tested until one does (a power wrap); the report lists them
+# in order, the kept one last; --attempts 1 keeps the first whatever it does
+rep = os.path.join(tmp, 'cyl6.report.json')
+cyl6 = scene('cyl6', 'cylinder', {'r': 0.03, 'h': 0.09})
+rc, _, err = run('grasp', cyl6, '--validate', '--json', rep, timeout=300)
+check(rc == 0, f'6 cm cylinder: exit 0 ({err.strip()[-200:]})')
+if rc == 0:
+    got = json.load(open(rep))
+    att, v = got.get('attempts') or [], got['validation']
+    check(len(att) >= 2 and not any(x['stable'] for x in att[:-1]) and att[-1]['stable'] and v['stable'] and
+          att[-1]['candidate'] == got['plan']['chosen'] and att[-1]['directions_ok'] == 6 and
+          abs(att[-1]['q1'] - v['q1']) < 1e-12 and 'the next' in err,
+          f"6 cm cylinder: grasps tried until one holds ({[(x['candidate'], x['directions_ok']) for x in att]})")
+    rc, _, err = run('grasp', cyl6, '--validate', '--attempts', '1', '--json', rep, timeout=300)
+    one = json.load(open(rep)) if rc == 0 else {}
+    check(rc == 0 and len(one.get('attempts', [])) == 1 and one['attempts'][0]['candidate'] == att[0]['candidate'] and
+          one['validation']['stable'] == att[0]['stable'] and 'the next' not in err,
+          f"--attempts 1: the first grasp kept ({rc}, {one.get('attempts')}, {err.strip()[-200:]})")
+rc, _, err = run('grasp', cyl6, '--validate', '--attempts', '9')
+check(rc == 2 and '--attempts' in err, f'--attempts 9: a usage error ({rc}, {err.strip()[-120:]})')
 
 # unreachable: exit 1, a message naming the tests, no file written
 far = scene('far', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}, pose={'position': [1.6, 0, 0.03]})
