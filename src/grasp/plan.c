@@ -445,6 +445,7 @@ typedef struct aim_request {
     int thumb, hooked;
     double aperture;
     hands_transform placed;
+    double palm_away; /* a wrap's palm this many clearances from the object */
 } aim_request;
 
 /* One pose of a candidate, placed: the hand's posture for it (a power wrap closes onto the
@@ -466,7 +467,7 @@ static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, const 
         at = v3_madd(at, a, -v3_dot(v3_sub(at, target->pose.pos), a));
     }
     if (power && (*st = hands__plan_wrap_place(in->hand, x->sys, &x->rest.part[x->rest_palm], target, at, c->pinch,
-                                               side, x->o->clearance, &placed->state, palm, err)) != HANDS_OK)
+                                               side, x->o->clearance * aim->palm_away, &placed->state, palm, err)) != HANDS_OK)
         return 0;
     if (power && (*st = lift_off_support(x, x->o->clearance, palm, err)) != HANDS_OK)
         return 0;
@@ -493,6 +494,32 @@ static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, const 
         return 0;
     *thumb_turn = hands__plan_wrap_thumb(in->hand, x->sys, target, in->support, palm, x->o->clearance, &placed->state);
     return clear_pose(in, &placed->state, palm, q, 0, clear, st, err);
+}
+
+/* A wrap of a cylinder's or cone's side that passed, tried again with the palm PALM_NEAR
+ * clearances from the side, and kept so when that passes too: the paper's palm in contact.
+ * The thenar lets it on a few (it is tried after, not before, as most wraps fail for other
+ * reasons); on the sample mug it brings the index's and the middle's inner phalanges onto the
+ * side, Q1 0.036 -> 0.128 (0.2 and 0.4 clearances gave 0.095 and 0.037). */
+#define PALM_NEAR 0.3
+
+static hands_status palm_nearer(context *x, const hands_candidate *c, v3 at, v3 side, aim_request *ar,
+                                hands_transform start, hands_preshape *placed, hands_transform *palm, double *q,
+                                double *clear, double *turn, hands_error *err)
+{
+    hands_preshape p = *placed;
+    hands_transform near = start;
+    double nq[HANDS_ARM_JOINTS], nclear[3], excess, nturn;
+    int reached;
+    hands_status st = HANDS_OK;
+    ar->palm_away = PALM_NEAR;
+    /* the posture is the wrap's own (placed anew), so the one that passed is not its start */
+    if (try_pose(x, c, at, side, ar, &p, &near, nq, nclear, &reached, &excess, &nturn, &st, err)) {
+        *placed = p, *palm = near, *turn = nturn;
+        memcpy(q, nq, sizeof nq);
+        memcpy(clear, nclear, sizeof nclear);
+    }
+    return st;
 }
 
 /* Tests 5 and 6 on a prepared candidate; the preshape and arm of the pose that passed in *pre
@@ -538,9 +565,12 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                 int here = 0;
                 hands_preshape placed = *pre;
                 double e = INFINITY;
-                const aim_request ar = {aim, hooked, aperture, placed_at};
                 double turn;
+                aim_request ar = {aim, hooked, aperture, placed_at, 1};
+                hands_transform start = palm;
                 int ok = try_pose(x, c, at, side, &ar, &placed, &palm, q, clear, &here, &e, &turn, &st, err);
+                if (ok && x->mode == HANDS_GRASP_MODE_POWER && c->family == HANDS_FAMILY_SIDE)
+                    st = palm_nearer(x, c, at, side, &ar, start, &placed, &palm, q, clear, &turn, err);
                 excess = fmin(excess, e);
                 if (!here && h == 0)
                     ex[r] = e;

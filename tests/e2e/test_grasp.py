@@ -230,6 +230,10 @@ if rc == 0:
     check(v['stable'] and all(d['ok'] for d in v['directions']), f'demo mug: stable in all six directions ({dirs})')
     check(v['force_closure'] and v['q1'] > 0 and v['max_penetration'] <= 5e-4,
           f"demo mug: force closure, Q1 {v['q1']:.3f}, penetration {1e3 * v['max_penetration']:.2f} mm")
+    # the wrap's palm near the side (0.3 clearances) puts the index's and the middle's inner
+    # phalanges on it too: seven links touch and Q1 is 0.128 (0.036 with the palm 1.5 cm off)
+    touching = sum(1 for l in v['links'] if l['contacts'])
+    check(touching >= 6 and v['q1'] > 0.1, f"demo mug: {touching} links touch, Q1 {v['q1']:.3f} > 0.1")
 
 # a 2 cm ball: the small tripod (thumb, index and middle around it), force closure where a
 # pinch's two point contacts never are
