@@ -30,7 +30,6 @@ static const char *const NOTES =
     "no mesh.";
 
 #define MAX_JOBS 64
-#define PENETRATION_LIMIT 0.0005 /* m: issue 13's target, the closing's contact tolerance */
 
 typedef struct args {
     const char *dir, *json, *goal;
@@ -72,7 +71,7 @@ static int parse_args(int argc, char **argv, args *a)
         {"--timeout S", CLI_DOUBLE, CLI_DEST(a->timeout), "seconds for each object (default 120)", .min = 0,
          .max = 86400, .exclusive = true},
         {"--attempts N", CLI_INT, CLI_DEST(a->attempts),
-         "grasps made and tested per object until one holds (default 4; 1: the chosen one only)", .min = 1,
+         "grasps made and tested per object until one holds (default 8; 1: the chosen one only)", .min = 1,
          .max = CLI_GRASP_MAX_ATTEMPTS},
         {"--quiet", CLI_FLAG, CLI_DEST(a->quiet), "no progress bar"},
         {NULL}};
@@ -223,8 +222,7 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
     } else {
         const hands_validation *v = &g.v; /* validated while it was made */
         cJSON_AddNumberToObject(row, "attempts", g.attempts);
-        bool deep = v->max_penetration > PENETRATION_LIMIT;
-        bool ok = v->sim.stable && v->quality.force_closure && !deep;
+        bool deep = v->max_penetration > CLI_PENETRATION_LIMIT, ok = cli_validation_ok(v);
         cJSON_AddBoolToObject(row, "ok", ok);
         char reason[256] = "", failed[64] = "";
         cJSON *fd = cJSON_CreateArray();
@@ -241,7 +239,7 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
                      reason[0] ? "; " : "");
         if (deep)
             snprintf(reason + strlen(reason), sizeof reason - strlen(reason), "%spenetration %.2f mm > %.1f mm",
-                     reason[0] ? "; " : "", 1e3 * v->max_penetration, 1e3 * PENETRATION_LIMIT);
+                     reason[0] ? "; " : "", 1e3 * v->max_penetration, 1e3 * CLI_PENETRATION_LIMIT);
         if (!ok)
             cJSON_AddStringToObject(row, "reason", reason);
         cJSON_AddBoolToObject(row, "stable", v->sim.stable);
@@ -639,7 +637,7 @@ static void print_summary(const args *a, cJSON **rows, const totals *t, double w
     printf("  time            %.2f s per object, %.2f s in all (%.2f objects/s)\n", t->seconds / n, wall,
            wall > 0 ? n / wall : 0);
     if (t->ok == n) {
-        printf("no failures: every object stable, force closure, penetration <= %.1f mm\n", 1e3 * PENETRATION_LIMIT);
+        printf("no failures: every object stable, force closure, penetration <= %.1f mm\n", 1e3 * CLI_PENETRATION_LIMIT);
         return;
     }
     printf("failures (%d):\n", n - t->ok);
@@ -661,7 +659,7 @@ static int write_json(const args *a, cJSON **rows, int n, const totals *t, doubl
     cJSON_AddItemToObject(opts, "goal", a->goal ? cJSON_CreateString(a->goal) : cJSON_CreateNull());
     cJSON_AddNumberToObject(opts, "jobs", a->jobs);
     cJSON_AddNumberToObject(opts, "timeout", a->timeout);
-    cJSON_AddNumberToObject(opts, "penetration_limit", PENETRATION_LIMIT);
+    cJSON_AddNumberToObject(opts, "penetration_limit", CLI_PENETRATION_LIMIT);
     cJSON_AddItemToObject(o, "options", opts);
     for (int i = 0; i < n; i++)
         cJSON_AddItemReferenceToArray(arr, rows[i]);

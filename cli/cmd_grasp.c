@@ -49,7 +49,7 @@ static int parse_args(int argc, char **argv, args *a)
         {"--validate", CLI_FLAG, CLI_DEST(a->validate),
          "the MuJoCo hold test and the Ferrari-Canny Q1 into the report"},
         {"--attempts N", CLI_INT, CLI_DEST(a->attempts),
-         "with --validate: grasps made and tested until one holds (default 4; 1: the chosen one only)", .min = 1,
+         "with --validate: grasps made and tested until one holds (default 8; 1: the chosen one only)", .min = 1,
          .max = CLI_GRASP_MAX_ATTEMPTS},
         {"--quiet", CLI_FLAG, CLI_DEST(a->quiet), "no progress on stderr"},
         {NULL}};

@@ -63,7 +63,7 @@ static int parse_args(int argc, char **argv, args *a)
     const cli_option options[] = {
         CLI_JSON_OPTION(a->json),
         {"--attempts N", CLI_INT, CLI_DEST(a->attempts),
-         "a scene or mesh: grasps made and tested until one holds (default 4; 1: the chosen one only)", .min = 1,
+         "a scene or mesh: grasps made and tested until one holds (default 8; 1: the chosen one only)", .min = 1,
          .max = CLI_GRASP_MAX_ATTEMPTS},
         {.kind = CLI_GROUP, .group = object.options},
         {.kind = CLI_GROUP, .group = task.options},

@@ -43,21 +43,28 @@ static hands_status make_motion(cli_grasp *g, const hands_motion_options *mo, ha
     return hands_motion_make(&in, mo, p->ws, &g->t, &g->rep, err);
 }
 
-/* Whether validation a holds better than b: more directions, then the larger Q1. */
+bool cli_validation_ok(const hands_validation *v)
+{
+    return v->sim.stable && v->quality.force_closure && v->max_penetration <= CLI_PENETRATION_LIMIT;
+}
+
+/* Whether grasp a is better than b: ok, then more directions held, then the larger Q1. */
 static bool better(const cli_grasp_attempt *a, const cli_grasp_attempt *b)
 {
+    if (a->ok != b->ok)
+        return a->ok;
     return a->directions_ok != b->directions_ok ? a->directions_ok > b->directions_ok : a->q1 > b->q1;
 }
 
-/* Validates the motion just made and records it; 1 when it holds in all six directions. */
+/* Validates the motion just made and records it; 1 when it is ok (cli_validation_ok). */
 static int attempt(cli_grasp *g, int pick, hands_status *st, hands_error *err)
 {
     if ((*st = cli_grasp_validate(g, err)) != HANDS_OK)
         return 0;
     cli_grasp_attempt *r = &g->attempt[g->attempts++];
     r->pick = pick, r->candidate = g->p.plan.chosen, r->directions_ok = g->v.sim.directions_ok, r->q1 = g->v.quality.q1;
-    r->stable = g->v.sim.stable;
-    return r->stable;
+    r->stable = g->v.sim.stable, r->ok = cli_validation_ok(&g->v);
+    return r->ok;
 }
 
 int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const char *who, int attempts,
@@ -114,8 +121,8 @@ int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const c
         if (holds)
             break;
         if (who && g->attempts < attempts)
-            fprintf(stderr, "%s: candidate %d holds in %d of 6 directions: the next\n", who, g->p.plan.chosen,
-                    g->v.sim.directions_ok);
+            fprintf(stderr, "%s: candidate %d holds in %d of 6 directions, %s: the next\n", who, g->p.plan.chosen,
+                    g->v.sim.directions_ok, g->v.quality.force_closure ? "force closure" : "not force closure");
     }
     if (made < 0)
         return fail(g, "motion", err);
@@ -344,6 +351,7 @@ cJSON *cli_attempts_json(const cli_grasp *g)
         cJSON_AddNumberToObject(o, "directions_ok", g->attempt[i].directions_ok);
         cJSON_AddNumberToObject(o, "q1", g->attempt[i].q1);
         cJSON_AddBoolToObject(o, "stable", g->attempt[i].stable);
+        cJSON_AddBoolToObject(o, "ok", g->attempt[i].ok);
         cJSON_AddItemToArray(a, o);
     }
     return a;

@@ -12,7 +12,8 @@
 #include "plan_cli.h"
 
 #define CLI_GRASP_MAX_ATTEMPTS 8
-#define CLI_GRASP_ATTEMPTS 4 /* the commands' default */
+#define CLI_GRASP_ATTEMPTS 8 /* the commands' default */
+#define CLI_PENETRATION_LIMIT 0.0005 /* m: issue 13's target, the closing's contact tolerance */
 
 /* One grasp validated on the way (cli_grasp_make with attempts > 0). */
 typedef struct cli_grasp_attempt {
@@ -21,6 +22,7 @@ typedef struct cli_grasp_attempt {
     int directions_ok; /* of the six-direction test */
     double q1;
     bool stable;
+    bool ok; /* cli_validation_ok */
 } cli_grasp_attempt;
 
 /* A grasp made by cli_grasp_make. */
@@ -42,9 +44,9 @@ typedef struct cli_grasp {
 /* Plans the task (cli_plan_make) and makes the motion of the chosen candidate; when its motion
  * cannot be made, of the next untested ones by their costs (up to 8 motions; candidates the
  * plan's tests reject cost none). attempts > 0: each grasp made is validated too (g->v), and
- * one that does not hold in all six directions is followed by the next, until one holds or
- * `attempts` (at most CLI_GRASP_MAX_ATTEMPTS) were validated; if none held, the one that held
- * in the most directions (then by Q1) is made again and kept. who: the command's name for the
+ * one that is not ok (cli_validation_ok) is followed by the next, until one is or `attempts`
+ * (at most CLI_GRASP_MAX_ATTEMPTS) were validated; if none was, the best (ok, then the most
+ * directions held, then the larger Q1) is made again and kept. who: the command's name for the
  * progress lines on stderr ("hands grasp: plan ... ms"), NULL for none. Errors are printed
  * ("hands: NAME: message") and left in err. Returns -1 when the motion was made, else an exit
  * status (g->stage says which step failed: "plan", "motion", "validate"). g is zeroed first;
@@ -71,7 +73,11 @@ hands_status cli_grasp_validate(cli_grasp *g, hands_error *err);
  * "validation" and `hands validate --json`. */
 cJSON *cli_validation_json(const hands_validation *v);
 
-/* [{candidate, directions_ok, q1, stable}]: the grasps validated while g was made, in order
+/* Whether a validated grasp is what the issue asks: stable in all six directions, force
+ * closure, no deeper than CLI_PENETRATION_LIMIT in the object. */
+bool cli_validation_ok(const hands_validation *v);
+
+/* [{candidate, directions_ok, q1, stable, ok}]: the grasps validated while g was made, in order
  * (the report's "attempts"). */
 cJSON *cli_attempts_json(const cli_grasp *g);
 

@@ -274,8 +274,8 @@ if rc == 0:
           f"8 cm cone: stable ({sum(d['ok'] for d in v['directions'])} of 6)")
 
 # --validate tests each grasp made: the 6 cm cylinder's cheapest (a palmar side grasp) does not hold,
-# so the next ones by cost are made and tested until one does (a power wrap); the report lists them
-# in order, the kept one last; --attempts 1 keeps the first whatever it does
+# so the next ones by cost are made and tested until one is stable and force closure (a power wrap);
+# the report lists them in order, the kept one last; --attempts 1 keeps the first whatever it does
 rep = os.path.join(tmp, 'cyl6.report.json')
 cyl6 = scene('cyl6', 'cylinder', {'r': 0.03, 'h': 0.09})
 rc, _, err = run('grasp', cyl6, '--validate', '--json', rep, timeout=300)
@@ -283,8 +283,8 @@ check(rc == 0, f'6 cm cylinder: exit 0 ({err.strip()[-200:]})')
 if rc == 0:
     got = json.load(open(rep))
     att, v = got.get('attempts') or [], got['validation']
-    check(len(att) >= 2 and not any(x['stable'] for x in att[:-1]) and att[-1]['stable'] and v['stable'] and
-          att[-1]['candidate'] == got['plan']['chosen'] and att[-1]['directions_ok'] == 6 and
+    check(len(att) >= 2 and not any(x['ok'] for x in att[:-1]) and att[-1]['ok'] and v['stable'] and
+          v['force_closure'] and att[-1]['candidate'] == got['plan']['chosen'] and att[-1]['directions_ok'] == 6 and
           abs(att[-1]['q1'] - v['q1']) < 1e-12 and 'the next' in err,
           f"6 cm cylinder: grasps tried until one holds ({[(x['candidate'], x['directions_ok']) for x in att]})")
     rc, _, err = run('grasp', cyl6, '--validate', '--attempts', '1', '--json', rep, timeout=300)
