@@ -175,7 +175,7 @@ static void plan_keys(cJSON *row, const cli_planned *p)
     }
 }
 
-/* Plans, grasps and validates dir/name (importing it first only to fit its size); the row. */
+/* Plans, grasps and validates dir/name (its --fit-size applied on the one import); the row. */
 static cJSON *eval_one(const args *a, const char *dir, const char *name)
 {
     cJSON *row = cJSON_CreateObject();

@@ -21,7 +21,7 @@ typedef struct args {
     double place[3];
     hands_motion_options motion;
     int attempts;
-    bool quiet, validate;
+    bool quiet, validate, attempts_given;
 } args;
 
 static int parse_args(int argc, char **argv, args *a)
@@ -50,7 +50,7 @@ static int parse_args(int argc, char **argv, args *a)
          "the MuJoCo hold test and the Ferrari-Canny Q1 into the report"},
         {"--attempts N", CLI_INT, CLI_DEST(a->attempts),
          "with --validate: grasps made and tested until one holds (default 8; 1: the chosen one only)", .min = 1,
-         .max = CLI_GRASP_MAX_ATTEMPTS},
+         .max = CLI_GRASP_MAX_ATTEMPTS, .seen = &a->attempts_given},
         {"--quiet", CLI_FLAG, CLI_DEST(a->quiet), "no progress on stderr"},
         {NULL}};
     const cli_command cmd = {"grasp", "FILE|--scene SCENE", cli_about("grasp"), NOTES, options,
@@ -59,6 +59,8 @@ static int parse_args(int argc, char **argv, args *a)
     if (rc >= 0)
         return rc;
     a->motion.place_at = (hands_vec3){a->place[0], a->place[1], a->place[2]};
+    if (a->attempts_given && !a->validate)
+        return cli_usage(&cmd, "--attempts tests the grasps: it needs --validate");
     return cli_file_or_scene(&a->task.file, &a->task.scene, &cmd);
 }
 
@@ -279,7 +281,9 @@ static int run(job *j, hands_error *err)
             fprintf(stderr, "hands grasp: %s in all six directions (%d of 6), Q1 %.3f, %s%s\n",
                     j->g.v.sim.stable ? "stable" : "not stable", j->g.v.sim.directions_ok, j->g.v.quality.q1,
                     j->g.v.quality.force_closure ? "force closure" : "not force closure",
-                    j->g.attempts > 1 ? " (the grasps before it did not hold)" : "");
+                    j->g.attempts < 2                                ? ""
+                    : j->g.attempt[j->g.attempts - 1].ok             ? " (the grasps tested before it were not)"
+                                                                     : " (none of those tested is: the best kept)");
     }
     rc = write_outputs(j, err);
     if (rc == CLI_EXIT_OK)

@@ -94,9 +94,12 @@ int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const c
     int n = candidate_order(&first, order), made = -1, current = -1, best = -1;
     hands_status st = HANDS_ERR_UNREACHABLE;
     hands_error why;
-    /* at most 8 motions tried; a candidate the plan's tests reject costs no motion */
-    for (int k = 0, tries = 0; k < n && tries < 8 && g->attempts < (attempts > 0 ? attempts : 1); k++) {
+    /* at most 8 motions tried; a candidate the plan's tests reject costs no motion. A pick the
+       user made is kept: no other candidate is tried. */
+    int last = task->pick >= 0 ? 1 : n;
+    for (int k = 0, tries = 0; k < last && tries < 8 && g->attempts < (attempts > 0 ? attempts : 1); k++) {
         if (k > 0) {
+            current = -1; /* p is replaced, whether or not the pick passes */
             cli_plan_pick(task, order[k], p, &why);
             if (p->status != HANDS_OK)
                 continue;
@@ -120,13 +123,14 @@ int cli_grasp_make(const cli_task *task, const hands_motion_options *mo, const c
             best = g->attempts - 1;
         if (holds)
             break;
-        if (who && g->attempts < attempts)
-            fprintf(stderr, "%s: candidate %d holds in %d of 6 directions, %s: the next\n", who, g->p.plan.chosen,
+        if (who)
+            fprintf(stderr, "%s: candidate %d holds in %d of 6 directions, %s\n", who, g->p.plan.chosen,
                     g->v.sim.directions_ok, g->v.quality.force_closure ? "force closure" : "not force closure");
     }
     if (made < 0)
         return fail(g, "motion", err);
-    /* none held: the one that held best, made again (the last tried may be another, or none) */
+    /* none was ok: the best, made again (the last tried may be another, or none: a later pick
+       that failed replaced the plan) */
     if (best >= 0 && (current < 0 || g->attempt[best].pick != order[current])) {
         int c = g->attempt[best].pick;
         cli_plan_pick(task, c, p, err);

@@ -4,7 +4,8 @@
  *
  * The hand of the grasp becomes a MuJoCo model built in memory: every digit link a capsule on
  * hinge joints that follow the hand model's joint axes, position-controlled to hold the grasp's
- * angles plus a small squeeze toward the object; the metacarpals, the palm (a box) and, when
+ * angles plus a squeeze: the joint torques that press the contacts with balanced forces (grip,
+ * below); the metacarpals, the palm (a box) and, when
  * given, the forearm fixed to the world with the wrist. The object is a free body: the convex
  * hull of its mesh, or for a concave mesh a convex decomposition (hulls of pieces), with the
  * given mass and friction. There is no table and no gravity: for each of +x, -x, +y, -y, +z, -z
@@ -66,7 +67,8 @@ typedef struct hands_sim_options {
                                weight along the weakest of the six pulls (the contacts' capacity
                                at the full friction: a wedge needs a harder grip); 0: off;
                                default 2 */
-    double grip_max;        /* ... and at most this x m g (N); default 60 */
+    double grip_max;        /* ... and at most this x m g (N); default 60. A grasp that cannot
+                               resist one of the pulls at all (capacity 0) gets grip alone */
     double touch_distance;  /* m: a digit touches when one of its links is this close to the
                                object's mesh; the others hold their angles without squeezing;
                                default 0.002 */

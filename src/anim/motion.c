@@ -139,7 +139,8 @@ static int follow(build *b, const hands_transform *target, const double *seed, c
     hands_arm_ik_result near;
     /* the null space's pull toward the plan's posture can swing the elbow in a few iterations:
        from the last frame without it the arm moves least */
-    if (step > limit && solve(b, target, prev, 0, 1, &near, err, st) && joint_step(near.q, prev) < step)
+    if (step > limit && solve(b, target, prev, 0, 1, &near, err, st) && joint_step(near.q, prev) < step &&
+        elbow_height(b, near.q) >= fmin(floor, elbow_height(b, r.q))) /* not into the table the raise kept it from */
         r = near, step = joint_step(near.q, prev);
     if (*st != HANDS_OK || step > limit)
         return 0;

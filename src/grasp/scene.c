@@ -155,7 +155,7 @@ static int read_object(jr_ctx *c, const cJSON *o, const char *path, const char *
     obj->units = (hands_length_unit)units;
     obj->y_up = up == 1;
     jr_number_in(c, o, path, "scale", false, 1e-9, 1e9, &obj->scale);
-    if (jr_number_in(c, o, path, "fit_size", false, 1e-6, 1e3, &obj->fit_size) > 0 && !obj->is_mesh)
+    if (jr_number_in(c, o, path, "fit_size", false, 0, 1e3, &obj->fit_size) > 0 && obj->fit_size > 0 && !obj->is_mesh)
         return jr_fail(c, HANDS_ERR_SCHEMA, path, "fit_size", "fits a mesh file; a primitive has its size");
     int has_pose = scene__read_pose(c, o, path, "pose", &obj->pose);
     obj->has_pose = has_pose > 0;

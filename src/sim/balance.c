@@ -1,6 +1,6 @@
 /* Balanced contact forces (balance.h): the least net wrench over the friction cones' edges, by
  * accelerated projected gradient (FISTA) on the set where the driven contacts' normal forces sum
- * to 1 and every edge's weight is >= 0. */
+ * to 1, the fixed ones' at most 1, and every edge's weight is >= 0. */
 #include <math.h>
 #include <string.h>
 
@@ -78,13 +78,13 @@ static double largest_eigenvalue(const problem *p)
     return lambda;
 }
 
-/* Projection onto the feasible set: the driven weights onto the simplex (Michelot's method), the
- * fixed ones onto >= 0. */
-static void project(const problem *p, double *x)
+/* Michelot's method on the weights of one kind (driven or fixed): the level tau such that the
+ * active ones less tau sum to 1, those below it inactive. */
+static double simplex_level(const problem *p, const double *x, unsigned char driven)
 {
     unsigned char active[VARS];
     for (int k = 0; k < p->n; k++)
-        active[k] = p->driven[k];
+        active[k] = p->driven[k] == driven;
     double tau = 0;
     for (int changed = 1; changed;) {
         double sum = 0;
@@ -98,8 +98,23 @@ static void project(const problem *p, double *x)
             if (active[k] && x[k] <= tau)
                 active[k] = 0, changed = 1;
     }
+    return tau;
+}
+
+/* Projection onto the feasible set: the driven weights onto the simplex (they sum to 1), the
+ * fixed ones onto {>= 0, sum <= 1}: a part fixed to the wrist pushes back at most as hard as the
+ * digits push (two fixed parts facing each other would otherwise squeeze the object between
+ * them with any force, and any friction). */
+static void project(const problem *p, double *x)
+{
+    double driven = simplex_level(p, x, 1), fixed = 0, sum = 0;
     for (int k = 0; k < p->n; k++)
-        x[k] = p->driven[k] ? (active[k] ? x[k] - tau : 0) : fmax(0, x[k]);
+        if (!p->driven[k])
+            sum += fmax(0, x[k]);
+    if (sum > 1)
+        fixed = simplex_level(p, x, 0);
+    for (int k = 0; k < p->n; k++)
+        x[k] = fmax(0, x[k] - (p->driven[k] ? driven : fixed));
 }
 
 static void wrench(const problem *p, const double *x, double *w)
@@ -114,7 +129,9 @@ static void wrench(const problem *p, const double *x, double *w)
 static void solve(const problem *p, double *x, int warm, int iterations)
 {
     double y[VARS], prev[VARS], w[6], t = 1;
-    double step = 1 / (largest_eigenvalue(p) + p->spread);
+    /* the power iteration can fall short of the eigenvalue by a few per cent: a step a little
+       under 1 / L keeps the descent stable */
+    double step = 1 / (1.1 * largest_eigenvalue(p) + p->spread);
     for (int k = 0; k < p->n && !warm; k++)
         x[k] = p->driven[k] ? 1.0 / p->driven_count : 0;
     memcpy(y, x, sizeof(double) * (size_t)p->n);
@@ -153,6 +170,7 @@ static double finish(const problem *p, const double *x, int n, v3 *force)
 
 double sim__balance(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 *force)
 {
+    n = n < SIM_BALANCE_MAX_CONTACTS ? n : SIM_BALANCE_MAX_CONTACTS;
     problem p;
     build(&p, c, n, com, friction, torque_scale);
     memset(p.external, 0, sizeof p.external);
@@ -166,6 +184,7 @@ double sim__balance(const sim_contact *c, int n, v3 com, double friction, double
 double sim__capacity(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 direction,
                      double tolerance)
 {
+    n = n < SIM_BALANCE_MAX_CONTACTS ? n : SIM_BALANCE_MAX_CONTACTS;
     problem p;
     build(&p, c, n, com, friction, torque_scale);
     p.spread = 0;

@@ -20,15 +20,18 @@ typedef struct sim_contact {
  * forces together), inside friction cones of coefficient `friction` (> 0, a margin is the
  * caller's), whose net wrench about com is least: |sum f| and |sum (p - com) x f| / torque_scale
  * (m, > 0) squared and added, then a hundredth of the driven forces' own squares (edge weights), so
- * that the load spreads over the digits. The driven contacts' normal forces sum to 1; the fixed ones' are
- * free. Writes force[n] and returns the net wrench's norm (N, torques divided by torque_scale);
- * 0 contacts or none driven: forces 0, returns 0. n <= SIM_BALANCE_MAX_CONTACTS. No allocation. */
+ * that the load spreads over the digits. The driven contacts' normal forces sum to 1, the fixed
+ * ones' to at most 1 (they push back, no harder than the digits push). Writes force[n] and
+ * returns the net wrench's norm (N, torques divided by torque_scale); 0 contacts or none driven:
+ * forces 0, returns 0. Contacts beyond SIM_BALANCE_MAX_CONTACTS are left out. No allocation:
+ * about 25 KB of stack. */
 double sim__balance(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 *force);
 
 /* The largest force along unit `direction` (N per newton of the driven contacts' normal forces,
  * in [0, 1), to 1/1024) that the contacts can resist at the centre of mass, within the same
- * cones: the pull the grip holds, relative to the grip. A resisting set counts when its net
- * wrench with the pull is at most `tolerance`. No allocation. */
+ * cones and bounds: the pull the grip holds, relative to the grip. A resisting set counts when
+ * its net wrench with the pull exceeds the contacts' own least one (without a pull, and without
+ * the spreading term) by at most `tolerance`. No allocation: about 25 KB of stack. */
 double sim__capacity(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 direction,
                      double tolerance);
 

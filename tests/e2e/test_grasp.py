@@ -285,15 +285,53 @@ if rc == 0:
     att, v = got.get('attempts') or [], got['validation']
     check(len(att) >= 2 and not any(x['ok'] for x in att[:-1]) and att[-1]['ok'] and v['stable'] and
           v['force_closure'] and att[-1]['candidate'] == got['plan']['chosen'] and att[-1]['directions_ok'] == 6 and
-          abs(att[-1]['q1'] - v['q1']) < 1e-12 and 'the next' in err,
+          abs(att[-1]['q1'] - v['q1']) < 1e-12 and 'holds in' in err,
           f"6 cm cylinder: grasps tried until one holds ({[(x['candidate'], x['directions_ok']) for x in att]})")
     rc, _, err = run('grasp', cyl6, '--validate', '--attempts', '1', '--json', rep, timeout=300)
     one = json.load(open(rep)) if rc == 0 else {}
     check(rc == 0 and len(one.get('attempts', [])) == 1 and one['attempts'][0]['candidate'] == att[0]['candidate'] and
-          one['validation']['stable'] == att[0]['stable'] and 'the next' not in err,
+          one['validation']['stable'] == att[0]['stable'],
           f"--attempts 1: the first grasp kept ({rc}, {one.get('attempts')}, {err.strip()[-200:]})")
 rc, _, err = run('grasp', cyl6, '--validate', '--attempts', '9')
 check(rc == 2 and '--attempts' in err, f'--attempts 9: a usage error ({rc}, {err.strip()[-120:]})')
+
+# none of a block's grasps is ok: the best one tested (ok, then the directions held, then Q1) is
+# made again and kept, whatever was tried after it, also when every later candidate is rejected by
+# the plan's tests (a 7.7 x 6.6 x 5.4 cm box: the pick that failed had replaced the plan, and the
+# report's summary read a candidate -1)
+def box_obj(dx, dy, dz):
+    v = [((dx if i & 1 else -dx) / 2, (dy if i & 2 else -dy) / 2, (dz if i & 4 else -dz) / 2) for i in range(8)]
+    quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    return '\n'.join(['v %.9f %.9f %.9f' % p for p in v] + ['f %d %d %d %d' % tuple(i + 1 for i in q) for q in quads])
+
+
+def best_kept(what, path):
+    rc, _, err = run('grasp', path, '--validate', '--json', rep, '-o', os.path.join(tmp, 'best.glb'), timeout=300)
+    check(rc == 0, f'{what}: exit 0 ({rc}, {err.strip()[-200:]})')
+    if rc != 0:
+        return
+    got = json.load(open(rep))
+    att, v, chosen = got['attempts'], got['validation'], got['plan']['chosen']
+    best = max(att, key=lambda x: (x['ok'], x['directions_ok'], x['q1']))
+    check(chosen >= 0 and chosen == best['candidate'] and abs(v['q1'] - best['q1']) < 1e-12 and
+          sum(d['ok'] for d in v['directions']) == best['directions_ok'],
+          f"{what}: the best of {[(x['candidate'], x['directions_ok'], round(x['q1'], 3)) for x in att]} kept ({chosen})")
+
+
+rep = os.path.join(tmp, 'best.report.json')
+box = os.path.join(tmp, 'box13.obj')
+with open(box, 'w') as f:
+    f.write(box_obj(0.076844, 0.066254, 0.053982) + '\n')
+best_kept('7.7 cm box', box)
+best_kept('5.4 x 6.6 x 7.7 cm block', scene('block13', 'block', {'dx': 0.054, 'dy': 0.066, 'dz': 0.077}))
+
+# a candidate the user picks is the one made and tested, whatever it holds
+rc, _, err = run('grasp', cyl6, '--validate', '--pick', '11', '--json', rep, timeout=300)
+got = json.load(open(rep)) if rc == 0 else {}
+check(rc == 0 and got['plan']['chosen'] == 11 and len(got.get('attempts', [])) == 1,
+      f"--pick 11 --validate: candidate 11 kept ({rc}, {got.get('attempts')}, {err.strip()[-160:]})")
+rc, _, err = run('grasp', cyl6, '--attempts', '2')
+check(rc == 2 and '--validate' in err, f'--attempts without --validate: a usage error ({rc}, {err.strip()[-120:]})')
 
 # unreachable: exit 1, a message naming the tests, no file written
 far = scene('far', 'block', {'dx': 0.05, 'dy': 0.05, 'dz': 0.06}, pose={'position': [1.6, 0, 0.03]})

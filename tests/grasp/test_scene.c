@@ -97,7 +97,7 @@ static void test_bad_scenes(void **state)
         {HEAD "\"target\": {}}", "target: give exactly one of", HANDS_ERR_SCHEMA},
         {HEAD "\"target\": {\"mesh\": \"m.obj\", \"units\": \"furlong\"}}", "target.units: 'furlong' is not one of: m, cm, mm, in",
          HANDS_ERR_SCHEMA},
-        {HEAD "\"target\": {\"mesh\": \"m.obj\", \"fit_size\": 0}}", "target.fit_size", HANDS_ERR_SCHEMA},
+        {HEAD "\"target\": {\"mesh\": \"m.obj\", \"fit_size\": -1}}", "target.fit_size", HANDS_ERR_SCHEMA},
         {HEAD "\"target\": {\"primitive\": {\"type\": \"sphere\", \"attributes\": {\"r\": 0.1}}, \"fit_size\": 0.1}}",
          "target.fit_size: fits a mesh file", HANDS_ERR_SCHEMA},
         {HEAD "\"target\": {\"mesh\": \"m.obj\"}, \"hand\": {\"length\": 2}}", "scene.json: hand.length: 2 m is outside",

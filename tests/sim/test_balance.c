@@ -102,6 +102,19 @@ static void test_unbalanced(void **state)
     assert_v3_near(f[1], 0, 0, 0, 0);
 }
 
+/* Two fixed parts facing each other across the object (x = +-1) and a digit pushing at y = 1: the
+ * fixed parts push back at most as hard as the digit, so their friction along y holds at most
+ * 0.5 x 1 of its unit push, and 0.5 is left; were they free, they would squeeze the object with
+ * any force and hold it all. */
+static void test_fixed_bounded(void **state)
+{
+    (void)state;
+    sim_contact c[3] = {contact(1, 0, 0, 1, 0, 0, 0), contact(-1, 0, 0, -1, 0, 0, 0), contact(0, 1, 0, 0, 1, 0, 1)};
+    v3 f[3];
+    assert_true(fabs(sim__balance(c, 3, v3_make(0, 0, 0), 0.5, 1, f) - 0.5) < 1e-3);
+    assert_true(fabs(normal_force(&c[0], f[0]) + normal_force(&c[1], f[1]) - 1) < 1e-3);
+}
+
 /* The torque scale: the same pair at ten times the size, scaled by ten, gives the same forces. */
 static void test_scale(void **state)
 {
@@ -156,8 +169,10 @@ static void test_no_allocation(void **state)
     double r = 1;
     assert_no_allocation(r = sim__balance(c, SIM_BALANCE_MAX_CONTACTS, v3_make(0, 0, 0), 0.5, 1, f));
     assert_true(r < 1e-2);
-    assert_no_allocation(r = sim__capacity(c, SIM_BALANCE_MAX_CONTACTS, v3_make(0, 0, 0), 0.5, 1, v3_make(0, 0, 1), 1e-3));
-    assert_true(r >= 0 && r < 1);
+    /* a pull along the ring's axis is held by friction alone, at 0.2 of the digits' unit and of
+       the fixed parts' (at most as much): 0.4 */
+    assert_no_allocation(r = sim__capacity(c, SIM_BALANCE_MAX_CONTACTS, v3_make(0, 0, 0), 0.2, 1, v3_make(0, 0, 1), 1e-3));
+    assert_true(fabs(r - 0.4) < 3.0 / 1024);
 }
 
 int main(void)
@@ -167,6 +182,7 @@ int main(void)
         cmocka_unit_test(test_against_palm),   cmocka_unit_test(test_wedge),
         cmocka_unit_test(test_unbalanced),     cmocka_unit_test(test_scale),
         cmocka_unit_test(test_capacity_pair),  cmocka_unit_test(test_capacity_wedge),
+        cmocka_unit_test(test_fixed_bounded),
         cmocka_unit_test(test_no_allocation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
