@@ -211,10 +211,8 @@ static cJSON *eval_one(const args *a, const char *dir, const char *name)
         free(path);
         return row;
     }
-    hands_vec3 lo, hi; /* the object as the grasp imported it (scaled): its size */
-    hands_mesh_bounds(target, &lo, &hi);
     cJSON_AddNumberToObject(row, "scale", a->object.scale * g.p.world->target_fit);
-    cJSON_AddNumberToObject(row, "size", fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z)));
+    cJSON_AddNumberToObject(row, "size", hands_mesh_size(target)); /* as the grasp imported it (scaled) */
     cJSON_AddNumberToObject(row, "triangles", target->triangle_count);
     plan_keys(row, &g.p);
     if (rc >= 0) {

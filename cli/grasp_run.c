@@ -63,7 +63,7 @@ static int attempt(cli_grasp *g, int pick, hands_status *st, hands_error *err)
         return 0;
     cli_grasp_attempt *r = &g->attempt[g->attempts++];
     r->pick = pick, r->candidate = g->p.plan.chosen, r->directions_ok = g->v.sim.directions_ok, r->q1 = g->v.quality.q1;
-    r->stable = g->v.sim.stable, r->ok = cli_validation_ok(&g->v);
+    r->ok = cli_validation_ok(&g->v);
     return r->ok;
 }
 
@@ -354,7 +354,7 @@ cJSON *cli_attempts_json(const cli_grasp *g)
         cJSON_AddNumberToObject(o, "candidate", g->attempt[i].candidate);
         cJSON_AddNumberToObject(o, "directions_ok", g->attempt[i].directions_ok);
         cJSON_AddNumberToObject(o, "q1", g->attempt[i].q1);
-        cJSON_AddBoolToObject(o, "stable", g->attempt[i].stable);
+        cJSON_AddBoolToObject(o, "stable", g->attempt[i].directions_ok == HANDS_SIM_DIRECTIONS);
         cJSON_AddBoolToObject(o, "ok", g->attempt[i].ok);
         cJSON_AddItemToArray(a, o);
     }

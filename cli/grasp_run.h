@@ -19,9 +19,8 @@
 typedef struct cli_grasp_attempt {
     int pick;          /* the candidate asked for (hands plan --pick) */
     int candidate;     /* the plan's chosen one then */
-    int directions_ok; /* of the six-direction test */
+    int directions_ok; /* of the six-direction test: stable when all HANDS_SIM_DIRECTIONS */
     double q1;
-    bool stable;
     bool ok; /* cli_validation_ok */
 } cli_grasp_attempt;
 
@@ -37,8 +36,9 @@ typedef struct cli_grasp {
     hands_validation v;       /* when validated */
     bool validated;
     double validate_ms;       /* the validations' time */
-    int attempts;             /* grasps validated while it was made, in order; the last made */
-    cli_grasp_attempt attempt[CLI_GRASP_MAX_ATTEMPTS]; /* is the one kept, unless none held */
+    int attempts;             /* grasps validated while it was made, in order (the last is the
+                                 one kept, unless none was ok: then the best is) */
+    cli_grasp_attempt attempt[CLI_GRASP_MAX_ATTEMPTS];
 } cli_grasp;
 
 /* Plans the task (cli_plan_make) and makes the motion of the chosen candidate; when its motion

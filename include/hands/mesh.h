@@ -43,6 +43,13 @@ void hands_mesh_destroy(hands_mesh *mesh);
  * min = max = (0, 0, 0). min and max must not be NULL. */
 void hands_mesh_bounds(const hands_mesh *mesh, hands_vec3 *min, hands_vec3 *max);
 
+/* The largest extent of those bounds (m): the import report's size. 0 without vertices. */
+double hands_mesh_size(const hands_mesh *mesh);
+
+/* The largest distance from centre (m, mesh frame) to a vertex (m): about the centre of mass,
+ * GraspIt!'s "max radius" that grasp quality divides torques by. 0 without vertices. */
+double hands_mesh_radius(const hands_mesh *mesh, hands_vec3 centre);
+
 /* ---------------------------------------------------------------------------------------- */
 /* Import                                                                                     */
 

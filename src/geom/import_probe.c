@@ -64,7 +64,7 @@ static void check_mass(const hands_mesh *m, const hands_mass_properties *mp)
 {
     hands_vec3 lo, hi;
     hands_mesh_bounds(m, &lo, &hi);
-    double size = fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z));
+    double size = hands_mesh_size(m);
     PROBE_CHECK(mp->volume > 0 && isfinite(mp->volume) && mp->mass > 0 && isfinite(mp->mass));
     double slack = 1e-6 * size;
     PROBE_CHECK(mp->center_of_mass.x >= lo.x - slack && mp->center_of_mass.x <= hi.x + slack);

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "core/vecmath.h"
 #include "hands/mesh.h"
 
 hands_status hands_mesh_create(int nv, const double *vertices, int nt, const int *triangles,
@@ -62,4 +63,21 @@ void hands_mesh_bounds(const hands_mesh *mesh, hands_vec3 *min, hands_vec3 *max)
         }
     *min = (hands_vec3){lo[0], lo[1], lo[2]};
     *max = (hands_vec3){hi[0], hi[1], hi[2]};
+}
+
+double hands_mesh_size(const hands_mesh *mesh)
+{
+    hands_vec3 lo, hi;
+    hands_mesh_bounds(mesh, &lo, &hi);
+    return fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z));
+}
+
+double hands_mesh_radius(const hands_mesh *mesh, hands_vec3 centre)
+{
+    double r2 = 0;
+    for (int i = 0; mesh && i < mesh->vertex_count; i++) {
+        const double *x = mesh->vertices + 3 * (size_t)i;
+        r2 = fmax(r2, v3_norm2(v3_sub(v3_make(x[0], x[1], x[2]), centre)));
+    }
+    return sqrt(r2);
 }

@@ -344,9 +344,7 @@ void hands_environment_apply_goal(hands_environment *env, const hands_goal *goal
 /* Scales m about the origin so that its largest extent is size: the factor, 0 for no extent. */
 static double fit_mesh(hands_mesh *m, double size)
 {
-    hands_vec3 lo, hi;
-    hands_mesh_bounds(m, &lo, &hi);
-    double extent = fmax(hi.x - lo.x, fmax(hi.y - lo.y, hi.z - lo.z));
+    double extent = hands_mesh_size(m);
     if (!(extent > 0))
         return 0;
     double k = size / extent;

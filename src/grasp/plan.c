@@ -503,18 +503,19 @@ static int try_pose(context *x, const hands_candidate *c, v3 at, v3 side, const 
  * side, Q1 0.036 -> 0.128 (0.2 and 0.4 clearances gave 0.095 and 0.037). */
 #define PALM_NEAR 0.3
 
-static hands_status palm_nearer(context *x, const hands_candidate *c, v3 at, v3 side, aim_request *ar,
-                                hands_transform start, hands_preshape *placed, hands_transform *palm, double *q,
-                                double *clear, double *turn, hands_error *err)
+static hands_status palm_nearer(context *x, const hands_candidate *c, v3 at, v3 side, const aim_request *ar,
+                                hands_preshape *placed, hands_transform *palm, double *q, double *clear, double *turn,
+                                hands_error *err)
 {
+    aim_request near_ar = *ar;
+    near_ar.palm_away = PALM_NEAR;
+    /* a wrap places the hand and its posture anew: the pose that passed is only overwritten */
     hands_preshape p = *placed;
-    hands_transform near = start;
+    hands_transform near;
     double nq[HANDS_ARM_JOINTS], nclear[3], excess, nturn;
     int reached;
     hands_status st = HANDS_OK;
-    ar->palm_away = PALM_NEAR;
-    /* the posture is the wrap's own (placed anew), so the one that passed is not its start */
-    if (try_pose(x, c, at, side, ar, &p, &near, nq, nclear, &reached, &excess, &nturn, &st, err)) {
+    if (try_pose(x, c, at, side, &near_ar, &p, &near, nq, nclear, &reached, &excess, &nturn, &st, err)) {
         *placed = p, *palm = near, *turn = nturn;
         memcpy(q, nq, sizeof nq);
         memcpy(clear, nclear, sizeof nclear);
@@ -566,11 +567,11 @@ static hands_status evaluate(context *x, hands_candidate *c, hands_preshape *pre
                 hands_preshape placed = *pre;
                 double e = INFINITY;
                 double turn;
-                aim_request ar = {aim, hooked, aperture, placed_at, 1};
-                hands_transform start = palm;
+                const aim_request ar = {aim, hooked, aperture, placed_at, 1};
                 int ok = try_pose(x, c, at, side, &ar, &placed, &palm, q, clear, &here, &e, &turn, &st, err);
-                if (ok && x->mode == HANDS_GRASP_MODE_POWER && c->family == HANDS_FAMILY_SIDE)
-                    st = palm_nearer(x, c, at, side, &ar, start, &placed, &palm, q, clear, &turn, err);
+                if (ok && x->mode == HANDS_GRASP_MODE_POWER && c->family == HANDS_FAMILY_SIDE &&
+                    (st = palm_nearer(x, c, at, side, &ar, &placed, &palm, q, clear, &turn, err)) != HANDS_OK)
+                    return st;
                 excess = fmin(excess, e);
                 if (!here && h == 0)
                     ex[r] = e;

@@ -20,6 +20,7 @@ typedef struct problem {
     int driven_count;
     double external[6]; /* a wrench on the object the forces must also balance */
     double spread;      /* SPREAD, or 0 for a plain test of feasibility */
+    double lipschitz;   /* the largest eigenvalue of A A^T (largest_eigenvalue) */
 } problem;
 
 static void tangents(v3 n, v3 *t1, v3 *t2)
@@ -38,6 +39,8 @@ static v3 edge(const sim_contact *c, int e, double friction)
     return v3_madd(v3_madd(v3_neg(c->normal), t1, friction * cos(th)), t2, friction * sin(th));
 }
 
+static double largest_eigenvalue(const problem *p);
+
 static void build(problem *p, const sim_contact *c, int n, v3 com, double friction, double scale)
 {
     p->n = n * SIM_BALANCE_EDGES, p->driven_count = 0;
@@ -50,6 +53,7 @@ static void build(problem *p, const sim_contact *c, int n, v3 com, double fricti
             p->driven[k] = (unsigned char)(c[i].driven != 0);
             p->driven_count += c[i].driven != 0;
         }
+    p->lipschitz = largest_eigenvalue(p);
 }
 
 /* The largest eigenvalue of A A^T (6 x 6), by power iteration: the gradient's Lipschitz constant. */
@@ -131,7 +135,7 @@ static void solve(const problem *p, double *x, int warm, int iterations)
     double y[VARS], prev[VARS], w[6], t = 1;
     /* the power iteration can fall short of the eigenvalue by a few per cent: a step a little
        under 1 / L keeps the descent stable */
-    double step = 1 / (1.1 * largest_eigenvalue(p) + p->spread);
+    double step = 1 / (1.1 * p->lipschitz + p->spread);
     for (int k = 0; k < p->n && !warm; k++)
         x[k] = p->driven[k] ? 1.0 / p->driven_count : 0;
     memcpy(y, x, sizeof(double) * (size_t)p->n);
@@ -181,29 +185,33 @@ double sim__balance(const sim_contact *c, int n, v3 com, double friction, double
     return finish(&p, x, n, force); /* none driven: no force, and nothing to balance */
 }
 
-double sim__capacity(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 direction,
-                     double tolerance)
+void sim__capacity(const sim_contact *c, int n, v3 com, double friction, double torque_scale, const v3 *directions,
+                   int count, double tolerance, double *capacity)
 {
     n = n < SIM_BALANCE_MAX_CONTACTS ? n : SIM_BALANCE_MAX_CONTACTS;
     problem p;
     build(&p, c, n, com, friction, torque_scale);
     p.spread = 0;
-    if (p.driven_count == 0)
-        return 0;
-    double x[VARS], lo = 0, hi = 1;
+    double base[VARS], x[VARS];
     v3 f[SIM_BALANCE_MAX_CONTACTS];
     memset(p.external, 0, sizeof p.external);
-    solve(&p, x, 0, ITERATIONS);
-    tolerance += finish(&p, x, n, f); /* what the contacts leave unbalanced without a pull */
-    for (int it = 0; it < CAPACITY_STEPS; it++) {
-        double t = 0.5 * (lo + hi);
-        double e[6] = {t * direction.x, t * direction.y, t * direction.z, 0, 0, 0};
-        memcpy(p.external, e, sizeof e);
-        solve(&p, x, 1, CAPACITY_ITERATIONS);
-        if (finish(&p, x, n, f) <= tolerance)
-            lo = t;
-        else
-            hi = t;
+    if (p.driven_count > 0) {
+        solve(&p, base, 0, ITERATIONS);
+        tolerance += finish(&p, base, n, f); /* what the contacts leave unbalanced without a pull */
     }
-    return lo;
+    for (int d = 0; d < count; d++) {
+        double lo = 0, hi = 1;
+        memcpy(x, base, sizeof(double) * (size_t)p.n);
+        for (int it = 0; p.driven_count > 0 && it < CAPACITY_STEPS; it++) {
+            double t = 0.5 * (lo + hi);
+            double e[6] = {t * directions[d].x, t * directions[d].y, t * directions[d].z, 0, 0, 0};
+            memcpy(p.external, e, sizeof e);
+            solve(&p, x, 1, CAPACITY_ITERATIONS);
+            if (finish(&p, x, n, f) <= tolerance)
+                lo = t;
+            else
+                hi = t;
+        }
+        capacity[d] = lo;
+    }
 }

@@ -27,12 +27,13 @@ typedef struct sim_contact {
  * about 25 KB of stack. */
 double sim__balance(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 *force);
 
-/* The largest force along unit `direction` (N per newton of the driven contacts' normal forces,
- * in [0, 1), to 1/1024) that the contacts can resist at the centre of mass, within the same
- * cones and bounds: the pull the grip holds, relative to the grip. A resisting set counts when
- * its net wrench with the pull exceeds the contacts' own least one (without a pull, and without
- * the spreading term) by at most `tolerance`. No allocation: about 25 KB of stack. */
-double sim__capacity(const sim_contact *c, int n, v3 com, double friction, double torque_scale, v3 direction,
-                     double tolerance);
+/* The largest force along each unit direction (N per newton of the driven contacts' normal
+ * forces, in [0, 1), to 1/1024) that the contacts can resist at the centre of mass, within the
+ * same cones and bounds: the pull the grip holds, relative to the grip, into capacity[count]. A
+ * resisting set counts when its net wrench with the pull exceeds the contacts' own least one
+ * (without a pull, and without the spreading term) by at most `tolerance`. None driven: all 0.
+ * No allocation: about 30 KB of stack. */
+void sim__capacity(const sim_contact *c, int n, v3 com, double friction, double torque_scale, const v3 *directions,
+                   int count, double tolerance, double *capacity);
 
 #endif

@@ -9,8 +9,8 @@
 #include "core/error.h"
 #include "core/vecmath.h"
 #include "hands/body.h"
-#include "hands/pose.h"
 #include "hands/query.h"
+#include "hands/structure.h"
 #include "sim/balance.h"
 #include "sim/decompose.h"
 #include "sim/mjcf.h"
@@ -179,16 +179,8 @@ static void find_contacts(const hands_body *body, const hands_bvh *bvh, double d
     }
 }
 
-static double largest_radius(const hands_mesh *m, v3 com)
-{
-    double r = 0;
-    for (int i = 0; i < m->vertex_count; i++)
-        r = fmax(r, v3_dist(v3_make(m->vertices[3 * i], m->vertices[3 * i + 1], m->vertices[3 * i + 2]), com));
-    return r;
-}
-
 /* The balanced grip: forces on the object whose net wrench is least, at the least friction of
- * BALANCE_MARGINS (after the option's) that leaves at most BALANCE_LEFT of the unit unbalanced;
+ * grip_friction, 0.8 and 0.95 that leaves at most BALANCE_LEFT of the unit unbalanced;
  * the driven ones' normal parts summing to the grip force: grip x m g / friction, or what holds
  * the weight along the weakest of the six pulls grip_safety times, within [grip_min, grip_max x
  * m g]. */
@@ -199,15 +191,18 @@ static void balance_grip(const hands_sim_input *in, const hands_sim_options *o, 
 {
     static const double margins[] = {0.8, 0.95};
     static const v3 pulls[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-    double scale = largest_radius(in->object, com);
+    double scale = hands_mesh_radius(in->object, com);
     scale = scale > 0 ? scale : 1;
     double left = sim__balance(g->contact, g->count, com, in->friction * o->grip_friction, scale, g->force);
     for (int k = 0; k < 2 && left > BALANCE_LEFT; k++)
         if (margins[k] > o->grip_friction)
             left = sim__balance(g->contact, g->count, com, in->friction * margins[k], scale, g->force);
-    double weight = in->mass * o->gravity, capacity = INFINITY;
-    for (int k = 0; k < 6 && o->grip_safety > 0; k++)
-        capacity = fmin(capacity, sim__capacity(g->contact, g->count, com, in->friction, scale, pulls[k], CAPACITY_LEFT));
+    double weight = in->mass * o->gravity, capacity = INFINITY, each[6];
+    if (o->grip_safety > 0) {
+        sim__capacity(g->contact, g->count, com, in->friction, scale, pulls, 6, CAPACITY_LEFT, each);
+        for (int k = 0; k < 6; k++)
+            capacity = fmin(capacity, each[k]);
+    }
     double total = fmax(o->grip * weight / in->friction, capacity > 0 ? o->grip_safety * weight / capacity : 0);
     total = fmax(o->grip_min, fmin(total, o->grip_max * weight));
     for (int i = 0; i < g->count; i++)
@@ -216,15 +211,14 @@ static void balance_grip(const hands_sim_input *in, const hands_sim_options *o, 
 
 /* Digit f's joint offsets that press its links' contacts with their balanced forces: each joint's
  * torque from the forces beyond it (tau = axis . (p - joint) x f), over its gain. */
-static void grip_delta(const grip *g, hands_finger f, const v3 *point, const v3 *axis, const double *kp,
-                       double *delta)
+static void grip_delta(const grip *g, hands_finger f, const v3 *point, const v3 *axis, double kp, double *delta)
 {
     for (int j = 0; j < hands_finger_dof(f); j++) {
         double tau = 0;
         for (int c = 0; c < g->count; c++)
             if (g->digit[c] == (int)f && g->link[c] >= j)
                 tau += v3_dot(axis[j], v3_cross(v3_sub(g->contact[c].point, point[j]), g->force[c]));
-        delta[j] = tau / kp[j];
+        delta[j] = tau / kp;
     }
 }
 
@@ -256,10 +250,8 @@ static hands_status put_digit(sbuf *b, const hands_sim_input *in, const hands_bo
     if (st != HANDS_OK)
         return st;
     int dof = hands_finger_dof(f), off = hands_finger_offset(f);
-    double delta[HANDS_MAX_DOF], kp[HANDS_MAX_DOF];
-    for (int j = 0; j < dof; j++)
-        kp[j] = actuator_gain(plan, f);
-    grip_delta(g, f, point, axis, kp, delta);
+    double delta[HANDS_MAX_DOF];
+    grip_delta(g, f, point, axis, actuator_gain(plan, f), delta);
     const char *name = hands_finger_name(f);
     v3 parent = v3_make(0, 0, 0);
     for (int j = 0; j < dof; j++) {

@@ -132,19 +132,10 @@ hands_status hands_grasp_validate(const hands_validate_input *in, const hands_va
         inward[i] = (hands_vec3){-outward[i].x, -outward[i].y, -outward[i].z};
     hands_quality_options qo = o.quality;
     qo.friction = in->friction;
-    /* the mesh's vertices for the quality's default torque scale, the object's largest radius */
-    const hands_mesh *m = in->object;
-    hands_vec3 *verts = qo.torque_scale == 0 ? malloc(sizeof *verts * (size_t)(m->vertex_count > 0 ? m->vertex_count : 1)) : NULL;
-    if (qo.torque_scale == 0 && !verts) {
-        if (inward != small)
-            free(inward);
-        return hands__fail(err, HANDS_ERR_NO_MEMORY, "validate: no memory for %d vertices", m->vertex_count);
-    }
-    for (int i = 0; verts && i < m->vertex_count; i++)
-        verts[i] = (hands_vec3){m->vertices[3 * i], m->vertices[3 * i + 1], m->vertices[3 * i + 2]};
-    hands_quality_input qi = {count, points, inward, mp.center_of_mass, verts, verts ? m->vertex_count : 0};
+    if (qo.torque_scale == 0)
+        qo.torque_scale = hands_mesh_radius(in->object, mp.center_of_mass);
+    hands_quality_input qi = {count, points, inward, mp.center_of_mass, NULL, 0};
     st = hands_quality_evaluate(&qi, &qo, &v.quality, err);
-    free(verts);
     if (inward != small)
         free(inward);
     if (st != HANDS_OK)

@@ -58,12 +58,32 @@ static void test_bounds(void **state)
     hands_mesh_destroy(m);
 }
 
+/* The same triangle: its bounds span 6, 7 and 9 (size 9); its vertices lie sqrt(14),
+ * sqrt(41.25) and sqrt(40) from the origin. Without vertices both are 0. */
+static void test_size_and_radius(void **state)
+{
+    (void)state;
+    const double v[] = {1, -2, 3, -4, 5, 0.5, 2, 0, -6};
+    const int t[] = {0, 1, 2};
+    hands_mesh *m;
+    assert_int_equal(hands_mesh_create(3, v, 1, t, &m, NULL), HANDS_OK);
+    assert_true(hands_mesh_size(m) == 9);
+    assert_near(hands_mesh_radius(m, (hands_vec3){0, 0, 0}), sqrt(41.25), 1e-15);
+    /* from (1, 1, 1): (0, -3, 2) 13, (-5, 4, -0.5) 41.25, (1, -1, -7) 51 */
+    assert_near(hands_mesh_radius(m, (hands_vec3){1, 1, 1}), sqrt(51), 1e-15);
+    hands_mesh_destroy(m);
+    assert_int_equal(hands_mesh_create(0, NULL, 0, NULL, &m, NULL), HANDS_OK);
+    assert_true(hands_mesh_size(m) == 0 && hands_mesh_radius(m, (hands_vec3){1, 2, 3}) == 0);
+    hands_mesh_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_create_copies_arrays),
         cmocka_unit_test(test_create_rejects_bad_input),
         cmocka_unit_test(test_bounds),
+        cmocka_unit_test(test_size_and_radius),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -131,6 +131,14 @@ static void test_scale(void **state)
         assert_true(v3_dist(f[i], g[i]) < 1e-9);
 }
 
+/* The capacity along one direction, contacts about the origin, torques unscaled. */
+static double capacity(const sim_contact *c, int n, double mu, v3 direction, double tolerance)
+{
+    double r = -1;
+    sim__capacity(c, n, v3_make(0, 0, 0), mu, 1, &direction, 1, tolerance, &r);
+    return r;
+}
+
 /* The pull an antipodal pair resists per newton of grip: across the pinch line friction's
  * worth, mu (both contacts' tangents, torques cancelling); along it the unit itself (the bound of
  * the search: 1023/1024). */
@@ -138,9 +146,9 @@ static void test_capacity_pair(void **state)
 {
     (void)state;
     sim_contact c[2] = {contact(1, 0, 0, 1, 0, 0, 1), contact(-1, 0, 0, -1, 0, 0, 1)};
-    double across = sim__capacity(c, 2, v3_make(0, 0, 0), 0.3, 1, v3_make(0, 1, 0), 1e-4);
+    double across = capacity(c, 2, 0.3, v3_make(0, 1, 0), 1e-4);
     assert_true(fabs(across - 0.3) < 2.0 / 1024);
-    assert_true(sim__capacity(c, 2, v3_make(0, 0, 0), 0.3, 1, v3_make(1, 0, 0), 1e-4) > 1 - 2.0 / 1024);
+    assert_true(capacity(c, 2, 0.3, v3_make(1, 0, 0), 1e-4) > 1 - 2.0 / 1024);
 }
 
 /* The wedge of test_wedge at friction 0.5: toward its base (a pull along -z, the contacts
@@ -151,10 +159,15 @@ static void test_capacity_wedge(void **state)
     (void)state;
     double a = 22.6 * 3.14159265358979 / 180, mu = 0.5;
     sim_contact c[2] = {contact(1, 0, 0, cos(a), 0, sin(a), 1), contact(-1, 0, 0, -cos(a), 0, sin(a), 1)};
-    double down = sim__capacity(c, 2, v3_make(0, 0, 0), mu, 1, v3_make(0, 0, -1), 1e-4);
-    double up = sim__capacity(c, 2, v3_make(0, 0, 0), mu, 1, v3_make(0, 0, 1), 1e-4);
+    double down = capacity(c, 2, mu, v3_make(0, 0, -1), 1e-4);
+    double up = capacity(c, 2, mu, v3_make(0, 0, 1), 1e-4);
     assert_true(fabs(down - (mu * cos(a) - sin(a))) < 2.0 / 1024);
     assert_true(fabs(up - (mu * cos(a) + sin(a))) < 2.0 / 1024);
+    /* both at once: each as alone (the contacts' own balance is solved once for all) */
+    v3 both[2] = {v3_make(0, 0, -1), v3_make(0, 0, 1)};
+    double r[2];
+    sim__capacity(c, 2, v3_make(0, 0, 0), mu, 1, both, 2, 1e-4, r);
+    assert_true(r[0] == down && r[1] == up);
 }
 
 static void test_no_allocation(void **state)
@@ -171,7 +184,7 @@ static void test_no_allocation(void **state)
     assert_true(r < 1e-2);
     /* a pull along the ring's axis is held by friction alone, at 0.2 of the digits' unit and of
        the fixed parts' (at most as much): 0.4 */
-    assert_no_allocation(r = sim__capacity(c, SIM_BALANCE_MAX_CONTACTS, v3_make(0, 0, 0), 0.2, 1, v3_make(0, 0, 1), 1e-3));
+    assert_no_allocation(r = capacity(c, SIM_BALANCE_MAX_CONTACTS, 0.2, v3_make(0, 0, 1), 1e-3));
     assert_true(fabs(r - 0.4) < 3.0 / 1024);
 }
 
